@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.22)
+
+# The one place the version is written; the CLI, the package config and the
+# Python module all take it from here.
+project(incline VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "6-DoF Monte Carlo localization on non-planar terrain with Embree ray casting")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(INCLINE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(INCLINE_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(INCLINE_BUILD_CLI "Build the incline command-line tool" ON)
+option(INCLINE_WITH_EMBREE "Build the Embree ray-casting backend" ON)
+option(INCLINE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(InclineWarnings)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(TBB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+if(INCLINE_WITH_EMBREE)
+  # A requested backend whose dependency is missing is a configure error.
+  find_package(embree 3 REQUIRED)
+endif()
+
+# OctoMap 1.9 exports un-namespaced targets without usage requirements; wrap
+# them once so the rest of the build links incline::octomap.
+add_library(incline_octomap INTERFACE)
+add_library(incline::octomap ALIAS incline_octomap)
+target_include_directories(incline_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(incline_octomap INTERFACE ${OCTOMAP_LIBRARIES})
+set_target_properties(incline_octomap PROPERTIES EXPORT_NAME octomap)
+
+add_subdirectory(core)
+add_subdirectory(raycast)
+add_subdirectory(mapping)
+if(INCLINE_BUILD_CLI)
+  add_subdirectory(bindings)
+endif()
+if(INCLINE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(INCLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install / export -------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS incline_octomap EXPORT inclineTargets)
+install(EXPORT inclineTargets NAMESPACE incline::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/incline)
+configure_package_config_file(cmake/inclineConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/inclineConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/incline)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/inclineConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/inclineConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/inclineConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/incline)
+
+# ---- lint ------------------------------------------------------------------
+find_program(CLANG_FORMAT_EXE NAMES clang-format clang-format-14)
+if(CLANG_FORMAT_EXE)
+  file(GLOB_RECURSE INCLINE_FORMAT_SOURCES CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/core/*.[ch]pp ${CMAKE_CURRENT_SOURCE_DIR}/raycast/*.[ch]pp
+       ${CMAKE_CURRENT_SOURCE_DIR}/mapping/*.[ch]pp ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.[ch]pp
+       ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.[ch]pp ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.[ch]pp)
+  add_custom_target(lint
+    COMMAND ${CLANG_FORMAT_EXE} --dry-run --Werror ${INCLINE_FORMAT_SOURCES}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "clang-format check (run the 'format' target to fix)")
+  add_custom_target(format
+    COMMAND ${CLANG_FORMAT_EXE} -i ${INCLINE_FORMAT_SOURCES}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

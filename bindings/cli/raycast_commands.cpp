@@ -1,0 +1,241 @@
+#include "raycast_commands.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
+
+#include "incline/core/beam_pattern.hpp"
+#include "incline/mapping/builtin_map.hpp"
+#include "incline/mapping/octree_io.hpp"
+#include "incline/raycast/agreement.hpp"
+#include "incline/raycast/caster.hpp"
+#include "incline/raycast/voxel_grid.hpp"
+#include "incline/raycast/workload.hpp"
+
+namespace incline::cli {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::unique_ptr<octomap::OcTree> load_map(const std::string& map) {
+  if (map == "builtin") return mapping::make_builtin_octree();
+  return mapping::load_octree(map);
+}
+
+/// The workload both commands cast: poses above the map's ground, the
+/// sensor's beams from each.
+struct Workload {
+  std::unique_ptr<octomap::OcTree> tree;
+  std::vector<Ray> rays;
+  std::size_t occupied_voxels{0};
+};
+
+Workload make_workload(const RaycastOptions& o) {
+  if (!(o.max_range_m > 0.0F)) throw std::invalid_argument("--max-range must be > 0");
+  if (o.particles == 0) throw std::invalid_argument("--particles must be >= 1");
+  const BeamPattern pattern = beam_pattern(o.sensor);  // unknown names throw here
+  Workload w;
+  std::cerr << "loading map " << o.map << " ...\n";
+  w.tree = load_map(o.map);
+  const raycast::VoxelGrid grid(*w.tree);
+  if (grid.empty()) throw std::runtime_error(o.map + ": the map has no occupied voxels");
+  w.occupied_voxels = grid.occupied_count();
+  raycast::PoseSamplingParams sampling;
+  sampling.count = o.particles;
+  sampling.seed = o.seed;
+  const auto poses = raycast::sample_sensor_poses(grid, sampling);
+  w.rays = raycast::make_rays(poses, pattern, o.max_range_m);
+  std::cerr << o.particles << " particles x " << pattern.directions.size() << " beams ("
+            << o.sensor << ") = " << w.rays.size() << " rays, max range " << o.max_range_m
+            << " m\n";
+  return w;
+}
+
+json result_json(const RayResult& r) {
+  json j{{"status", std::string(to_string(r.status))}, {"range_m", r.range_m}};
+  if (r.status == RayStatus::kHit || r.status == RayStatus::kOriginOccupied) {
+    j["voxel_centre"] = {r.voxel_centre.x(), r.voxel_centre.y(), r.voxel_centre.z()};
+  }
+  return j;
+}
+
+void write_json(const std::string& path, const json& j) {
+  if (path.empty()) return;
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error(path + ": write failed");
+  std::cerr << "wrote " << path << "\n";
+}
+
+json common_json(const RaycastOptions& o, const Workload& w) {
+  return json{{"map", o.map},
+              {"sensor", o.sensor},
+              {"particles", o.particles},
+              {"max_range_m", o.max_range_m},
+              {"seed", o.seed},
+              {"resolution_m", w.tree->getResolution()},
+              {"occupied_voxels", w.occupied_voxels},
+              {"rays", w.rays.size()}};
+}
+
+int run_verify(const RaycastOptions& o) {
+  Workload w = make_workload(o);
+  raycast::CasterParams params;
+  params.threads = o.threads;
+  std::vector<RayResult> ref(w.rays.size());
+  std::vector<RayResult> cand(w.rays.size());
+  auto t0 = Clock::now();
+  const auto octomap = raycast::make_caster("octomap", *w.tree, params);
+  std::cerr << "casting with octomap (reference) ...\n";
+  octomap->cast(w.rays, ref);
+  std::cerr << "  " << seconds_since(t0) << " s\n";
+  t0 = Clock::now();
+  const auto embree = raycast::make_caster("embree", *w.tree, params);
+  std::cerr << "casting with embree ...\n";
+  embree->cast(w.rays, cand);
+  std::cerr << "  " << seconds_since(t0) << " s (including the scene build)\n";
+
+  const raycast::AgreementReport rep =
+      raycast::compare_results(w.rays, ref, cand, w.tree->getResolution());
+  const bool passed = rep.same_hit_miss >= o.min_agreement && rep.same_voxel >= o.min_agreement;
+
+  json j = common_json(o, w);
+  j["same_hit_miss"] = rep.same_hit_miss;
+  j["same_voxel"] = rep.same_voxel;
+  j["both_hit"] = rep.both_hit;
+  j["range_diff_max_m"] = rep.range_diff_max_m;
+  j["range_diff_p999_m"] = rep.range_diff_p999_m;
+  j["range_diff_median_m"] = rep.range_diff_median_m;
+  j["disagreement_count"] = rep.disagreements;
+  j["categories"] = rep.categories;
+  j["min_agreement"] = o.min_agreement;
+  j["passed"] = passed;
+  json list = json::array();
+  for (const auto& d : rep.examples) {
+    list.push_back({{"index", d.index},
+                    {"category", raycast::to_string(d.category)},
+                    {"origin", {d.ray.origin.x(), d.ray.origin.y(), d.ray.origin.z()}},
+                    {"direction", {d.ray.direction.x(), d.ray.direction.y(), d.ray.direction.z()}},
+                    {"max_range_m", d.ray.max_range_m},
+                    {"octomap", result_json(d.reference)},
+                    {"embree", result_json(d.candidate)}});
+  }
+  j["disagreements"] = list;
+  write_json(o.json_out, j);
+
+  std::printf("rays               %zu\n", rep.rays);
+  std::printf("same hit/miss      %.6f\n", rep.same_hit_miss);
+  std::printf("same voxel         %.6f\n", rep.same_voxel);
+  std::printf("range diff max     %.3g m (p99.9 %.3g m, over %zu rays hit by both)\n",
+              rep.range_diff_max_m, rep.range_diff_p999_m, rep.both_hit);
+  std::printf("disagreements      %zu", rep.disagreements);
+  for (const auto& [name, count] : rep.categories) std::printf("  %s: %zu", name.c_str(), count);
+  std::printf("\n%s (min agreement %.6f)\n", passed ? "PASS" : "FAIL", o.min_agreement);
+  return passed ? 0 : 2;
+}
+
+int run_bench(const RaycastOptions& o) {
+  if (o.repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+  for (const auto& b : o.backends) {
+    const auto known = raycast::caster_backends();
+    if (std::find(known.begin(), known.end(), b) == known.end()) {
+      throw std::invalid_argument("--backends: unknown backend '" + b + "'");
+    }
+  }
+  Workload w = make_workload(o);
+  raycast::CasterParams params;
+  params.threads = o.threads;
+  json j = common_json(o, w);
+  j["threads"] = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  j["backends"] = json::object();
+  std::vector<RayResult> results(w.rays.size());
+  for (const auto& name : o.backends) {
+    // The first scene build in a process pays one-off start-up costs.
+    (void)raycast::make_caster(name, *w.tree, params);
+    const auto caster = raycast::make_caster(name, *w.tree, params);
+    const raycast::BuildInfo& info = caster->build_info();
+    std::vector<double> times;
+    const auto started = Clock::now();
+    for (int r = 0; r < o.repeats; ++r) {
+      std::cerr << "casting with " << name << " (round " << r + 1 << "/" << o.repeats << ") ...\n";
+      const auto t0 = Clock::now();
+      caster->cast(w.rays, results);
+      times.push_back(seconds_since(t0));
+      if (seconds_since(started) > 30.0) break;  // slow backends: enough samples
+    }
+    std::sort(times.begin(), times.end());
+    const double median = times[times.size() / 2];
+    std::size_t hits = 0;
+    for (const auto& r : results) hits += r.status == RayStatus::kHit ? 1 : 0;
+    j["backends"][name] = {{"rays_per_s", static_cast<double>(w.rays.size()) / median},
+                           {"cast_s", median},
+                           {"rounds", times.size()},
+                           {"build_s", info.build_s},
+                           {"memory_mb", static_cast<double>(info.memory_bytes) / 1e6},
+                           {"primitives", info.primitives},
+                           {"representation", info.representation},
+                           {"hit_fraction", static_cast<double>(hits) / static_cast<double>(w.rays.size())}};
+    std::printf("%-8s %10.3f Mrays/s  build %.3f s  %8.1f MB  %zu %s\n", name.c_str(),
+                static_cast<double>(w.rays.size()) / median / 1e6, info.build_s,
+                static_cast<double>(info.memory_bytes) / 1e6, info.primitives,
+                info.representation.c_str());
+  }
+  if (j["backends"].contains("embree") && j["backends"].contains("octomap")) {
+    const double s = j["backends"]["embree"]["rays_per_s"].get<double>() /
+                     j["backends"]["octomap"]["rays_per_s"].get<double>();
+    j["speedup"] = s;
+    std::printf("speedup  %.1fx (embree rays/s over octomap rays/s)\n", s);
+  }
+  write_json(o.json_out, j);
+  return 0;
+}
+
+void add_common(CLI::App* cmd, RaycastOptions& o) {
+  cmd->add_option("--map", o.map, "map YAML, .ot/.bt OctoMap, or 'builtin'")->required();
+  cmd->add_option("--sensor", o.sensor, "beam pattern: vlp16, os1-64, hokuyo-ut")
+      ->capture_default_str();
+  cmd->add_option("--particles", o.particles, "sensor poses to cast from")->capture_default_str();
+  cmd->add_option("--max-range", o.max_range_m, "max range, metres")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "random seed for the poses")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "threads per cast, 0 = all cores")->capture_default_str();
+  cmd->add_option("--json", o.json_out, "write the report as JSON to this file");
+}
+
+}  // namespace
+
+void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
+  CLI::App* raycast = app.add_subcommand("raycast", "ray-casting engine: verify and benchmark");
+  raycast->require_subcommand(1);
+
+  CLI::App* verify = raycast->add_subcommand(
+      "verify", "cast the same rays with embree and octomap and compare them ray for ray");
+  add_common(verify, o);
+  verify->add_option("--min-agreement", o.min_agreement,
+                     "exit non-zero when same hit/miss or same voxel falls below this")
+      ->capture_default_str();
+  verify->callback([&] { exit_code = run_verify(o); });
+
+  CLI::App* bench = raycast->add_subcommand("bench", "time each backend on the same rays");
+  add_common(bench, o);
+  bench->add_option("--backends", o.backends, "comma-separated backends")
+      ->delimiter(',')
+      ->capture_default_str();
+  bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")
+      ->capture_default_str();
+  bench->callback([&] { exit_code = run_bench(o); });
+}
+
+}  // namespace incline::cli

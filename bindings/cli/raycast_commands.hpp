@@ -1,0 +1,32 @@
+#pragma once
+// `incline raycast verify` and `incline raycast bench`.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace incline::cli {
+
+/// Options both raycast commands take.
+struct RaycastOptions {
+  std::string map;             ///< map YAML, .ot/.bt, or "builtin"
+  std::string sensor{"vlp16"};
+  std::size_t particles{200};
+  float max_range_m{10.0F};
+  std::uint64_t seed{1};
+  int threads{0};
+  std::string json_out;
+  // verify
+  double min_agreement{0.9999};
+  // bench
+  std::vector<std::string> backends{"embree", "octomap"};
+  int repeats{3};
+};
+
+/// Adds the `raycast` command group to `app`; the chosen command runs through
+/// the callbacks and sets `exit_code`.
+void add_raycast_commands(CLI::App& app, RaycastOptions& options, int& exit_code);
+
+}  // namespace incline::cli

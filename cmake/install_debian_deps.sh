@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package incline needs to build, test and run.
+# Run as root (or through sudo). Safe to run again: apt skips what is there.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build git pkg-config
+  libeigen3-dev        # core
+  libembree-dev        # raycast: Embree 3 BVH backend
+  liboctomap-dev       # raycast + mapping: OctoMap reference backend and map files
+  libtbb-dev           # raycast: batch parallelism
+  libyaml-cpp-dev      # mapping: map YAML files
+  libcli11-dev         # bindings: the incline CLI
+  nlohmann-json3-dev   # bindings: JSON reports
+  libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
+  clang-format         # lint target
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${packages[@]}"

@@ -1,0 +1,65 @@
+#pragma once
+/// \file
+/// The ray-cast contract: the one interface through which the filter asks
+/// "how far is the map along this beam?". `core` declares it; the `raycast`
+/// module implements it (Embree BVH and the OctoMap reference).
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include <Eigen/Core>
+
+namespace incline {
+
+/// What happened to one ray.
+enum class RayStatus : std::uint8_t {
+  kHit = 0,               ///< entered an occupied voxel whose centre is within max range
+  kNoHit = 1,             ///< nothing occupied within max range
+  kOriginOccupied = 2,    ///< the origin lies inside an occupied voxel (range 0)
+  kOriginOutsideMap = 3,  ///< the origin lies outside the map's addressable volume
+  kInvalidRay = 4,        ///< NaN/inf origin, zero/NaN direction, or max range not > 0
+};
+
+/// A short lower-case name for a status ("hit", "no_hit", ...), for reports.
+std::string_view to_string(RayStatus status);
+
+/// One ray of a batch.
+struct Ray {
+  Eigen::Vector3f origin{0.0F, 0.0F, 0.0F};     ///< map frame, metres
+  Eigen::Vector3f direction{1.0F, 0.0F, 0.0F};  ///< need not be unit; must be finite, non-zero
+  float max_range_m{30.0F};                     ///< > 0; +inf means unlimited
+};
+
+/// The answer for one ray.
+struct RayResult {
+  RayStatus status{RayStatus::kInvalidRay};
+  /// kHit: distance from the origin to where the ray enters the first
+  /// occupied voxel (its surface, not its centre). kNoHit: the ray's max range.
+  /// kOriginOccupied: 0. Otherwise NaN.
+  float range_m{0.0F};
+  /// kHit and kOriginOccupied: centre of that voxel at the map's finest
+  /// resolution (what OctoMap's castRay returns as `end`). Otherwise NaN.
+  Eigen::Vector3f voxel_centre{0.0F, 0.0F, 0.0F};
+};
+
+/// Casts batches of rays against an occupancy map.
+///
+/// Occupied means OctoMap's `isNodeOccupied`; unknown space counts as free.
+/// A hit counts only when the hit voxel's centre lies within `max_range_m` of
+/// the origin (OctoMap's castRay rule, so that backends agree ray for ray).
+/// `cast` is const and safe to call from many threads at once; it spreads one
+/// batch over the caster's own threads and never prints.
+class RayCaster {
+ public:
+  virtual ~RayCaster() = default;
+
+  /// Casts `rays[i]` into `results[i]`. Throws std::invalid_argument when the
+  /// spans differ in length; per-ray problems are reported in the status.
+  virtual void cast(std::span<const Ray> rays, std::span<RayResult> results) const = 0;
+
+  /// The backend's name as the factory knows it ("embree", "octomap").
+  [[nodiscard]] virtual std::string_view name() const = 0;
+};
+
+}  // namespace incline

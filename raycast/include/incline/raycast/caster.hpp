@@ -1,0 +1,89 @@
+#pragma once
+/// \file
+/// Ray casters over an OctoMap: the common base of the backends, their
+/// parameters, and the factory that picks one by name.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <octomap/octomap_types.h>
+
+#include "incline/core/ray_caster.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace incline::raycast {
+
+/// Options shared by the backends.
+struct CasterParams {
+  /// Threads one `cast` call may use; 0 = all cores. The caster runs its
+  /// batches in its own TBB arena and never changes process-wide limits.
+  int threads{0};
+  /// Embree only: rays traced together per packet (1, 4, 8 or 16). 16 is the
+  /// fastest on this project's benchmarks (bench/raycast_bench.cpp).
+  int packet_width{16};
+  /// Embree only: merge coplanar exposed voxel faces into maximal rectangles
+  /// (greedy meshing). Off gives one quad per exposed face, for comparison.
+  bool merge_faces{true};
+  /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST (watertight edge
+  /// tests at some speed cost).
+  bool robust{false};
+};
+
+/// What building a caster cost.
+struct BuildInfo {
+  double build_s{0.0};             ///< wall time of the constructor
+  std::size_t memory_bytes{0};     ///< memory held by the acceleration structure
+  std::size_t primitives{0};       ///< quads (Embree) or octree leaves (OctoMap)
+  std::string representation;      ///< e.g. "merged-quads", "octree"
+};
+
+/// A ray caster built from an `octomap::OcTree`. Adds to the batched contract
+/// a single-ray call with the exact signature and meaning of OctoMap's
+/// `OcTree::castRay`, so code written against OctoMap switches by changing
+/// the object it calls.
+class OctreeRayCaster : public RayCaster {
+ public:
+  /// Mirrors `OccupancyOcTreeBase::castRay` (the name is kept on purpose).
+  /// Returns true on a hit and sets `end` to the centre of the hit voxel
+  /// (true also when the origin itself is occupied, with `end` its centre).
+  /// `maxRange <= 0` means unlimited. Returns false when nothing occupied lies
+  /// within range; `end` is then set to `origin + maxRange * direction`
+  /// (OctoMap leaves the centre of the last voxel it visited there), or left
+  /// unchanged for an unlimited range, a zero direction or an origin outside
+  /// the tree. Unlike OctoMap it never prints. `ignoreUnknown = false` (stop
+  /// at unknown space) is answered by the OctoMap backend only; the Embree
+  /// backend throws std::invalid_argument for it.
+  bool castRay(const octomap::point3d& origin, const octomap::point3d& direction,
+               octomap::point3d& end, bool ignoreUnknown = false,
+               double maxRange = -1.0) const;
+
+  /// Cost of building this caster.
+  [[nodiscard]] virtual const BuildInfo& build_info() const = 0;
+  /// Map resolution, metres.
+  [[nodiscard]] virtual double resolution() const = 0;
+
+ protected:
+  /// castRay with ignoreUnknown = false; the default throws.
+  virtual bool cast_ray_stop_at_unknown(const octomap::point3d& origin,
+                                        const octomap::point3d& direction, octomap::point3d& end,
+                                        double maxRange) const;
+};
+
+/// The backends `make_caster` knows: {"embree", "octomap"} (without Embree
+/// support compiled in, only "octomap").
+std::vector<std::string> caster_backends();
+
+/// Builds the backend named `backend` over `tree`. The OctoMap backend keeps a
+/// reference to `tree`, which must outlive it; the Embree backend copies what
+/// it needs. Throws std::invalid_argument for an unknown name (the message
+/// lists the known ones).
+std::unique_ptr<OctreeRayCaster> make_caster(std::string_view backend, const octomap::OcTree& tree,
+                                             const CasterParams& params = {});
+
+}  // namespace incline::raycast

@@ -1,0 +1,35 @@
+#pragma once
+/// \file
+/// The fast backend: the occupied voxels of an OcTree as an Embree BVH.
+
+#include <memory>
+
+#include "incline/raycast/caster.hpp"
+
+namespace incline::raycast {
+
+/// Builds, from the occupied voxels of an OcTree (pruned leaves at their real
+/// size), only the voxel faces that border non-occupied space, merges
+/// coplanar ones into maximal rectangles, and traces them as Embree quads in
+/// packets of one particle's beams. The hit voxel is recovered exactly from
+/// the quad and the hit point; an origin inside an occupied voxel is found by
+/// an occupancy lookup before tracing (a surface mesh cannot see it).
+/// Self-contained: the tree may be destroyed after construction.
+class EmbreeCaster final : public OctreeRayCaster {
+ public:
+  explicit EmbreeCaster(const octomap::OcTree& tree, const CasterParams& params = {});
+  ~EmbreeCaster() override;
+  EmbreeCaster(const EmbreeCaster&) = delete;
+  EmbreeCaster& operator=(const EmbreeCaster&) = delete;
+
+  void cast(std::span<const Ray> rays, std::span<RayResult> results) const override;
+  [[nodiscard]] std::string_view name() const override { return "embree"; }
+  [[nodiscard]] const BuildInfo& build_info() const override;
+  [[nodiscard]] double resolution() const override;
+
+ private:
+  struct Impl;  // Embree and TBB types live here only
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace incline::raycast

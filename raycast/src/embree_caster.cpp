@@ -1,0 +1,342 @@
+#include "incline/raycast/embree_caster.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include <embree3/rtcore.h>
+#include <octomap/OcTree.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+#include "face_mesher.hpp"
+#include "ray_math.hpp"
+
+namespace incline::raycast {
+namespace {
+
+/// Sets flush-to-zero and denormals-are-zero for the current thread while in
+/// scope, as Embree asks of every tracing thread, and restores the old mode.
+class ScopedFlushDenormals {
+ public:
+#if defined(__SSE__)
+  ScopedFlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040U); }
+  ~ScopedFlushDenormals() { _mm_setcsr(saved_); }
+
+ private:
+  unsigned int saved_;
+#endif
+};
+
+std::string embree_error_text(RTCError e) {
+  switch (e) {
+    case RTC_ERROR_NONE: return "none";
+    case RTC_ERROR_UNKNOWN: return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+  }
+  return "error " + std::to_string(static_cast<int>(e));
+}
+
+// Embree's packet types share one layout; these pick the entry point by width.
+inline void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit4* rh) {
+  rtcIntersect4(valid, s, c, rh);
+}
+inline void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit8* rh) {
+  rtcIntersect8(valid, s, c, rh);
+}
+inline void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit16* rh) {
+  rtcIntersect16(valid, s, c, rh);
+}
+
+}  // namespace
+
+struct EmbreeCaster::Impl {
+  VoxelGrid grid;
+  KeyFrame frame;
+  std::vector<detail::FaceQuad> quads;
+  RTCDevice device{nullptr};
+  RTCScene scene{nullptr};
+  std::atomic<long long> embree_bytes{0};
+  std::atomic<long long> embree_peak{0};
+  mutable tbb::task_arena arena;
+  int packet_width;
+  BuildInfo info;
+
+  Impl(const octomap::OcTree& tree, const CasterParams& params)
+      : grid(tree),
+        frame(grid.frame()),
+        arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic),
+        packet_width(params.packet_width) {}
+
+  ~Impl() {
+    if (scene != nullptr) rtcReleaseScene(scene);
+    if (device != nullptr) rtcReleaseDevice(device);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  static bool monitor(void* user, ssize_t bytes, bool /*post*/) {
+    auto* self = static_cast<Impl*>(user);
+    const long long now = self->embree_bytes.fetch_add(bytes) + bytes;
+    long long peak = self->embree_peak.load();
+    while (now > peak && !self->embree_peak.compare_exchange_weak(peak, now)) {
+    }
+    return true;
+  }
+
+  void build(bool robust) {
+    device = rtcNewDevice(nullptr);
+    if (device == nullptr) {
+      throw std::runtime_error("embree: cannot create a device: " +
+                               embree_error_text(rtcGetDeviceError(nullptr)));
+    }
+    rtcSetDeviceMemoryMonitorFunction(device, &Impl::monitor, this);
+    scene = rtcNewScene(device);
+    rtcSetSceneFlags(scene, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+    if (!quads.empty()) {
+      RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+      auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+          geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 4 * quads.size()));
+      auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+          geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), quads.size()));
+      if (vertices == nullptr || indices == nullptr) {
+        rtcReleaseGeometry(geom);
+        throw std::runtime_error("embree: cannot allocate the quad buffers: " +
+                                 embree_error_text(rtcGetDeviceError(device)));
+      }
+      for (std::size_t q = 0; q < quads.size(); ++q) {
+        const detail::FaceQuad& f = quads[q];
+        const int a = f.axis;
+        const int ua = (a + 1) % 3;
+        const int wa = (a + 2) % 3;
+        const auto plane = static_cast<float>(frame.lower(f.layer + (f.sign > 0 ? 1 : 0)));
+        const auto u_lo = static_cast<float>(frame.lower(f.u0));
+        const auto u_hi = static_cast<float>(frame.lower(f.u1 + 1));
+        const auto w_lo = static_cast<float>(frame.lower(f.w0));
+        const auto w_hi = static_cast<float>(frame.lower(f.w1 + 1));
+        const float corners[4][2] = {{u_lo, w_lo}, {u_hi, w_lo}, {u_hi, w_hi}, {u_lo, w_hi}};
+        for (int c = 0; c < 4; ++c) {
+          float* v = vertices + 3 * (4 * q + static_cast<std::size_t>(c));
+          v[a] = plane;
+          v[ua] = corners[c][0];
+          v[wa] = corners[c][1];
+          indices[4 * q + static_cast<std::size_t>(c)] = static_cast<unsigned>(4 * q) + static_cast<unsigned>(c);
+        }
+      }
+      rtcCommitGeometry(geom);
+      rtcAttachGeometry(scene, geom);
+      rtcReleaseGeometry(geom);
+    }
+    arena.execute([&] { rtcCommitScene(scene); });
+    if (const RTCError e = rtcGetDeviceError(device); e != RTC_ERROR_NONE) {
+      throw std::runtime_error("embree: scene build failed: " + embree_error_text(e));
+    }
+  }
+
+  /// Turns Embree's hit on quad `prim` at distance `tfar` into a result.
+  void resolve(const Ray& ray, const Eigen::Vector3f& dir, unsigned prim, float tfar,
+               RayResult& out) const {
+    const detail::FaceQuad& f = quads[prim];
+    const int a = f.axis;
+    const int ua = (a + 1) % 3;
+    const int wa = (a + 2) % 3;
+    const Eigen::Vector3d o = ray.origin.cast<double>();
+    const Eigen::Vector3d d = dir.cast<double>();
+    // The exact distance to the face's plane, as the reference measures it.
+    const double plane = frame.lower(f.layer + (f.sign > 0 ? 1 : 0));
+    const double t = d[a] != 0.0 ? (plane - o[a]) / d[a] : static_cast<double>(tfar);
+    const Eigen::Vector3d p = o + t * d;
+    VoxelKey key;
+    key[a] = f.layer;
+    int ku = 0;
+    int kw = 0;
+    // Out-of-range values are clamped onto the quad just below.
+    (void)frame.key_of(p[ua], ku);
+    (void)frame.key_of(p[wa], kw);
+    key[ua] = std::clamp(ku, static_cast<int>(f.u0), static_cast<int>(f.u1));
+    key[wa] = std::clamp(kw, static_cast<int>(f.w0), static_cast<int>(f.w1));
+    const Eigen::Vector3f centre = frame.centre(key).cast<float>();
+    if (!detail::centre_within_range(centre, ray.origin, ray.max_range_m)) {
+      return detail::set_no_hit(out, ray.max_range_m);
+    }
+    detail::set_hit(out, frame, key, std::max(0.0, t));
+  }
+
+  /// Checks rays [begin, end) and returns, for each, whether it must be traced;
+  /// the others get their final result here.
+  struct OriginCache {
+    Eigen::Vector3f origin{Eigen::Vector3f::Constant(detail::kNaN)};
+    bool occupied{false};
+  };
+
+  bool prepare(const Ray& ray, RayResult& out, Eigen::Vector3f& dir, OriginCache& cache) const {
+    const detail::PreparedRay p = detail::prepare(ray, frame);
+    if (p.status != RayStatus::kHit) {
+      detail::set_failed(out, p.status);
+      return false;
+    }
+    if (!(ray.origin == cache.origin)) {  // beams of one particle share an origin
+      cache.origin = ray.origin;
+      cache.occupied = grid.occupied(p.origin_key);
+    }
+    if (cache.occupied) {
+      detail::set_origin_occupied(out, frame, p.origin_key);
+      return false;
+    }
+    dir = p.direction;
+    return true;
+  }
+
+  [[nodiscard]] float trace_far(const Ray& ray) const {
+    // A voxel whose centre is within max range is entered before max range
+    // plus half its diagonal; trace a little farther and apply the centre rule.
+    return std::isinf(ray.max_range_m)
+               ? ray.max_range_m
+               : ray.max_range_m + static_cast<float>(2.0 * frame.resolution);
+  }
+
+  void trace_single(std::span<const Ray> rays, std::span<RayResult> results) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    OriginCache cache;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      Eigen::Vector3f dir;
+      if (!prepare(rays[i], results[i], dir, cache)) continue;
+      RTCRayHit rh{};
+      rh.ray.org_x = rays[i].origin.x();
+      rh.ray.org_y = rays[i].origin.y();
+      rh.ray.org_z = rays[i].origin.z();
+      rh.ray.dir_x = dir.x();
+      rh.ray.dir_y = dir.y();
+      rh.ray.dir_z = dir.z();
+      rh.ray.tnear = 0.0F;
+      rh.ray.tfar = trace_far(rays[i]);
+      rh.ray.mask = 0xFFFFFFFFU;  // Debian's Embree has ray masks enabled
+      rh.ray.flags = 0;
+      rh.ray.time = 0.0F;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        detail::set_no_hit(results[i], rays[i].max_range_m);
+      } else {
+        resolve(rays[i], dir, rh.hit.primID, rh.ray.tfar, results[i]);
+      }
+    }
+  }
+
+  template <int N, class RayHitN>
+  void trace_packets(std::span<const Ray> rays, std::span<RayResult> results) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    OriginCache cache;
+    alignas(64) RayHitN rh;
+    alignas(64) int valid[N];
+    Eigen::Vector3f dirs[N];
+    for (std::size_t g = 0; g < rays.size(); g += N) {
+      bool any = false;
+      for (int l = 0; l < N; ++l) {
+        const std::size_t i = g + static_cast<std::size_t>(l);
+        valid[l] = 0;
+        if (i >= rays.size() || !prepare(rays[i], results[i], dirs[l], cache)) continue;
+        const Ray& ray = rays[i];
+        rh.ray.org_x[l] = ray.origin.x();
+        rh.ray.org_y[l] = ray.origin.y();
+        rh.ray.org_z[l] = ray.origin.z();
+        rh.ray.dir_x[l] = dirs[l].x();
+        rh.ray.dir_y[l] = dirs[l].y();
+        rh.ray.dir_z[l] = dirs[l].z();
+        rh.ray.tnear[l] = 0.0F;
+        rh.ray.tfar[l] = trace_far(ray);
+        rh.ray.mask[l] = 0xFFFFFFFFU;
+        rh.ray.flags[l] = 0;
+        rh.ray.time[l] = 0.0F;
+        rh.ray.id[l] = static_cast<unsigned>(l);
+        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+        valid[l] = -1;
+        any = true;
+      }
+      if (!any) continue;
+      intersect(valid, scene, &ctx, &rh);
+      for (int l = 0; l < N; ++l) {
+        if (valid[l] == 0) continue;
+        const std::size_t i = g + static_cast<std::size_t>(l);
+        if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) {
+          detail::set_no_hit(results[i], rays[i].max_range_m);
+        } else {
+          resolve(rays[i], dirs[l], rh.hit.primID[l], rh.ray.tfar[l], results[i]);
+        }
+      }
+    }
+  }
+
+  void trace(std::span<const Ray> rays, std::span<RayResult> results) const {
+    const ScopedFlushDenormals ftz;
+    switch (packet_width) {
+      case 4: return trace_packets<4, RTCRayHit4>(rays, results);
+      case 8: return trace_packets<8, RTCRayHit8>(rays, results);
+      case 16: return trace_packets<16, RTCRayHit16>(rays, results);
+      default: return trace_single(rays, results);
+    }
+  }
+};
+
+EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& params) {
+  if (params.packet_width != 1 && params.packet_width != 4 && params.packet_width != 8 &&
+      params.packet_width != 16) {
+    throw std::invalid_argument("embree: packet_width must be 1, 4, 8 or 16 (got " +
+                                std::to_string(params.packet_width) + ")");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_ = std::make_unique<Impl>(tree, params);
+  impl_->quads = detail::exposed_faces(impl_->grid, params.merge_faces);
+  impl_->build(params.robust);
+  BuildInfo& info = impl_->info;
+  info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  info.primitives = impl_->quads.size();
+  info.memory_bytes = static_cast<std::size_t>(std::max(0LL, impl_->embree_bytes.load())) +
+                      impl_->quads.capacity() * sizeof(detail::FaceQuad) + impl_->grid.memory_bytes();
+  info.representation = params.merge_faces ? "merged-quads" : "unit-quads";
+}
+
+EmbreeCaster::~EmbreeCaster() = default;
+
+void EmbreeCaster::cast(std::span<const Ray> rays, std::span<RayResult> results) const {
+  if (rays.size() != results.size()) {
+    throw std::invalid_argument("cast: rays and results differ in length");
+  }
+  const Impl& impl = *impl_;
+  // Chunks are whole multiples of the packet width so that a packet holds
+  // consecutive rays (one particle's beams when the caller orders them so).
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
+  impl.arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        const std::size_t begin = r.begin() * kChunk;
+                        const std::size_t end = std::min(rays.size(), r.end() * kChunk);
+                        impl.trace(rays.subspan(begin, end - begin),
+                                   results.subspan(begin, end - begin));
+                      });
+  });
+}
+
+const BuildInfo& EmbreeCaster::build_info() const { return impl_->info; }
+
+double EmbreeCaster::resolution() const { return impl_->frame.resolution; }
+
+}  // namespace incline::raycast
