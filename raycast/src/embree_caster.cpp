@@ -71,13 +71,15 @@ struct EmbreeCaster::Impl {
   std::atomic<long long> embree_peak{0};
   mutable tbb::task_arena arena;
   int packet_width;
+  double inv_resolution;
   BuildInfo info;
 
   Impl(const octomap::OcTree& tree, const CasterParams& params)
       : grid(tree),
         frame(grid.frame()),
         arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic),
-        packet_width(params.packet_width) {}
+        packet_width(params.packet_width),
+        inv_resolution(1.0 / frame.resolution) {}
 
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
@@ -145,57 +147,87 @@ struct EmbreeCaster::Impl {
     }
   }
 
-  /// Turns Embree's hit on quad `prim` at distance `tfar` into a result.
+  /// Turns Embree's hit on quad `prim` into a result: the occupied voxel
+  /// behind the face at the hit point, and the distance to where the ray
+  /// enters that voxel's box, computed in double as the reference does (a
+  /// ray grazing an edge may have met a side face).
   void resolve(const Ray& ray, const Eigen::Vector3f& dir, unsigned prim, float tfar,
                RayResult& out) const {
     const detail::FaceQuad& f = quads[prim];
     const int a = f.axis;
-    const int ua = (a + 1) % 3;
-    const int wa = (a + 2) % 3;
-    const Eigen::Vector3d o = ray.origin.cast<double>();
-    const Eigen::Vector3d d = dir.cast<double>();
-    // The exact distance to the face's plane, as the reference measures it.
+    const int ua = a == 2 ? 0 : a + 1;
+    const int wa = a == 0 ? 2 : a - 1;
+    const double res = frame.resolution;
+    const double o[3] = {ray.origin.x(), ray.origin.y(), ray.origin.z()};
+    const double d[3] = {dir.x(), dir.y(), dir.z()};
     const double plane = frame.lower(f.layer + (f.sign > 0 ? 1 : 0));
-    const double t = d[a] != 0.0 ? (plane - o[a]) / d[a] : static_cast<double>(tfar);
-    const Eigen::Vector3d p = o + t * d;
-    VoxelKey key;
+    const double t_plane = d[a] != 0.0 ? (plane - o[a]) / d[a] : static_cast<double>(tfar);
+    int key[3];
     key[a] = f.layer;
-    int ku = 0;
-    int kw = 0;
-    // Out-of-range values are clamped onto the quad just below.
-    (void)frame.key_of(p[ua], ku);
-    (void)frame.key_of(p[wa], kw);
-    key[ua] = std::clamp(ku, static_cast<int>(f.u0), static_cast<int>(f.u1));
-    key[wa] = std::clamp(kw, static_cast<int>(f.w0), static_cast<int>(f.w1));
-    const Eigen::Vector3f centre = frame.centre(key).cast<float>();
-    if (!detail::centre_within_range(centre, ray.origin, ray.max_range_m)) {
+    // floor() of the hit point on the face's two other axes, kept on the quad.
+    auto key_on = [&](int axis, int lo, int hi) {
+      const double x = std::floor((o[axis] + t_plane * d[axis]) * inv_resolution);
+      const double k = std::clamp(x + KeyFrame::kTreeMaxVal, static_cast<double>(lo),
+                                  static_cast<double>(hi));
+      return static_cast<int>(k);
+    };
+    key[ua] = key_on(ua, f.u0, f.u1);
+    key[wa] = key_on(wa, f.w0, f.w1);
+    double centre[3];
+    Eigen::Vector3f centre_f;
+    for (int i = 0; i < 3; ++i) {
+      centre[i] = frame.centre(key[i]);
+      centre_f[i] = static_cast<float>(centre[i]);
+    }
+    if (!detail::centre_within_range(centre_f, ray.origin, ray.max_range_m)) {
       return detail::set_no_hit(out, ray.max_range_m);
     }
-    detail::set_hit(out, frame, key, std::max(0.0, t));
+    double entry = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] == 0.0) continue;
+      const double near = centre[i] - std::copysign(0.5 * res, d[i]);
+      entry = std::max(entry, (near - o[i]) / d[i]);
+    }
+    out.status = RayStatus::kHit;
+    out.range_m = static_cast<float>(entry);
+    out.voxel_centre = centre_f;
   }
 
-  /// Checks rays [begin, end) and returns, for each, whether it must be traced;
-  /// the others get their final result here.
+  /// The last origin seen, and what it was: beams of one particle share it.
   struct OriginCache {
     Eigen::Vector3f origin{Eigen::Vector3f::Constant(detail::kNaN)};
-    bool occupied{false};
+    RayStatus status{RayStatus::kInvalidRay};  // kHit: free, trace from it
+    VoxelKey key{0, 0, 0};
   };
 
+  /// Checks one ray. Returns true when it must be traced (with `dir` its unit
+  /// direction); otherwise writes its final result.
   bool prepare(const Ray& ray, RayResult& out, Eigen::Vector3f& dir, OriginCache& cache) const {
-    const detail::PreparedRay p = detail::prepare(ray, frame);
-    if (p.status != RayStatus::kHit) {
-      detail::set_failed(out, p.status);
-      return false;
-    }
-    if (!(ray.origin == cache.origin)) {  // beams of one particle share an origin
+    if (!(ray.origin == cache.origin)) {
       cache.origin = ray.origin;
-      cache.occupied = grid.occupied(p.origin_key);
+      if (!ray.origin.allFinite()) {
+        cache.status = RayStatus::kInvalidRay;
+      } else if (!frame.key_of(ray.origin.cast<double>(), cache.key)) {
+        cache.status = RayStatus::kOriginOutsideMap;
+      } else {
+        cache.status = grid.occupied(cache.key) ? RayStatus::kOriginOccupied : RayStatus::kHit;
+      }
     }
-    if (cache.occupied) {
-      detail::set_origin_occupied(out, frame, p.origin_key);
+    const float n2 = ray.direction.squaredNorm();
+    if (!(n2 > 0.0F) || !std::isfinite(n2) || !(ray.max_range_m > 0.0F) ||
+        cache.status == RayStatus::kInvalidRay) {
+      detail::set_failed(out, RayStatus::kInvalidRay);
       return false;
     }
-    dir = p.direction;
+    if (cache.status != RayStatus::kHit) {
+      if (cache.status == RayStatus::kOriginOccupied) {
+        detail::set_origin_occupied(out, frame, cache.key);
+      } else {
+        detail::set_failed(out, cache.status);
+      }
+      return false;
+    }
+    dir = ray.direction / std::sqrt(n2);
     return true;
   }
 

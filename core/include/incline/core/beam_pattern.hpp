@@ -11,8 +11,8 @@
 namespace incline {
 
 /// The unit directions of a sensor's beams in its own frame (x forward,
-/// y left, z up). 3D patterns are stored azimuth-major: all rings of one
-/// azimuth are consecutive, so neighbouring beams are spatially coherent.
+/// y left, z up). 3D patterns are stored ring-major: one ring's azimuths are
+/// consecutive, so neighbouring beams are spatially coherent.
 struct BeamPattern {
   std::string name;                        ///< e.g. "vlp16"
   std::vector<Eigen::Vector3f> directions; ///< unit vectors, sensor frame
