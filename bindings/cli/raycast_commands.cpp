@@ -147,57 +147,103 @@ int run_verify(const RaycastOptions& o) {
   return passed ? 0 : 2;
 }
 
-int run_bench(const RaycastOptions& o) {
-  if (o.repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
-  for (const auto& b : o.backends) {
-    const auto known = raycast::caster_backends();
-    if (std::find(known.begin(), known.end(), b) == known.end()) {
-      throw std::invalid_argument("--backends: unknown backend '" + b + "'");
+/// A backend with options: "embree", "embree:unit-quads+packet1",
+/// "octomap:unclipped". Options: unit-quads, robust, packet1/4/8/16
+/// (Embree), unclipped (OctoMap).
+struct BackendSpec {
+  std::string label;
+  std::string backend;
+  raycast::CasterParams params;
+};
+
+BackendSpec parse_backend(const std::string& spec, int threads) {
+  BackendSpec b{spec, spec.substr(0, spec.find(':')), {}};
+  b.params.threads = threads;
+  const auto known = raycast::caster_backends();
+  if (std::find(known.begin(), known.end(), b.backend) == known.end()) {
+    throw std::invalid_argument("--backends: unknown backend '" + b.backend + "'");
+  }
+  if (spec.find(':') == std::string::npos) return b;
+  std::string rest = spec.substr(spec.find(':') + 1);
+  while (!rest.empty()) {
+    const std::string opt = rest.substr(0, rest.find('+'));
+    rest = rest.find('+') == std::string::npos ? "" : rest.substr(rest.find('+') + 1);
+    if (b.backend == "embree" && opt == "unit-quads") {
+      b.params.merge_faces = false;
+    } else if (b.backend == "embree" && opt == "robust") {
+      b.params.robust = true;
+    } else if (b.backend == "embree" && opt.rfind("packet", 0) == 0) {
+      b.params.packet_width = std::atoi(opt.c_str() + 6);
+    } else if (b.backend == "octomap" && opt == "unclipped") {
+      b.params.clip_to_map = false;
+    } else {
+      throw std::invalid_argument("--backends: unknown option '" + opt + "' for " + b.backend);
     }
   }
+  return b;
+}
+
+int run_bench(const RaycastOptions& o) {
+  if (o.repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+  std::vector<BackendSpec> specs;
+  for (const auto& b : o.backends) specs.push_back(parse_backend(b, o.threads));
   Workload w = make_workload(o);
-  raycast::CasterParams params;
-  params.threads = o.threads;
   json j = common_json(o, w);
   j["threads"] = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   j["backends"] = json::object();
-  std::vector<RayResult> results(w.rays.size());
-  for (const auto& name : o.backends) {
+
+  std::vector<std::unique_ptr<raycast::OctreeRayCaster>> casters;
+  for (const auto& spec : specs) {
     // The first scene build in a process pays one-off start-up costs.
-    (void)raycast::make_caster(name, *w.tree, params);
-    const auto caster = raycast::make_caster(name, *w.tree, params);
-    const raycast::BuildInfo& info = caster->build_info();
-    std::vector<double> times;
-    const auto started = Clock::now();
-    for (int r = 0; r < o.repeats; ++r) {
-      std::cerr << "casting with " << name << " (round " << r + 1 << "/" << o.repeats << ") ...\n";
-      const auto t0 = Clock::now();
-      caster->cast(w.rays, results);
-      times.push_back(seconds_since(t0));
-      if (seconds_since(started) > 30.0) break;  // slow backends: enough samples
-    }
-    std::sort(times.begin(), times.end());
-    const double median = times[times.size() / 2];
-    std::size_t hits = 0;
-    for (const auto& r : results) hits += r.status == RayStatus::kHit ? 1 : 0;
-    j["backends"][name] = {{"rays_per_s", static_cast<double>(w.rays.size()) / median},
-                           {"cast_s", median},
-                           {"rounds", times.size()},
-                           {"build_s", info.build_s},
-                           {"memory_mb", static_cast<double>(info.memory_bytes) / 1e6},
-                           {"primitives", info.primitives},
-                           {"representation", info.representation},
-                           {"hit_fraction", static_cast<double>(hits) / static_cast<double>(w.rays.size())}};
-    std::printf("%-8s %10.3f Mrays/s  build %.3f s  %8.1f MB  %zu %s\n", name.c_str(),
-                static_cast<double>(w.rays.size()) / median / 1e6, info.build_s,
-                static_cast<double>(info.memory_bytes) / 1e6, info.primitives,
-                info.representation.c_str());
+    (void)raycast::make_caster(spec.backend, *w.tree, spec.params);
+    casters.push_back(raycast::make_caster(spec.backend, *w.tree, spec.params));
   }
-  if (j["backends"].contains("embree") && j["backends"].contains("octomap")) {
-    const double s = j["backends"]["embree"]["rays_per_s"].get<double>() /
-                     j["backends"]["octomap"]["rays_per_s"].get<double>();
+  // Rounds interleave the backends, so drift in machine speed hits all alike.
+  std::vector<std::vector<double>> times(specs.size());
+  std::vector<std::size_t> hits(specs.size(), 0);
+  std::vector<RayResult> results(w.rays.size());
+  const auto started = Clock::now();
+  for (int r = 0; r < o.repeats; ++r) {
+    for (std::size_t b = 0; b < specs.size(); ++b) {
+      std::cerr << "round " << r + 1 << "/" << o.repeats << ": " << specs[b].label << " ...\n";
+      const auto t0 = Clock::now();
+      casters[b]->cast(w.rays, results);
+      times[b].push_back(seconds_since(t0));
+      hits[b] = static_cast<std::size_t>(std::count_if(
+          results.begin(), results.end(), [](const RayResult& x) { return x.status == RayStatus::kHit; }));
+    }
+    if (seconds_since(started) > 120.0) break;  // slow backends: enough rounds
+  }
+  for (std::size_t b = 0; b < specs.size(); ++b) {
+    std::vector<double> t = times[b];
+    std::sort(t.begin(), t.end());
+    const double median = t[t.size() / 2];
+    const raycast::BuildInfo& info = casters[b]->build_info();
+    const double rate = static_cast<double>(w.rays.size()) / median;
+    j["backends"][specs[b].label] = {
+        {"rays_per_s", rate},
+        {"cast_s", median},
+        {"rounds", t.size()},
+        {"build_s", info.build_s},
+        {"memory_mb", static_cast<double>(info.memory_bytes) / 1e6},
+        {"primitives", info.primitives},
+        {"representation", info.representation},
+        {"hit_fraction", static_cast<double>(hits[b]) / static_cast<double>(w.rays.size())}};
+    std::printf("%-24s %9.3f Mrays/s  build %.3f s  %8.1f MB  %9zu %s\n", specs[b].label.c_str(),
+                rate / 1e6, info.build_s, static_cast<double>(info.memory_bytes) / 1e6,
+                info.primitives, info.representation.c_str());
+  }
+  const json& be = j["backends"];
+  if (be.contains("embree") && be.contains("octomap")) {
+    const double s = be["embree"]["rays_per_s"].get<double>() / be["octomap"]["rays_per_s"].get<double>();
     j["speedup"] = s;
     std::printf("speedup  %.1fx (embree rays/s over octomap rays/s)\n", s);
+  }
+  if (be.contains("embree") && be.contains("octomap:unclipped")) {
+    const double s =
+        be["embree"]["rays_per_s"].get<double>() / be["octomap:unclipped"]["rays_per_s"].get<double>();
+    j["speedup_vs_unclipped_castray"] = s;
+    std::printf("speedup  %.1fx (embree over plain castRay, as upstream calls it)\n", s);
   }
   write_json(o.json_out, j);
   return 0;
@@ -230,7 +276,9 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
 
   CLI::App* bench = raycast->add_subcommand("bench", "time each backend on the same rays");
   add_common(bench, o);
-  bench->add_option("--backends", o.backends, "comma-separated backends")
+  bench->add_option("--backends", o.backends,
+                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
+                    "robust, packet1/4/8/16; octomap: unclipped)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")

@@ -166,10 +166,11 @@ struct EmbreeCaster::Impl {
     key[a] = f.layer;
     // floor() of the hit point on the face's two other axes, kept on the quad.
     auto key_on = [&](int axis, int lo, int hi) {
-      const double x = std::floor((o[axis] + t_plane * d[axis]) * inv_resolution);
-      const double k = std::clamp(x + KeyFrame::kTreeMaxVal, static_cast<double>(lo),
-                                  static_cast<double>(hi));
-      return static_cast<int>(k);
+      // Clamp in double first: a far-off value must not overflow the int.
+      const double x = std::clamp((o[axis] + t_plane * d[axis]) * inv_resolution,
+                                  static_cast<double>(lo - KeyFrame::kTreeMaxVal),
+                                  static_cast<double>(hi - KeyFrame::kTreeMaxVal + 1));
+      return std::clamp(KeyFrame::floor_to_int(x) + KeyFrame::kTreeMaxVal, lo, hi);
     };
     key[ua] = key_on(ua, f.u0, f.u1);
     key[wa] = key_on(wa, f.w0, f.w1);
@@ -182,8 +183,9 @@ struct EmbreeCaster::Impl {
     if (!detail::centre_within_range(centre_f, ray.origin, ray.max_range_m)) {
       return detail::set_no_hit(out, ray.max_range_m);
     }
-    double entry = 0.0;
-    for (int i = 0; i < 3; ++i) {
+    // The entry face is the quad's plane unless the ray grazed an edge.
+    double entry = std::max(0.0, t_plane);
+    for (const int i : {ua, wa}) {
       if (d[i] == 0.0) continue;
       const double near = centre[i] - std::copysign(0.5 * res, d[i]);
       entry = std::max(entry, (near - o[i]) / d[i]);
@@ -227,7 +229,7 @@ struct EmbreeCaster::Impl {
       }
       return false;
     }
-    dir = ray.direction / std::sqrt(n2);
+    dir = ray.direction * (1.0F / std::sqrt(n2));
     return true;
   }
 

@@ -17,11 +17,14 @@ struct OctomapCaster::Impl {
   KeyFrame frame;
   bool empty{true};
   Eigen::Vector3d box_lo, box_hi;  // bounding box of the occupied voxels
+  bool clip_to_map;
   mutable tbb::task_arena arena;   // tbb::task_arena::execute is thread-safe
   BuildInfo info;
 
-  Impl(const octomap::OcTree& t, int threads)
-      : tree(t), arena(threads > 0 ? threads : tbb::task_arena::automatic) {}
+  Impl(const octomap::OcTree& t, const CasterParams& params)
+      : tree(t),
+        clip_to_map(params.clip_to_map),
+        arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic) {}
 
   void cast_one(const Ray& ray, RayResult& out) const {
     const detail::PreparedRay p = detail::prepare(ray, frame);
@@ -38,11 +41,15 @@ struct OctomapCaster::Impl {
     const Eigen::Vector3d d = p.direction.cast<double>();
     double t_in = 0.0;
     double t_out = 0.0;
-    if (empty || !detail::box_interval(o, d, box_lo, box_hi, t_in, t_out)) {
-      return detail::set_no_hit(out, ray.max_range_m);
-    }
+    const bool crosses_map = !empty && detail::box_interval(o, d, box_lo, box_hi, t_in, t_out);
+    // An unlimited range is always clipped: castRay would walk to the edge of
+    // the key space and print a warning there.
+    const bool clip = clip_to_map || std::isinf(ray.max_range_m);
+    if (clip && !crosses_map) return detail::set_no_hit(out, ray.max_range_m);
     // No occupied voxel's centre lies farther than t_out + one voxel.
-    const double clipped = std::min(static_cast<double>(ray.max_range_m), t_out + 2.0 * frame.resolution);
+    const double clipped = clip ? std::min(static_cast<double>(ray.max_range_m),
+                                           t_out + 2.0 * frame.resolution)
+                                : static_cast<double>(ray.max_range_m);
     octomap::point3d end;
     const bool hit = tree.castRay(octomap::point3d(ray.origin.x(), ray.origin.y(), ray.origin.z()),
                                   octomap::point3d(p.direction.x(), p.direction.y(), p.direction.z()),
@@ -58,7 +65,7 @@ struct OctomapCaster::Impl {
 };
 
 OctomapCaster::OctomapCaster(const octomap::OcTree& tree, const CasterParams& params)
-    : impl_(std::make_unique<Impl>(tree, params.threads)) {
+    : impl_(std::make_unique<Impl>(tree, params)) {
   const auto t0 = std::chrono::steady_clock::now();
   impl_->frame.resolution = tree.getResolution();
   if (tree.getTreeDepth() != 16) throw std::invalid_argument("only OcTrees of depth 16 are supported");
@@ -80,7 +87,7 @@ OctomapCaster::OctomapCaster(const octomap::OcTree& tree, const CasterParams& pa
   impl_->box_hi = hi;
   impl_->info.primitives = leaves;
   impl_->info.memory_bytes = tree.memoryUsage();
-  impl_->info.representation = "octree";
+  impl_->info.representation = params.clip_to_map ? "octree" : "octree-unclipped";
   impl_->info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -33,6 +33,11 @@ struct CasterParams {
   /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST (watertight edge
   /// tests at some speed cost).
   bool robust{false};
+  /// OctoMap only: clip each ray's max range to where it leaves the bounding
+  /// box of the occupied voxels before calling castRay. Changes no answer
+  /// (castRay finds nothing occupied out there) and saves the walk through
+  /// unknown space; off reproduces upstream MH-AMCL's plain castRay calls.
+  bool clip_to_map{true};
 };
 
 /// What building a caster cost.

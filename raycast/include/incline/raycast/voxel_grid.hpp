@@ -30,10 +30,16 @@ struct KeyFrame {
   /// The key of `coord` on one axis, or false when it is outside the tree's
   /// addressable range (what `coordToKeyChecked` rejects).
   [[nodiscard]] bool key_of(double coord, int& key) const {
-    const double scaled = std::floor((1.0 / resolution) * coord);
+    const double scaled = (1.0 / resolution) * coord;
     if (!(scaled >= -kTreeMaxVal && scaled < kTreeMaxVal)) return false;
-    key = static_cast<int>(scaled) + kTreeMaxVal;
+    key = floor_to_int(scaled) + kTreeMaxVal;
     return true;
+  }
+  /// std::floor for |x| < 2^31, without the libm call baseline x86-64 makes
+  /// (the Embree hit path calls it per ray).
+  [[nodiscard]] static int floor_to_int(double x) {
+    const int i = static_cast<int>(x);
+    return i - (x < static_cast<double>(i) ? 1 : 0);
   }
   [[nodiscard]] bool key_of(const Eigen::Vector3d& p, VoxelKey& key) const {
     return key_of(p.x(), key[0]) && key_of(p.y(), key[1]) && key_of(p.z(), key[2]);
