@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Reference data lives beside the repository (../shared/data); tests that
+# need it skip with a message when it is absent.
+get_filename_component(INCLINE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+function(incline_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE incline::raycast incline::mapping GTest::gtest_main
+                        $<BUILD_INTERFACE:incline_warnings>)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}"
+    $<$<BOOL:${INCLINE_WITH_EMBREE}>:INCLINE_HAVE_EMBREE>)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+incline_add_test(test_core core/test_beam_pattern.cpp core/test_random.cpp)
+incline_add_test(test_raycast
+  raycast/test_conformance.cpp
+  raycast/test_voxel_grid.cpp
+  raycast/test_agreement.cpp
+  raycast/test_workload.cpp)
+incline_add_test(test_mapping mapping/test_octree_io.cpp)
+incline_add_test(test_shared_maps raycast/test_shared_maps.cpp)
+
+add_subdirectory(cli)
+# find_package(incline) from an installed tree, in a separate CMake project.
+add_test(NAME consumer.find_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer.find_package PROPERTIES TIMEOUT 300)

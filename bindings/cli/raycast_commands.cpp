@@ -8,8 +8,8 @@
 #include <memory>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
+#include <nlohmann/json.hpp>
 
 #include "incline/core/beam_pattern.hpp"
 #include "incline/mapping/builtin_map.hpp"
@@ -57,9 +57,8 @@ Workload make_workload(const RaycastOptions& o) {
   sampling.seed = o.seed;
   const auto poses = raycast::sample_sensor_poses(grid, sampling);
   w.rays = raycast::make_rays(poses, pattern, o.max_range_m);
-  std::cerr << o.particles << " particles x " << pattern.directions.size() << " beams ("
-            << o.sensor << ") = " << w.rays.size() << " rays, max range " << o.max_range_m
-            << " m\n";
+  std::cerr << o.particles << " particles x " << pattern.directions.size() << " beams (" << o.sensor
+            << ") = " << w.rays.size() << " rays, max range " << o.max_range_m << " m\n";
   return w;
 }
 
@@ -209,8 +208,9 @@ int run_bench(const RaycastOptions& o) {
       const auto t0 = Clock::now();
       casters[b]->cast(w.rays, results);
       times[b].push_back(seconds_since(t0));
-      hits[b] = static_cast<std::size_t>(std::count_if(
-          results.begin(), results.end(), [](const RayResult& x) { return x.status == RayStatus::kHit; }));
+      hits[b] = static_cast<std::size_t>(
+          std::count_if(results.begin(), results.end(),
+                        [](const RayResult& x) { return x.status == RayStatus::kHit; }));
     }
     if (seconds_since(started) > 120.0) break;  // slow backends: enough rounds
   }
@@ -235,13 +235,14 @@ int run_bench(const RaycastOptions& o) {
   }
   const json& be = j["backends"];
   if (be.contains("embree") && be.contains("octomap")) {
-    const double s = be["embree"]["rays_per_s"].get<double>() / be["octomap"]["rays_per_s"].get<double>();
+    const double s =
+        be["embree"]["rays_per_s"].get<double>() / be["octomap"]["rays_per_s"].get<double>();
     j["speedup"] = s;
     std::printf("speedup  %.1fx (embree rays/s over octomap rays/s)\n", s);
   }
   if (be.contains("embree") && be.contains("octomap:unclipped")) {
-    const double s =
-        be["embree"]["rays_per_s"].get<double>() / be["octomap:unclipped"]["rays_per_s"].get<double>();
+    const double s = be["embree"]["rays_per_s"].get<double>() /
+                     be["octomap:unclipped"]["rays_per_s"].get<double>();
     j["speedup_vs_unclipped_castray"] = s;
     std::printf("speedup  %.1fx (embree over plain castRay, as upstream calls it)\n", s);
   }
@@ -269,16 +270,18 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   CLI::App* verify = raycast->add_subcommand(
       "verify", "cast the same rays with embree and octomap and compare them ray for ray");
   add_common(verify, o);
-  verify->add_option("--min-agreement", o.min_agreement,
-                     "exit non-zero when same hit/miss or same voxel falls below this")
+  verify
+      ->add_option("--min-agreement", o.min_agreement,
+                   "exit non-zero when same hit/miss or same voxel falls below this")
       ->capture_default_str();
   verify->callback([&] { exit_code = run_verify(o); });
 
   CLI::App* bench = raycast->add_subcommand("bench", "time each backend on the same rays");
   add_common(bench, o);
-  bench->add_option("--backends", o.backends,
-                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
-                    "robust, packet1/4/8/16; octomap: unclipped)")
+  bench
+      ->add_option("--backends", o.backends,
+                   "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
+                   "robust, packet1/4/8/16; octomap: unclipped)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")

@@ -11,7 +11,7 @@ namespace incline::cli {
 
 /// Options both raycast commands take.
 struct RaycastOptions {
-  std::string map;             ///< map YAML, .ot/.bt, or "builtin"
+  std::string map;  ///< map YAML, .ot/.bt, or "builtin"
   std::string sensor{"vlp16"};
   std::size_t particles{200};
   float max_range_m{10.0F};

@@ -24,10 +24,10 @@ void add_box(octomap::OcTree& tree, const Eigen::Vector3d& lo, const Eigen::Vect
   for (unsigned x = klo[0]; x <= khi[0]; ++x) {
     for (unsigned y = klo[1]; y <= khi[1]; ++y) {
       for (unsigned z = klo[2]; z <= khi[2]; ++z) {
-        tree.updateNode(octomap::OcTreeKey(static_cast<octomap::key_type>(x),
-                                           static_cast<octomap::key_type>(y),
-                                           static_cast<octomap::key_type>(z)),
-                        true, /*lazy_eval=*/true);
+        tree.updateNode(
+            octomap::OcTreeKey(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                               static_cast<octomap::key_type>(z)),
+            true, /*lazy_eval=*/true);
       }
     }
   }

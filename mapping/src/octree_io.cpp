@@ -55,8 +55,9 @@ Header parse_header(const fs::path& path, const std::string& bytes) {
   if (line.rfind("# Octomap OcTree binary file", 0) == 0) {
     h.binary = true;
   } else if (line.rfind("# Octomap OcTree file", 0) != 0) {
-    throw MapError(path, "not an OctoMap file (its first line is not '# Octomap OcTree file' or "
-                         "'# Octomap OcTree binary file')");
+    throw MapError(path,
+                   "not an OctoMap file (its first line is not '# Octomap OcTree file' or "
+                   "'# Octomap OcTree binary file')");
   }
   bool have_data = false;
   while (next_line(line)) {
@@ -83,7 +84,8 @@ Header parse_header(const fs::path& path, const std::string& bytes) {
   if (!have_data) throw MapError(path, "truncated: the header has no 'data' line");
   if (h.id.empty()) throw MapError(path, "corrupt header: no 'id' line");
   if (h.id != "OcTree") {
-    throw MapError(path, "holds a '" + h.id + "', not an OcTree (only occupancy OcTrees are supported)");
+    throw MapError(path,
+                   "holds a '" + h.id + "', not an OcTree (only occupancy OcTrees are supported)");
   }
   if (h.resolution <= 0.0) throw MapError(path, "corrupt header: no 'res' line");
   if (h.size < 0) throw MapError(path, "corrupt header: no 'size' line");

@@ -59,10 +59,14 @@ DisagreementCategory categorise(const Ray& ray, const RayResult& ref, const RayR
 
 std::string to_string(DisagreementCategory c) {
   switch (c) {
-    case DisagreementCategory::kGrazing: return "grazing_edge_or_corner";
-    case DisagreementCategory::kOriginOccupied: return "origin_in_occupied_voxel";
-    case DisagreementCategory::kMaxRange: return "max_range_boundary";
-    case DisagreementCategory::kOther: return "other";
+    case DisagreementCategory::kGrazing:
+      return "grazing_edge_or_corner";
+    case DisagreementCategory::kOriginOccupied:
+      return "origin_in_occupied_voxel";
+    case DisagreementCategory::kMaxRange:
+      return "max_range_boundary";
+    case DisagreementCategory::kOther:
+      return "other";
   }
   return "other";
 }
@@ -106,7 +110,8 @@ AgreementReport compare_results(std::span<const Ray> rays, std::span<const RayRe
   if (!diffs.empty()) {
     std::sort(diffs.begin(), diffs.end());
     auto quantile = [&](double q) {
-      return diffs[std::min(diffs.size() - 1, static_cast<std::size_t>(q * static_cast<double>(diffs.size())))];
+      return diffs[std::min(diffs.size() - 1,
+                            static_cast<std::size_t>(q * static_cast<double>(diffs.size())))];
     };
     report.range_diff_max_m = diffs.back();
     report.range_diff_p999_m = quantile(0.999);

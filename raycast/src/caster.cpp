@@ -13,9 +13,10 @@ namespace incline::raycast {
 bool OctreeRayCaster::castRay(const octomap::point3d& origin, const octomap::point3d& direction,
                               octomap::point3d& end, bool ignoreUnknown, double maxRange) const {
   if (!ignoreUnknown) return cast_ray_stop_at_unknown(origin, direction, end, maxRange);
-  const Ray ray{{origin.x(), origin.y(), origin.z()},
-                {direction.x(), direction.y(), direction.z()},
-                maxRange > 0.0 ? static_cast<float>(maxRange) : std::numeric_limits<float>::infinity()};
+  const Ray ray{
+      {origin.x(), origin.y(), origin.z()},
+      {direction.x(), direction.y(), direction.z()},
+      maxRange > 0.0 ? static_cast<float>(maxRange) : std::numeric_limits<float>::infinity()};
   std::array<RayResult, 1> result;
   cast(std::span<const Ray>(&ray, 1), result);
   const RayResult& r = result[0];
@@ -43,7 +44,8 @@ bool OctreeRayCaster::cast_ray_stop_at_unknown(const octomap::point3d& /*origin*
                                                double /*maxRange*/) const {
   throw std::invalid_argument(
       std::string("castRay(ignoreUnknown = false) is not supported by the '") +
-      std::string(name()) + "' backend: it treats unknown space as free; use the 'octomap' backend");
+      std::string(name()) +
+      "' backend: it treats unknown space as free; use the 'octomap' backend");
 }
 
 std::vector<std::string> caster_backends() {

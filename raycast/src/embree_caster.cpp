@@ -37,13 +37,20 @@ class ScopedFlushDenormals {
 
 std::string embree_error_text(RTCError e) {
   switch (e) {
-    case RTC_ERROR_NONE: return "none";
-    case RTC_ERROR_UNKNOWN: return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
+    case RTC_ERROR_NONE:
+      return "none";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
   }
   return "error " + std::to_string(static_cast<int>(e));
 }
@@ -134,7 +141,8 @@ struct EmbreeCaster::Impl {
           v[a] = plane;
           v[ua] = corners[c][0];
           v[wa] = corners[c][1];
-          indices[4 * q + static_cast<std::size_t>(c)] = static_cast<unsigned>(4 * q) + static_cast<unsigned>(c);
+          indices[4 * q + static_cast<std::size_t>(c)] =
+              static_cast<unsigned>(4 * q) + static_cast<unsigned>(c);
         }
       }
       rtcCommitGeometry(geom);
@@ -321,10 +329,14 @@ struct EmbreeCaster::Impl {
   void trace(std::span<const Ray> rays, std::span<RayResult> results) const {
     const ScopedFlushDenormals ftz;
     switch (packet_width) {
-      case 4: return trace_packets<4, RTCRayHit4>(rays, results);
-      case 8: return trace_packets<8, RTCRayHit8>(rays, results);
-      case 16: return trace_packets<16, RTCRayHit16>(rays, results);
-      default: return trace_single(rays, results);
+      case 4:
+        return trace_packets<4, RTCRayHit4>(rays, results);
+      case 8:
+        return trace_packets<8, RTCRayHit8>(rays, results);
+      case 16:
+        return trace_packets<16, RTCRayHit16>(rays, results);
+      default:
+        return trace_single(rays, results);
     }
   }
 };
@@ -343,7 +355,8 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
   info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   info.primitives = impl_->quads.size();
   info.memory_bytes = static_cast<std::size_t>(std::max(0LL, impl_->embree_bytes.load())) +
-                      impl_->quads.capacity() * sizeof(detail::FaceQuad) + impl_->grid.memory_bytes();
+                      impl_->quads.capacity() * sizeof(detail::FaceQuad) +
+                      impl_->grid.memory_bytes();
   info.representation = params.merge_faces ? "merged-quads" : "unit-quads";
 }
 

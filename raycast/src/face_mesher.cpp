@@ -49,12 +49,10 @@ std::vector<FaceQuad> exposed_faces(const VoxelGrid& grid, bool merge) {
       const auto& cells = buckets[base[o] + static_cast<std::size_t>(layer)];
       if (cells.empty()) continue;
       auto emit = [&](int u0, int u1, int w0, int w1) {
-        quads.push_back(FaceQuad{static_cast<std::uint8_t>(a), sign,
-                                 static_cast<std::uint16_t>(lo[a] + layer),
-                                 static_cast<std::uint16_t>(lo[ua] + u0),
-                                 static_cast<std::uint16_t>(lo[ua] + u1),
-                                 static_cast<std::uint16_t>(lo[wa] + w0),
-                                 static_cast<std::uint16_t>(lo[wa] + w1)});
+        quads.push_back(FaceQuad{
+            static_cast<std::uint8_t>(a), sign, static_cast<std::uint16_t>(lo[a] + layer),
+            static_cast<std::uint16_t>(lo[ua] + u0), static_cast<std::uint16_t>(lo[ua] + u1),
+            static_cast<std::uint16_t>(lo[wa] + w0), static_cast<std::uint16_t>(lo[wa] + w1)});
       };
       if (!merge) {
         for (const std::uint32_t c : cells) {

@@ -18,7 +18,7 @@ struct OctomapCaster::Impl {
   bool empty{true};
   Eigen::Vector3d box_lo, box_hi;  // bounding box of the occupied voxels
   bool clip_to_map;
-  mutable tbb::task_arena arena;   // tbb::task_arena::execute is thread-safe
+  mutable tbb::task_arena arena;  // tbb::task_arena::execute is thread-safe
   BuildInfo info;
 
   Impl(const octomap::OcTree& t, const CasterParams& params)
@@ -47,13 +47,14 @@ struct OctomapCaster::Impl {
     const bool clip = clip_to_map || std::isinf(ray.max_range_m);
     if (clip && !crosses_map) return detail::set_no_hit(out, ray.max_range_m);
     // No occupied voxel's centre lies farther than t_out + one voxel.
-    const double clipped = clip ? std::min(static_cast<double>(ray.max_range_m),
-                                           t_out + 2.0 * frame.resolution)
-                                : static_cast<double>(ray.max_range_m);
+    const double clipped =
+        clip ? std::min(static_cast<double>(ray.max_range_m), t_out + 2.0 * frame.resolution)
+             : static_cast<double>(ray.max_range_m);
     octomap::point3d end;
-    const bool hit = tree.castRay(octomap::point3d(ray.origin.x(), ray.origin.y(), ray.origin.z()),
-                                  octomap::point3d(p.direction.x(), p.direction.y(), p.direction.z()),
-                                  end, /*ignoreUnknown=*/true, clipped);
+    const bool hit =
+        tree.castRay(octomap::point3d(ray.origin.x(), ray.origin.y(), ray.origin.z()),
+                     octomap::point3d(p.direction.x(), p.direction.y(), p.direction.z()), end,
+                     /*ignoreUnknown=*/true, clipped);
     if (!hit) return detail::set_no_hit(out, ray.max_range_m);
     VoxelKey key{0, 0, 0};
     // end is a voxel centre inside the tree, so its key always exists.
@@ -68,7 +69,8 @@ OctomapCaster::OctomapCaster(const octomap::OcTree& tree, const CasterParams& pa
     : impl_(std::make_unique<Impl>(tree, params)) {
   const auto t0 = std::chrono::steady_clock::now();
   impl_->frame.resolution = tree.getResolution();
-  if (tree.getTreeDepth() != 16) throw std::invalid_argument("only OcTrees of depth 16 are supported");
+  if (tree.getTreeDepth() != 16)
+    throw std::invalid_argument("only OcTrees of depth 16 are supported");
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   std::size_t leaves = 0;
@@ -88,7 +90,8 @@ OctomapCaster::OctomapCaster(const octomap::OcTree& tree, const CasterParams& pa
   impl_->info.primitives = leaves;
   impl_->info.memory_bytes = tree.memoryUsage();
   impl_->info.representation = params.clip_to_map ? "octree" : "octree-unclipped";
-  impl_->info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  impl_->info.build_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 OctomapCaster::~OctomapCaster() = default;

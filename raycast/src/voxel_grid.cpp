@@ -86,7 +86,8 @@ void VoxelGrid::set(int kx, int ky, int kz) {
   const auto x = static_cast<unsigned>(kx - min_[0]);
   const auto y = static_cast<unsigned>(ky - min_[1]);
   const auto z = static_cast<unsigned>(kz - min_[2]);
-  std::int32_t& brick = index_[(x >> 3U) + brick_dims_[0] * ((y >> 3U) + brick_dims_[1] * (z >> 3U))];
+  std::int32_t& brick =
+      index_[(x >> 3U) + brick_dims_[0] * ((y >> 3U) + brick_dims_[1] * (z >> 3U))];
   if (brick < 0) {
     brick = static_cast<std::int32_t>(bits_.size() / 8U);
     bits_.resize(bits_.size() + 8U, 0U);

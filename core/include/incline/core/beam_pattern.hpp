@@ -14,10 +14,10 @@ namespace incline {
 /// y left, z up). 3D patterns are stored ring-major: one ring's azimuths are
 /// consecutive, so neighbouring beams are spatially coherent.
 struct BeamPattern {
-  std::string name;                        ///< e.g. "vlp16"
-  std::vector<Eigen::Vector3f> directions; ///< unit vectors, sensor frame
-  float max_range_m{30.0F};                ///< the sensor's rated range
-  int rings{1};                            ///< 1 for a 2D scanner
+  std::string name;                         ///< e.g. "vlp16"
+  std::vector<Eigen::Vector3f> directions;  ///< unit vectors, sensor frame
+  float max_range_m{30.0F};                 ///< the sensor's rated range
+  int rings{1};                             ///< 1 for a 2D scanner
 };
 
 /// The pattern named `name`: "vlp16" (16 rings, -15..+15 deg, 0.2 deg azimuth

@@ -36,10 +36,10 @@ struct Disagreement {
 /// Summary of a comparison.
 struct AgreementReport {
   std::size_t rays{0};
-  double same_hit_miss{1.0};   ///< fraction with the same status
-  double same_voxel{1.0};      ///< fraction with the same status and, if hit, the same voxel
-  std::size_t both_hit{0};     ///< rays where both hit the same voxel
-  double range_diff_max_m{0.0};     ///< over `both_hit` rays, |range_ref - range_cand|
+  double same_hit_miss{1.0};     ///< fraction with the same status
+  double same_voxel{1.0};        ///< fraction with the same status and, if hit, the same voxel
+  std::size_t both_hit{0};       ///< rays where both hit the same voxel
+  double range_diff_max_m{0.0};  ///< over `both_hit` rays, |range_ref - range_cand|
   double range_diff_p999_m{0.0};
   double range_diff_median_m{0.0};
   std::size_t disagreements{0};

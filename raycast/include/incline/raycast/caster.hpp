@@ -42,10 +42,10 @@ struct CasterParams {
 
 /// What building a caster cost.
 struct BuildInfo {
-  double build_s{0.0};             ///< wall time of the constructor
-  std::size_t memory_bytes{0};     ///< memory held by the acceleration structure
-  std::size_t primitives{0};       ///< quads (Embree) or octree leaves (OctoMap)
-  std::string representation;      ///< e.g. "merged-quads", "octree"
+  double build_s{0.0};          ///< wall time of the constructor
+  std::size_t memory_bytes{0};  ///< memory held by the acceleration structure
+  std::size_t primitives{0};    ///< quads (Embree) or octree leaves (OctoMap)
+  std::string representation;   ///< e.g. "merged-quads", "octree"
 };
 
 /// A ray caster built from an `octomap::OcTree`. Adds to the batched contract
@@ -65,8 +65,7 @@ class OctreeRayCaster : public RayCaster {
   /// at unknown space) is answered by the OctoMap backend only; the Embree
   /// backend throws std::invalid_argument for it.
   bool castRay(const octomap::point3d& origin, const octomap::point3d& direction,
-               octomap::point3d& end, bool ignoreUnknown = false,
-               double maxRange = -1.0) const;
+               octomap::point3d& end, bool ignoreUnknown = false, double maxRange = -1.0) const;
 
   /// Cost of building this caster.
   [[nodiscard]] virtual const BuildInfo& build_info() const = 0;

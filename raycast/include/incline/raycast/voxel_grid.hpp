@@ -101,7 +101,8 @@ class VoxelGrid {
       if (index_[i] < 0) continue;
       const auto bx = static_cast<int>(i % brick_dims_[0]);
       const auto by = static_cast<int>((i / brick_dims_[0]) % brick_dims_[1]);
-      const auto bz = static_cast<int>(i / (static_cast<std::size_t>(brick_dims_[0]) * brick_dims_[1]));
+      const auto bz =
+          static_cast<int>(i / (static_cast<std::size_t>(brick_dims_[0]) * brick_dims_[1]));
       const std::uint64_t* words = &bits_[static_cast<std::size_t>(index_[i]) * 8U];
       for (int z = 0; z < 8; ++z) {
         std::uint64_t w = words[z];
@@ -123,8 +124,8 @@ class VoxelGrid {
   VoxelKey max_{-1, -1, -1};
   std::array<unsigned, 3> dims_{0, 0, 0};
   std::array<unsigned, 3> brick_dims_{0, 0, 0};
-  std::vector<std::int32_t> index_;   ///< brick number or -1, x fastest
-  std::vector<std::uint64_t> bits_;   ///< 8 words per brick: word = z, bit = 8 y + x
+  std::vector<std::int32_t> index_;  ///< brick number or -1, x fastest
+  std::vector<std::uint64_t> bits_;  ///< 8 words per brick: word = z, bit = 8 y + x
   std::size_t occupied_count_{0};
 };
 

@@ -18,12 +18,12 @@ namespace incline::raycast {
 
 /// How sensor poses are drawn.
 struct PoseSamplingParams {
-  std::size_t count{200};          ///< poses (particles); 200 as in the paper's runs
-  double min_height_m{0.5};        ///< sensor height above the ground voxel's top, lower bound
-  double max_height_m{1.0};        ///< ... upper bound
-  double clearance_m{1.5};         ///< free space required above a ground voxel
-  double tilt_stddev_rad{0.035};   ///< roll and pitch standard deviation (about 2 deg)
-  std::uint64_t seed{1};           ///< pose i uses random stream (seed, i)
+  std::size_t count{200};         ///< poses (particles); 200 as in the paper's runs
+  double min_height_m{0.5};       ///< sensor height above the ground voxel's top, lower bound
+  double max_height_m{1.0};       ///< ... upper bound
+  double clearance_m{1.5};        ///< free space required above a ground voxel
+  double tilt_stddev_rad{0.035};  ///< roll and pitch standard deviation (about 2 deg)
+  std::uint64_t seed{1};          ///< pose i uses random stream (seed, i)
 };
 
 /// Draws `params.count` sensor poses (map frame). A pose stands above a

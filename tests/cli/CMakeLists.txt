@@ -1,0 +1,43 @@
+# The incline CLI: exit codes, messages and JSON keys.
+if(NOT TARGET incline)
+  return()
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+set(cli $<TARGET_FILE:incline>)
+set(out ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME cli.verify_builtin
+  COMMAND ${cli} raycast verify --map builtin --particles 4 --json ${out}/verify.json)
+add_test(NAME cli.bench_builtin
+  COMMAND ${cli} raycast bench --map builtin --particles 2 --repeats 1 --sensor hokuyo-ut
+          --json ${out}/bench.json)
+if(Python3_FOUND)
+  add_test(NAME cli.verify_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/verify.json
+            rays same_hit_miss same_voxel range_diff_max_m disagreements)
+  set_tests_properties(cli.verify_json_keys PROPERTIES DEPENDS cli.verify_builtin)
+  add_test(NAME cli.bench_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/bench.json
+            rays threads speedup backends.embree.rays_per_s backends.embree.build_s
+            backends.embree.memory_mb backends.embree.primitives backends.octomap.rays_per_s)
+  set_tests_properties(cli.bench_json_keys PROPERTIES DEPENDS cli.bench_builtin)
+endif()
+
+# Bad input: a clear message naming the file or option, and a non-zero exit.
+function(incline_cli_error name regex)
+  add_test(NAME cli.error.${name} COMMAND ${cli} ${ARGN})
+  set_tests_properties(cli.error.${name} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${regex}" WILL_FAIL FALSE)
+  # A zero exit must fail the test even when the text matches.
+  add_test(NAME cli.exit.${name}
+    COMMAND ${CMAKE_COMMAND} -DCMD=${cli} "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+endfunction()
+file(WRITE ${out}/no_octomap.yaml "image: x.pgm\nresolution: 0.1\n")
+file(WRITE ${out}/garbage.ot "not an octomap at all\n")
+incline_cli_error(missing_map "missing\\.ot: file not found" raycast verify --map ${out}/missing.ot)
+incline_cli_error(yaml_without_octomap "no_octomap\\.yaml: missing key 'octomap_file'"
+                  raycast verify --map ${out}/no_octomap.yaml)
+incline_cli_error(garbage_map "garbage\\.ot: not an OctoMap file" raycast bench --map ${out}/garbage.ot)
+incline_cli_error(unknown_sensor "unknown sensor 'lidar9000'" raycast verify --map builtin --sensor lidar9000)
+incline_cli_error(unknown_backend "unknown backend 'optix'" raycast bench --map builtin --backends optix)
+incline_cli_error(bad_max_range "--max-range must be > 0" raycast verify --map builtin --max-range -3)

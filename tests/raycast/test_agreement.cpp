@@ -1,0 +1,99 @@
+// The two backends against each other on random maps and rays.
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "incline/core/random.hpp"
+#include "incline/raycast/agreement.hpp"
+#include "incline/raycast/caster.hpp"
+#include "test_maps.hpp"
+
+namespace incline::raycast {
+namespace {
+
+#ifdef INCLINE_HAVE_EMBREE
+
+/// A random clutter of boxes on a floor, inside 12 x 12 x 4 m.
+std::unique_ptr<octomap::OcTree> random_map(std::uint64_t seed) {
+  return incline::testing::tree_with([seed](octomap::OcTree& t) {
+    Rng rng(seed);
+    mapping::add_box(t, {-6, -6, -0.3}, {6, 6, 0});
+    for (int i = 0; i < 40; ++i) {
+      const Eigen::Vector3d lo(rng.uniform(-6, 5), rng.uniform(-6, 5), rng.uniform(0, 3));
+      const Eigen::Vector3d size(rng.uniform(0.1, 1.5), rng.uniform(0.1, 1.5),
+                                 rng.uniform(0.1, 1.5));
+      mapping::add_box(t, lo, lo + size);
+    }
+  });
+}
+
+/// Random origins in [-6, 6]^2 x [0, 3.5], random directions, ranges 1-20 m.
+std::vector<Ray> random_rays(std::uint64_t seed, std::size_t n) {
+  Rng rng(seed, 99);
+  std::vector<Ray> rays;
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3f d(static_cast<float>(rng.normal()), static_cast<float>(rng.normal()),
+                      static_cast<float>(rng.normal()));
+    rays.push_back(Ray{
+        Eigen::Vector3d(rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(0, 3.5)).cast<float>(),
+        d, static_cast<float>(rng.uniform(1.0, 20.0))});
+  }
+  return rays;
+}
+
+class RandomAgreement : public ::testing::TestWithParam<std::uint64_t> {};
+
+// Seeds 1-4, 100,000 rays each: the backends agree on at least 99.99 % of
+// rays, and every disagreement is explained by a named category.
+TEST_P(RandomAgreement, BackendsAgreeRayForRay) {
+  const auto tree = random_map(GetParam());
+  const auto ref = make_caster("octomap", *tree);
+  const auto fast = make_caster("embree", *tree);
+  const auto rays = random_rays(GetParam(), 100000);
+  std::vector<RayResult> a(rays.size());
+  std::vector<RayResult> b(rays.size());
+  ref->cast(rays, a);
+  fast->cast(rays, b);
+  const AgreementReport rep = compare_results(rays, a, b, tree->getResolution());
+  EXPECT_GE(rep.same_hit_miss, 0.9999);
+  EXPECT_GE(rep.same_voxel, 0.9999);
+  EXPECT_EQ(rep.categories.count("other"), 0U);
+  EXPECT_LT(rep.range_diff_max_m, 1e-4);
+  // The workload really exercises all statuses.
+  std::size_t hits = 0;
+  std::size_t occupied_origin = 0;
+  for (const auto& r : a) {
+    hits += r.status == RayStatus::kHit ? 1 : 0;
+    occupied_origin += r.status == RayStatus::kOriginOccupied ? 1 : 0;
+  }
+  EXPECT_GT(hits, 30000U);
+  EXPECT_GT(occupied_origin, 100U);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomAgreement, ::testing::Values(1, 2, 3, 4));
+
+#endif
+
+TEST(CompareResults, CountsAndCategorisesDisagreements) {
+  const float res = 0.1F;
+  std::vector<Ray> rays(4, Ray{{0.05F, 0.05F, 0.05F}, {1, 0, 0}, 2.0F});
+  RayResult hit{RayStatus::kHit, 1.95F, {2.05F, 0.05F, 0.05F}};
+  RayResult miss{RayStatus::kNoHit, 2.0F, {0, 0, 0}};
+  RayResult other_hit{RayStatus::kHit, 0.95F, {1.05F, 0.05F, 0.05F}};
+  std::vector<RayResult> ref{hit, hit, hit, hit};
+  std::vector<RayResult> cand{hit, miss, other_hit, hit};
+  cand[3].range_m = 1.9501F;
+  const AgreementReport rep = compare_results(rays, ref, cand, res);
+  EXPECT_EQ(rep.rays, 4U);
+  EXPECT_DOUBLE_EQ(rep.same_hit_miss, 0.75);
+  EXPECT_DOUBLE_EQ(rep.same_voxel, 0.5);
+  EXPECT_EQ(rep.disagreements, 2U);
+  EXPECT_EQ(rep.categories.at("max_range_boundary"), 1U);  // centre 2.0 m, max range 2.0 m
+  EXPECT_EQ(rep.categories.at("other"), 1U);               // a different voxel, mid-face
+  ASSERT_EQ(rep.examples.size(), 2U);
+  EXPECT_EQ(rep.examples[0].index, 1U);
+  EXPECT_NEAR(rep.range_diff_max_m, 1e-4, 1e-6);
+}
+
+}  // namespace
+}  // namespace incline::raycast
