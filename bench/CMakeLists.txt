@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+get_filename_component(INCLINE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_executable(raycast_bench raycast_bench.cpp)
+target_link_libraries(raycast_bench PRIVATE incline::raycast incline::mapping benchmark::benchmark
+                      $<BUILD_INTERFACE:incline_warnings>)
+target_compile_definitions(raycast_bench PRIVATE INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}")
