@@ -147,8 +147,8 @@ int run_verify(const RaycastOptions& o) {
 }
 
 /// A backend with options: "embree", "embree:unit-quads+packet1",
-/// "octomap:unclipped". Options: unit-quads, robust, packet1/4/8/16
-/// (Embree), unclipped (OctoMap).
+/// "octomap:unclipped". Options: unit-quads, robust, high (BVH quality),
+/// packet1/4/8/16 (Embree), unclipped (OctoMap).
 struct BackendSpec {
   std::string label;
   std::string backend;
@@ -169,6 +169,8 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
     rest = rest.find('+') == std::string::npos ? "" : rest.substr(rest.find('+') + 1);
     if (b.backend == "embree" && opt == "unit-quads") {
       b.params.merge_faces = false;
+    } else if (b.backend == "embree" && opt == "high") {
+      b.params.high_quality_bvh = true;
     } else if (b.backend == "embree" && opt == "robust") {
       b.params.robust = true;
     } else if (b.backend == "embree" && opt.rfind("packet", 0) == 0) {
@@ -281,7 +283,7 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   bench
       ->add_option("--backends", o.backends,
                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
-                   "robust, packet1/4/8/16; octomap: unclipped)")
+                   "robust, high, packet1/4/8/16; octomap: unclipped)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")

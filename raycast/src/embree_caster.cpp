@@ -104,7 +104,7 @@ struct EmbreeCaster::Impl {
     return true;
   }
 
-  void build(bool robust) {
+  void build(bool robust, bool high_quality) {
     device = rtcNewDevice(nullptr);
     if (device == nullptr) {
       throw std::runtime_error("embree: cannot create a device: " +
@@ -113,7 +113,8 @@ struct EmbreeCaster::Impl {
     rtcSetDeviceMemoryMonitorFunction(device, &Impl::monitor, this);
     scene = rtcNewScene(device);
     rtcSetSceneFlags(scene, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+    rtcSetSceneBuildQuality(scene,
+                            high_quality ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_MEDIUM);
     if (!quads.empty()) {
       RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
       auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -173,12 +174,15 @@ struct EmbreeCaster::Impl {
     int key[3];
     key[a] = f.layer;
     // floor() of the hit point on the face's two other axes, kept on the quad.
+    bool clamped = false;
     auto key_on = [&](int axis, int lo, int hi) {
       // Clamp in double first: a far-off value must not overflow the int.
-      const double x = std::clamp((o[axis] + t_plane * d[axis]) * inv_resolution,
-                                  static_cast<double>(lo - KeyFrame::kTreeMaxVal),
+      const double raw = (o[axis] + t_plane * d[axis]) * inv_resolution;
+      const double x = std::clamp(raw, static_cast<double>(lo - KeyFrame::kTreeMaxVal),
                                   static_cast<double>(hi - KeyFrame::kTreeMaxVal + 1));
-      return std::clamp(KeyFrame::floor_to_int(x) + KeyFrame::kTreeMaxVal, lo, hi);
+      const int k = KeyFrame::floor_to_int(x) + KeyFrame::kTreeMaxVal;
+      clamped |= raw != x || k > hi;
+      return std::min(k, hi);
     };
     key[ua] = key_on(ua, f.u0, f.u1);
     key[wa] = key_on(wa, f.w0, f.w1);
@@ -191,12 +195,16 @@ struct EmbreeCaster::Impl {
     if (!detail::centre_within_range(centre_f, ray.origin, ray.max_range_m)) {
       return detail::set_no_hit(out, ray.max_range_m);
     }
-    // The entry face is the quad's plane unless the ray grazed an edge.
+    // The ray enters the voxel through the quad's plane when it meets the
+    // plane inside the voxel's face; only a ray that grazed past the quad's
+    // edge (the key was clamped) needs the full box entry.
     double entry = std::max(0.0, t_plane);
-    for (const int i : {ua, wa}) {
-      if (d[i] == 0.0) continue;
-      const double near = centre[i] - std::copysign(0.5 * res, d[i]);
-      entry = std::max(entry, (near - o[i]) / d[i]);
+    if (clamped) {
+      for (const int i : {ua, wa}) {
+        if (d[i] == 0.0) continue;
+        const double near = centre[i] - std::copysign(0.5 * res, d[i]);
+        entry = std::max(entry, (near - o[i]) / d[i]);
+      }
     }
     out.status = RayStatus::kHit;
     out.range_m = static_cast<float>(entry);
@@ -237,7 +245,7 @@ struct EmbreeCaster::Impl {
       }
       return false;
     }
-    dir = ray.direction * (1.0F / std::sqrt(n2));
+    dir = ray.direction * (1.0F / std::sqrt(n2));  // as detail::unit_direction
     return true;
   }
 
@@ -350,7 +358,7 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
   const auto t0 = std::chrono::steady_clock::now();
   impl_ = std::make_unique<Impl>(tree, params);
   impl_->quads = detail::exposed_faces(impl_->grid, params.merge_faces);
-  impl_->build(params.robust);
+  impl_->build(params.robust, params.high_quality_bvh);
   BuildInfo& info = impl_->info;
   info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   info.primitives = impl_->quads.size();

@@ -12,6 +12,15 @@ namespace incline::raycast::detail {
 
 inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+/// Normalises `d` into `unit` the one way every backend does; false for a
+/// zero, NaN or infinite direction.
+inline bool unit_direction(const Eigen::Vector3f& d, Eigen::Vector3f& unit) {
+  const float n2 = d.squaredNorm();
+  if (!(n2 > 0.0F) || !std::isfinite(n2)) return false;
+  unit = d * (1.0F / std::sqrt(n2));
+  return true;
+}
+
 /// A ray checked and normalised.
 struct PreparedRay {
   RayStatus status{RayStatus::kInvalidRay};  ///< kHit means "trace it"
@@ -26,9 +35,7 @@ inline PreparedRay prepare(const Ray& ray, const KeyFrame& frame) {
   if (!ray.origin.allFinite() || !ray.direction.allFinite() || !(ray.max_range_m > 0.0F)) {
     return p;
   }
-  const float norm = ray.direction.norm();
-  if (!(norm > 0.0F) || !std::isfinite(norm)) return p;
-  p.direction = ray.direction / norm;
+  if (!unit_direction(ray.direction, p.direction)) return p;
   if (!frame.key_of(ray.origin.cast<double>(), p.origin_key)) {
     p.status = RayStatus::kOriginOutsideMap;
     return p;

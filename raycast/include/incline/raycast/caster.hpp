@@ -33,6 +33,8 @@ struct CasterParams {
   /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST (watertight edge
   /// tests at some speed cost).
   bool robust{false};
+  /// Embree only: build the BVH at RTC_BUILD_QUALITY_HIGH (slower build).
+  bool high_quality_bvh{false};
   /// OctoMap only: clip each ray's max range to where it leaves the bounding
   /// box of the occupied voxels before calling castRay. Changes no answer
   /// (castRay finds nothing occupied out there) and saves the walk through
