@@ -45,8 +45,8 @@ const Input* input(const std::string& map) {
   const raycast::VoxelGrid grid(*in->tree);
   raycast::PoseSamplingParams sampling;
   sampling.count = 20;
-  in->rays = raycast::make_rays(raycast::sample_sensor_poses(grid, sampling),
-                                beam_pattern("vlp16"), 10.0F);
+  in->rays = raycast::make_rays(raycast::sample_sensor_poses(grid, sampling), beam_pattern("vlp16"),
+                                10.0F);
   return cache.emplace(map, std::move(in)).first->second.get();
 }
 
@@ -83,16 +83,29 @@ void register_all() {
     const std::string label = fs::path(m).stem().string();
     benchmark::RegisterBenchmark(("BM_Cast_Embree/" + label).c_str(),
                                  [m, merged](benchmark::State& s) { cast(s, "embree", m, merged); })
-        ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_Cast_EmbreeUnitQuads/" + label).c_str(),
                                  [m, unit](benchmark::State& s) { cast(s, "embree", m, unit); })
-        ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark(("BM_Cast_Octomap/" + label).c_str(),
-                                 [m, merged](benchmark::State& s) { cast(s, "octomap", m, merged); })
-        ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
-    benchmark::RegisterBenchmark(("BM_Cast_OctomapUnclipped/" + label).c_str(),
-                                 [m, unclipped](benchmark::State& s) { cast(s, "octomap", m, unclipped); })
-        ->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+        ->Arg(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(
+        ("BM_Cast_Octomap/" + label).c_str(),
+        [m, merged](benchmark::State& s) { cast(s, "octomap", m, merged); })
+        ->Arg(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
+    benchmark::RegisterBenchmark(
+        ("BM_Cast_OctomapUnclipped/" + label).c_str(),
+        [m, unclipped](benchmark::State& s) { cast(s, "octomap", m, unclipped); })
+        ->Arg(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -337,6 +338,36 @@ TYPED_TEST(CasterConformance, ManyThreadsGiveTheSameResultsAsOne) {
     }
   }
   EXPECT_GT(hits, 5000U);
+}
+
+TYPED_TEST(CasterConformance, ConcurrentCallsOnOneCasterAreSafe) {
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {-4, -4, -0.2}, {4, 4, 0});
+    add_box(t, {1.0, -2.0, 0.0}, {1.3, 2.0, 1.5});
+  });
+  const auto caster = this->make(*tree);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 5000; ++i) {
+    const double az = i * 0.0271;
+    rays.push_back(
+        Ray{{0.13F, 0.21F, 0.8F},
+            Eigen::Vector3d(std::cos(az), std::sin(az), -0.2 + (i % 13) * 0.05).cast<float>(),
+            6.0F});
+  }
+  std::vector<RayResult> expected(rays.size());
+  caster->cast(rays, expected);
+  std::vector<std::vector<RayResult>> got(4, std::vector<RayResult>(rays.size()));
+  std::vector<std::thread> threads;
+  for (auto& out : got) threads.emplace_back([&] { caster->cast(rays, out); });
+  for (auto& t : threads) t.join();
+  for (const auto& out : got) {
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      ASSERT_EQ(out[i].status, expected[i].status) << i;
+      if (expected[i].status == RayStatus::kHit) {
+        ASSERT_EQ(out[i].range_m, expected[i].range_m) << i;
+      }
+    }
+  }
 }
 
 TEST(CasterFactory, UnknownBackendNamesTheKnownOnes) {
