@@ -147,7 +147,7 @@ int run_verify(const RaycastOptions& o) {
 }
 
 /// A backend with options: "embree", "embree:unit-quads+packet1",
-/// "octomap:unclipped". Options: unit-quads, robust, high (BVH quality),
+/// "octomap:unclipped". Options: unit-quads, no-robust, high (BVH quality),
 /// packet1/4/8/16 (Embree), unclipped (OctoMap).
 struct BackendSpec {
   std::string label;
@@ -171,8 +171,8 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
       b.params.merge_faces = false;
     } else if (b.backend == "embree" && opt == "high") {
       b.params.high_quality_bvh = true;
-    } else if (b.backend == "embree" && opt == "robust") {
-      b.params.robust = true;
+    } else if (b.backend == "embree" && opt == "no-robust") {
+      b.params.robust = false;
     } else if (b.backend == "embree" && opt.rfind("packet", 0) == 0) {
       b.params.packet_width = std::atoi(opt.c_str() + 6);
     } else if (b.backend == "octomap" && opt == "unclipped") {
@@ -283,7 +283,7 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   bench
       ->add_option("--backends", o.backends,
                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
-                   "robust, high, packet1/4/8/16; octomap: unclipped)")
+                   "no-robust, high, packet1/4/8/16; octomap: unclipped)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")

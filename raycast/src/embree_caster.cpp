@@ -196,15 +196,17 @@ struct EmbreeCaster::Impl {
       return detail::set_no_hit(out, ray.max_range_m);
     }
     // The ray enters the voxel through the quad's plane when it meets the
-    // plane inside the voxel's face; only a ray that grazed past the quad's
-    // edge (the key was clamped) needs the full box entry.
+    // plane inside the voxel's face, coming from the free side. A ray that
+    // grazed past the quad's edge (the key was clamped), or slipped into the
+    // voxel through an edge and meets this face on its way out, needs the
+    // full box entry.
+    const bool leaving = (d[a] > 0.0) == (f.sign > 0);
     double entry = std::max(0.0, t_plane);
-    if (clamped) {
-      for (const int i : {ua, wa}) {
-        if (d[i] == 0.0) continue;
-        const double near = centre[i] - std::copysign(0.5 * res, d[i]);
-        entry = std::max(entry, (near - o[i]) / d[i]);
-      }
+    if (clamped || leaving) {
+      const Eigen::Vector3d c(centre[0], centre[1], centre[2]);
+      const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * res);
+      entry = detail::box_entry(Eigen::Vector3d(o[0], o[1], o[2]),
+                                Eigen::Vector3d(d[0], d[1], d[2]), c - half, c + half);
     }
     out.status = RayStatus::kHit;
     out.range_m = static_cast<float>(entry);

@@ -46,6 +46,8 @@ TEST_P(SharedMapAgreement, MeetsTheBar) {
   EXPECT_GE(rep.same_voxel, 0.9999);
   EXPECT_EQ(rep.categories.count("other"), 0U);
   EXPECT_GT(rep.both_hit, rays.size() / 10);
+  // Where both hit the same voxel they measure the same entry distance.
+  EXPECT_LT(rep.range_diff_max_m, 1e-4);
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {

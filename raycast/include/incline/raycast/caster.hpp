@@ -30,9 +30,11 @@ struct CasterParams {
   /// Embree only: merge coplanar exposed voxel faces into maximal rectangles
   /// (greedy meshing). Off gives one quad per exposed face, for comparison.
   bool merge_faces{true};
-  /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST (watertight edge
-  /// tests at some speed cost).
-  bool robust{false};
+  /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST. Without it,
+  /// packet traversal can step past a merged quad (its bounding box is flat)
+  /// and report the voxel's far face: seen on real/catec.bt. It costs nothing
+  /// measurable here (`incline raycast bench --backends embree,embree:no-robust`).
+  bool robust{true};
   /// Embree only: build the BVH at RTC_BUILD_QUALITY_HIGH (slower build).
   bool high_quality_bvh{false};
   /// OctoMap only: clip each ray's max range to where it leaves the bounding
