@@ -163,35 +163,49 @@ struct EmbreeCaster::Impl {
   void resolve(const Ray& ray, const Eigen::Vector3f& dir, unsigned prim, float tfar,
                RayResult& out) const {
     const detail::FaceQuad& f = quads[prim];
-    const int a = f.axis;
-    const int ua = a == 2 ? 0 : a + 1;
-    const int wa = a == 0 ? 2 : a - 1;
+    // One instantiation per face axis, so that every index is a constant.
+    switch (f.axis) {
+      case 0:
+        return resolve_on<0>(ray, dir, f, tfar, out);
+      case 1:
+        return resolve_on<1>(ray, dir, f, tfar, out);
+      default:
+        return resolve_on<2>(ray, dir, f, tfar, out);
+    }
+  }
+
+  template <int A>
+  void resolve_on(const Ray& ray, const Eigen::Vector3f& dir, const detail::FaceQuad& f, float tfar,
+                  RayResult& out) const {
+    constexpr int kU = (A + 1) % 3;
+    constexpr int kW = (A + 2) % 3;
+    constexpr int kOff = KeyFrame::kTreeMaxVal;
     const double res = frame.resolution;
-    const double o[3] = {ray.origin.x(), ray.origin.y(), ray.origin.z()};
-    const double d[3] = {dir.x(), dir.y(), dir.z()};
+    const Eigen::Vector3d o = ray.origin.cast<double>();
+    const Eigen::Vector3d d = dir.cast<double>();
     const double plane = frame.lower(f.layer + (f.sign > 0 ? 1 : 0));
-    const double t_plane = d[a] != 0.0 ? (plane - o[a]) / d[a] : static_cast<double>(tfar);
-    int key[3];
-    key[a] = f.layer;
+    // The exact distance to the face's plane, computed as the reference does.
+    const double t_plane = d[A] != 0.0 ? (plane - o[A]) / d[A] : static_cast<double>(tfar);
     // floor() of the hit point on the face's two other axes, kept on the quad.
     bool clamped = false;
-    auto key_on = [&](int axis, int lo, int hi) {
+    auto key_on = [&](double coord, int lo, int hi) {
       // Clamp in double first: a far-off value must not overflow the int.
-      const double raw = (o[axis] + t_plane * d[axis]) * inv_resolution;
-      const double x = std::clamp(raw, static_cast<double>(lo - KeyFrame::kTreeMaxVal),
-                                  static_cast<double>(hi - KeyFrame::kTreeMaxVal + 1));
-      const int k = KeyFrame::floor_to_int(x) + KeyFrame::kTreeMaxVal;
+      const double raw = coord * inv_resolution;
+      const double x =
+          std::clamp(raw, static_cast<double>(lo - kOff), static_cast<double>(hi - kOff + 1));
+      const int k = KeyFrame::floor_to_int(x) + kOff;
       clamped |= raw != x || k > hi;
       return std::min(k, hi);
     };
-    key[ua] = key_on(ua, f.u0, f.u1);
-    key[wa] = key_on(wa, f.w0, f.w1);
-    double centre[3];
-    Eigen::Vector3f centre_f;
-    for (int i = 0; i < 3; ++i) {
-      centre[i] = frame.centre(key[i]);
-      centre_f[i] = static_cast<float>(centre[i]);
-    }
+    VoxelKey key;
+    key[A] = f.layer;
+    // Embree's own distance locates the voxel (it is off the division's
+    // latency); the exact plane distance is the reported range.
+    const double t_hit = tfar;
+    key[kU] = key_on(o[kU] + t_hit * d[kU], f.u0, f.u1);
+    key[kW] = key_on(o[kW] + t_hit * d[kW], f.w0, f.w1);
+    const Eigen::Vector3d centre = frame.centre(key);
+    const Eigen::Vector3f centre_f = centre.cast<float>();
     if (!detail::centre_within_range(centre_f, ray.origin, ray.max_range_m)) {
       return detail::set_no_hit(out, ray.max_range_m);
     }
@@ -200,13 +214,11 @@ struct EmbreeCaster::Impl {
     // grazed past the quad's edge (the key was clamped), or slipped into the
     // voxel through an edge and meets this face on its way out, needs the
     // full box entry.
-    const bool leaving = (d[a] > 0.0) == (f.sign > 0);
+    const bool leaving = (d[A] > 0.0) == (f.sign > 0);
     double entry = std::max(0.0, t_plane);
     if (clamped || leaving) {
-      const Eigen::Vector3d c(centre[0], centre[1], centre[2]);
       const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * res);
-      entry = detail::box_entry(Eigen::Vector3d(o[0], o[1], o[2]),
-                                Eigen::Vector3d(d[0], d[1], d[2]), c - half, c + half);
+      entry = detail::box_entry(o, d, centre - half, centre + half);
     }
     out.status = RayStatus::kHit;
     out.range_m = static_cast<float>(entry);
