@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -79,6 +80,7 @@ struct EmbreeCaster::Impl {
   mutable tbb::task_arena arena;
   int packet_width;
   double inv_resolution;
+  float res_f;  // the resolution, rounded up to a float
   BuildInfo info;
 
   Impl(const octomap::OcTree& tree, const CasterParams& params)
@@ -86,7 +88,9 @@ struct EmbreeCaster::Impl {
         frame(grid.frame()),
         arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic),
         packet_width(params.packet_width),
-        inv_resolution(1.0 / frame.resolution) {}
+        inv_resolution(1.0 / frame.resolution),
+        res_f(std::nextafter(static_cast<float>(frame.resolution),
+                             std::numeric_limits<float>::infinity())) {}
 
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
@@ -206,7 +210,10 @@ struct EmbreeCaster::Impl {
     key[kW] = key_on(o[kW] + t_hit * d[kW], f.w0, f.w1);
     const Eigen::Vector3d centre = frame.centre(key);
     const Eigen::Vector3f centre_f = centre.cast<float>();
-    if (!detail::centre_within_range(centre_f, ray.origin, ray.max_range_m)) {
+    // The centre is within half a diagonal of the hit point: only hits near
+    // max range need castRay's exact centre test.
+    if (!(tfar + res_f < ray.max_range_m) &&
+        !detail::centre_within_range(centre_f, ray.origin, ray.max_range_m)) {
       return detail::set_no_hit(out, ray.max_range_m);
     }
     // The ray enters the voxel through the quad's plane when it meets the
