@@ -75,7 +75,9 @@ void register_all() {
                         "maps/house_uneven.yaml", "real/catec.bt"};
   raycast::CasterParams merged;
   raycast::CasterParams unit;
-  unit.merge_faces = false;
+  unit.geometry = raycast::CasterParams::Geometry::kUnitQuads;
+  raycast::CasterParams boxes;
+  boxes.geometry = raycast::CasterParams::Geometry::kLeafBoxes;
   raycast::CasterParams unclipped;
   unclipped.clip_to_map = false;
   for (const char* map : maps) {
@@ -89,6 +91,11 @@ void register_all() {
         ->UseRealTime();
     benchmark::RegisterBenchmark(("BM_Cast_EmbreeUnitQuads/" + label).c_str(),
                                  [m, unit](benchmark::State& s) { cast(s, "embree", m, unit); })
+        ->Arg(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("BM_Cast_EmbreeLeafBoxes/" + label).c_str(),
+                                 [m, boxes](benchmark::State& s) { cast(s, "embree", m, boxes); })
         ->Arg(1)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();

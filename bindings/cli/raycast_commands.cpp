@@ -147,7 +147,7 @@ int run_verify(const RaycastOptions& o) {
 }
 
 /// A backend with options: "embree", "embree:unit-quads+packet1",
-/// "octomap:unclipped". Options: unit-quads, no-robust, high (BVH quality),
+/// "octomap:unclipped". Options: unit-quads, leaf-boxes, no-robust, high (BVH quality),
 /// packet1/4/8/16 (Embree), unclipped (OctoMap).
 struct BackendSpec {
   std::string label;
@@ -168,7 +168,9 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
     const std::string opt = rest.substr(0, rest.find('+'));
     rest = rest.find('+') == std::string::npos ? "" : rest.substr(rest.find('+') + 1);
     if (b.backend == "embree" && opt == "unit-quads") {
-      b.params.merge_faces = false;
+      b.params.geometry = raycast::CasterParams::Geometry::kUnitQuads;
+    } else if (b.backend == "embree" && opt == "leaf-boxes") {
+      b.params.geometry = raycast::CasterParams::Geometry::kLeafBoxes;
     } else if (b.backend == "embree" && opt == "high") {
       b.params.high_quality_bvh = true;
     } else if (b.backend == "embree" && opt == "no-robust") {
@@ -283,6 +285,7 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   bench
       ->add_option("--backends", o.backends,
                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
+                   "leaf-boxes, "
                    "no-robust, high, packet1/4/8/16; octomap: unclipped)")
       ->delimiter(',')
       ->capture_default_str();

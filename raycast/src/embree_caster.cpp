@@ -1,6 +1,7 @@
 #include "incline/raycast/embree_caster.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <limits>
@@ -67,12 +68,99 @@ inline void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCR
   rtcIntersect16(valid, s, c, rh);
 }
 
+/// An occupied octree leaf: finest-level keys [lo, lo + size) on each axis,
+/// and its metric bounds.
+struct LeafBox {
+  std::array<std::uint16_t, 3> lo;
+  std::uint16_t size;
+  float lower[3];
+  float upper[3];
+};
+
+void leaf_box_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto& b = static_cast<const LeafBox*>(args->geometryUserPtr)[args->primID];
+  RTCBounds* out = args->bounds_o;
+  out->lower_x = b.lower[0];
+  out->lower_y = b.lower[1];
+  out->lower_z = b.lower[2];
+  out->upper_x = b.upper[0];
+  out->upper_y = b.upper[1];
+  out->upper_z = b.upper[2];
+}
+
+/// Slab test of any number of rays against one box; accepts an entry
+/// distance in [tnear, tfar) and records it as the hit.
+void leaf_box_intersect(const RTCIntersectFunctionNArguments* args) {
+  const auto& b = static_cast<const LeafBox*>(args->geometryUserPtr)[args->primID];
+  const unsigned n = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
+  for (unsigned i = 0; i < n; ++i) {
+    if (args->valid[i] != -1) continue;
+    const float o[3] = {RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i),
+                        RTCRayN_org_z(ray, n, i)};
+    const float d[3] = {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i),
+                        RTCRayN_dir_z(ray, n, i)};
+    float t0 = RTCRayN_tnear(ray, n, i);
+    float t1 = RTCRayN_tfar(ray, n, i);
+    const float t_max = t1;
+    float t_enter = -std::numeric_limits<float>::infinity();
+    bool inside = true;
+    for (int a = 0; a < 3 && inside; ++a) {
+      if (d[a] == 0.0F) {
+        inside = o[a] >= b.lower[a] && o[a] <= b.upper[a];
+        continue;
+      }
+      float ta = (b.lower[a] - o[a]) / d[a];
+      float tb = (b.upper[a] - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t_enter = std::max(t_enter, ta);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      inside = t0 <= t1;
+    }
+    if (!inside || !(t_enter >= RTCRayN_tnear(ray, n, i)) || !(t_enter < t_max)) continue;
+    RTCRayN_tfar(ray, n, i) = t_enter;
+    RTCHitN_Ng_x(hit, n, i) = 0.0F;
+    RTCHitN_Ng_y(hit, n, i) = 0.0F;
+    RTCHitN_Ng_z(hit, n, i) = 0.0F;
+    RTCHitN_u(hit, n, i) = 0.0F;
+    RTCHitN_v(hit, n, i) = 0.0F;
+    RTCHitN_primID(hit, n, i) = args->primID;
+    RTCHitN_geomID(hit, n, i) = args->geomID;
+    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+  }
+}
+
+/// One box per occupied leaf of `tree`, coarse leaves at their real size.
+std::vector<LeafBox> leaf_boxes(const octomap::OcTree& tree, const KeyFrame& frame) {
+  std::vector<LeafBox> boxes;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const int size = 1 << (static_cast<int>(tree.getTreeDepth()) - static_cast<int>(it.getDepth()));
+    const double offset = 0.5 * (size - 1) * frame.resolution;
+    const octomap::point3d c = it.getCoordinate();
+    LeafBox b{};
+    b.size = static_cast<std::uint16_t>(size);
+    for (int a = 0; a < 3; ++a) {
+      int k = 0;
+      (void)frame.key_of(static_cast<double>(c(a)) - offset, k);  // a leaf is inside the tree
+      b.lo[a] = static_cast<std::uint16_t>(k);
+      b.lower[a] = static_cast<float>(frame.lower(k));
+      b.upper[a] = static_cast<float>(frame.lower(k + size));
+    }
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
 }  // namespace
 
 struct EmbreeCaster::Impl {
   VoxelGrid grid;
   KeyFrame frame;
-  std::vector<detail::FaceQuad> quads;
+  std::vector<detail::FaceQuad> quads;  // kMergedQuads, kUnitQuads
+  std::vector<LeafBox> boxes;           // kLeafBoxes
   RTCDevice device{nullptr};
   RTCScene scene{nullptr};
   std::atomic<long long> embree_bytes{0};
@@ -119,6 +207,16 @@ struct EmbreeCaster::Impl {
     rtcSetSceneFlags(scene, robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
     rtcSetSceneBuildQuality(scene,
                             high_quality ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_MEDIUM);
+    if (!boxes.empty()) {
+      RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+      rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(boxes.size()));
+      rtcSetGeometryUserData(geom, boxes.data());
+      rtcSetGeometryBoundsFunction(geom, &leaf_box_bounds, nullptr);
+      rtcSetGeometryIntersectFunction(geom, &leaf_box_intersect);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometry(scene, geom);
+      rtcReleaseGeometry(geom);
+    }
     if (!quads.empty()) {
       RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
       auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -166,6 +264,7 @@ struct EmbreeCaster::Impl {
   /// ray grazing an edge may have met a side face).
   void resolve(const Ray& ray, const Eigen::Vector3f& dir, unsigned prim, float tfar,
                RayResult& out) const {
+    if (!boxes.empty()) return resolve_box(ray, dir, boxes[prim], tfar, out);
     const detail::FaceQuad& f = quads[prim];
     // One instantiation per face axis, so that every index is a constant.
     switch (f.axis) {
@@ -230,6 +329,45 @@ struct EmbreeCaster::Impl {
     out.status = RayStatus::kHit;
     out.range_m = static_cast<float>(entry);
     out.voxel_centre = centre_f;
+  }
+
+  /// The finest voxel of leaf `b` the ray enters at `tfar`: on the entry
+  /// axis (the last slab entered) the near layer, on the others the hit
+  /// point's key, kept inside the leaf.
+  void resolve_box(const Ray& ray, const Eigen::Vector3f& dir, const LeafBox& b, float tfar,
+                   RayResult& out) const {
+    const Eigen::Vector3d o = ray.origin.cast<double>();
+    const Eigen::Vector3d d = dir.cast<double>();
+    int entry_axis = 0;
+    double best = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] == 0.0) continue;
+      const double near = d[a] > 0.0 ? b.lower[a] : b.upper[a];
+      const double t = (near - o[a]) / d[a];
+      if (t > best) {
+        best = t;
+        entry_axis = a;
+      }
+    }
+    VoxelKey key;
+    for (int a = 0; a < 3; ++a) {
+      const int lo = b.lo[a];
+      const int hi = lo + b.size - 1;
+      if (a == entry_axis) {
+        key[a] = d[a] > 0.0 ? lo : hi;
+      } else {
+        const double x = std::clamp((o[a] + static_cast<double>(tfar) * d[a]) * inv_resolution,
+                                    static_cast<double>(lo - KeyFrame::kTreeMaxVal),
+                                    static_cast<double>(hi - KeyFrame::kTreeMaxVal));
+        key[a] = std::min(KeyFrame::floor_to_int(x) + KeyFrame::kTreeMaxVal, hi);
+      }
+    }
+    const Eigen::Vector3d centre = frame.centre(key);
+    if (!detail::centre_within_range(centre.cast<float>(), ray.origin, ray.max_range_m)) {
+      return detail::set_no_hit(out, ray.max_range_m);
+    }
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * frame.resolution);
+    detail::set_hit(out, frame, key, detail::box_entry(o, d, centre - half, centre + half));
   }
 
   /// The last origin seen, and what it was: beams of one particle share it.
@@ -378,15 +516,27 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
   }
   const auto t0 = std::chrono::steady_clock::now();
   impl_ = std::make_unique<Impl>(tree, params);
-  impl_->quads = detail::exposed_faces(impl_->grid, params.merge_faces);
-  impl_->build(params.robust, params.high_quality_bvh);
   BuildInfo& info = impl_->info;
+  switch (params.geometry) {
+    case CasterParams::Geometry::kMergedQuads:
+      impl_->quads = detail::exposed_faces(impl_->grid, /*merge=*/true);
+      info.representation = "merged-quads";
+      break;
+    case CasterParams::Geometry::kUnitQuads:
+      impl_->quads = detail::exposed_faces(impl_->grid, /*merge=*/false);
+      info.representation = "unit-quads";
+      break;
+    case CasterParams::Geometry::kLeafBoxes:
+      impl_->boxes = leaf_boxes(tree, impl_->frame);
+      info.representation = "leaf-boxes";
+      break;
+  }
+  impl_->build(params.robust, params.high_quality_bvh);
   info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  info.primitives = impl_->quads.size();
+  info.primitives = impl_->quads.size() + impl_->boxes.size();
   info.memory_bytes = static_cast<std::size_t>(std::max(0LL, impl_->embree_bytes.load())) +
                       impl_->quads.capacity() * sizeof(detail::FaceQuad) +
-                      impl_->grid.memory_bytes();
-  info.representation = params.merge_faces ? "merged-quads" : "unit-quads";
+                      impl_->boxes.capacity() * sizeof(LeafBox) + impl_->grid.memory_bytes();
 }
 
 EmbreeCaster::~EmbreeCaster() = default;

@@ -48,17 +48,9 @@ class RandomAgreement : public ::testing::TestWithParam<std::uint64_t> {};
 TEST_P(RandomAgreement, BackendsAgreeRayForRay) {
   const auto tree = random_map(GetParam());
   const auto ref = make_caster("octomap", *tree);
-  const auto fast = make_caster("embree", *tree);
   const auto rays = random_rays(GetParam(), 100000);
   std::vector<RayResult> a(rays.size());
-  std::vector<RayResult> b(rays.size());
   ref->cast(rays, a);
-  fast->cast(rays, b);
-  const AgreementReport rep = compare_results(rays, a, b, tree->getResolution());
-  EXPECT_GE(rep.same_hit_miss, 0.9999);
-  EXPECT_GE(rep.same_voxel, 0.9999);
-  EXPECT_EQ(rep.categories.count("other"), 0U);
-  EXPECT_LT(rep.range_diff_max_m, 1e-4);
   // The workload really exercises all statuses.
   std::size_t hits = 0;
   std::size_t occupied_origin = 0;
@@ -68,6 +60,22 @@ TEST_P(RandomAgreement, BackendsAgreeRayForRay) {
   }
   EXPECT_GT(hits, 30000U);
   EXPECT_GT(occupied_origin, 100U);
+  // Every Embree representation agrees with the reference.
+  for (const auto geometry :
+       {CasterParams::Geometry::kMergedQuads, CasterParams::Geometry::kUnitQuads,
+        CasterParams::Geometry::kLeafBoxes}) {
+    CasterParams params;
+    params.geometry = geometry;
+    const auto fast = make_caster("embree", *tree, params);
+    SCOPED_TRACE(fast->build_info().representation);
+    std::vector<RayResult> b(rays.size());
+    fast->cast(rays, b);
+    const AgreementReport rep = compare_results(rays, a, b, tree->getResolution());
+    EXPECT_GE(rep.same_hit_miss, 0.9999);
+    EXPECT_GE(rep.same_voxel, 0.9999);
+    EXPECT_EQ(rep.categories.count("other"), 0U);
+    EXPECT_LT(rep.range_diff_max_m, 1e-4);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomAgreement, ::testing::Values(1, 2, 3, 4));

@@ -22,15 +22,30 @@ using mapping::add_box;
 
 struct EmbreeBackend {
   static constexpr const char* kName = "embree";
+  static CasterParams params() { return {}; }
+};
+struct EmbreeLeafBoxesBackend {
+  static constexpr const char* kName = "embree";
+  static CasterParams params() {
+    CasterParams p;
+    p.geometry = CasterParams::Geometry::kLeafBoxes;
+    return p;
+  }
 };
 struct OctomapBackend {
   static constexpr const char* kName = "octomap";
+  static CasterParams params() { return {}; }
 };
 
 template <class Backend>
 class CasterConformance : public ::testing::Test {
  protected:
-  std::unique_ptr<OctreeRayCaster> make(const octomap::OcTree& tree, CasterParams params = {}) {
+  std::unique_ptr<OctreeRayCaster> make(const octomap::OcTree& tree) {
+    return make_caster(Backend::kName, tree, Backend::params());
+  }
+  std::unique_ptr<OctreeRayCaster> make(const octomap::OcTree& tree, int threads) {
+    CasterParams params = Backend::params();
+    params.threads = threads;
     return make_caster(Backend::kName, tree, params);
   }
 
@@ -47,7 +62,7 @@ class CasterConformance : public ::testing::Test {
 };
 
 #ifdef INCLINE_HAVE_EMBREE
-using Backends = ::testing::Types<EmbreeBackend, OctomapBackend>;
+using Backends = ::testing::Types<EmbreeBackend, EmbreeLeafBoxesBackend, OctomapBackend>;
 #else
 using Backends = ::testing::Types<OctomapBackend>;
 #endif
@@ -308,12 +323,8 @@ TYPED_TEST(CasterConformance, ManyThreadsGiveTheSameResultsAsOne) {
     add_box(t, {1.0, -2.0, 0.0}, {1.3, 2.0, 1.5});
     add_box(t, {-2.0, 1.0, 0.0}, {-1.0, 1.5, 3.0});
   });
-  CasterParams one;
-  one.threads = 1;
-  CasterParams many;
-  many.threads = 4;
-  const auto a = this->make(*tree, one);
-  const auto b = this->make(*tree, many);
+  const auto a = this->make(*tree, 1);
+  const auto b = this->make(*tree, 4);
   std::vector<Ray> rays;
   for (int i = 0; i < 20000; ++i) {
     const double az = i * 0.0137;
@@ -390,7 +401,7 @@ TEST(EmbreeCaster, MergesCoplanarFacesAndRejectsBadPacketWidth) {
   const auto merged = make_caster("embree", *tree);
   EXPECT_EQ(merged->build_info().primitives, 6U);
   CasterParams unit;
-  unit.merge_faces = false;
+  unit.geometry = CasterParams::Geometry::kUnitQuads;
   EXPECT_EQ(make_caster("embree", *tree, unit)->build_info().primitives, 600U);
   CasterParams bad;
   bad.packet_width = 3;

@@ -27,9 +27,15 @@ struct CasterParams {
   /// Embree only: rays traced together per packet (1, 4, 8 or 16). 16 is the
   /// fastest on this project's benchmarks (bench/raycast_bench.cpp).
   int packet_width{16};
-  /// Embree only: merge coplanar exposed voxel faces into maximal rectangles
-  /// (greedy meshing). Off gives one quad per exposed face, for comparison.
-  bool merge_faces{true};
+  /// Embree only: what the BVH is built over.
+  enum class Geometry {
+    /// Exposed voxel faces merged into maximal coplanar rectangles (greedy
+    /// meshing): the fastest on every map measured (bench/raycast_bench.cpp).
+    kMergedQuads,
+    kUnitQuads,  ///< one quad per exposed voxel face
+    kLeafBoxes,  ///< one user-geometry box per occupied octree leaf (slab test)
+  };
+  Geometry geometry{Geometry::kMergedQuads};
   /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST. Without it,
   /// packet traversal can step past a merged quad (its bounding box is flat)
   /// and report the voxel's far face: seen on real/catec.bt. It costs nothing
