@@ -163,8 +163,7 @@ struct EmbreeCaster::Impl {
   std::vector<LeafBox> boxes;           // kLeafBoxes
   RTCDevice device{nullptr};
   RTCScene scene{nullptr};
-  std::atomic<long long> embree_bytes{0};
-  std::atomic<long long> embree_peak{0};
+  std::atomic<long long> embree_bytes{0};  // what Embree holds, from its memory monitor
   mutable tbb::task_arena arena;
   int packet_width;
   double inv_resolution;
@@ -188,12 +187,8 @@ struct EmbreeCaster::Impl {
   Impl& operator=(const Impl&) = delete;
 
   static bool monitor(void* user, ssize_t bytes, bool /*post*/) {
-    auto* self = static_cast<Impl*>(user);
-    const long long now = self->embree_bytes.fetch_add(bytes) + bytes;
-    long long peak = self->embree_peak.load();
-    while (now > peak && !self->embree_peak.compare_exchange_weak(peak, now)) {
-    }
-    return true;
+    static_cast<Impl*>(user)->embree_bytes.fetch_add(bytes);
+    return true;  // never refuse an allocation
   }
 
   void build(bool robust, bool high_quality) {
@@ -258,10 +253,10 @@ struct EmbreeCaster::Impl {
     }
   }
 
-  /// Turns Embree's hit on quad `prim` into a result: the occupied voxel
-  /// behind the face at the hit point, and the distance to where the ray
-  /// enters that voxel's box, computed in double as the reference does (a
-  /// ray grazing an edge may have met a side face).
+  /// Turns Embree's hit on primitive `prim` (a quad or a leaf box) into a
+  /// result: the occupied finest-level voxel at the hit point, and the
+  /// distance to where the ray enters that voxel's box, computed in double as
+  /// the reference does.
   void resolve(const Ray& ray, const Eigen::Vector3f& dir, unsigned prim, float tfar,
                RayResult& out) const {
     if (!boxes.empty()) return resolve_box(ray, dir, boxes[prim], tfar, out);
