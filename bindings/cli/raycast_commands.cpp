@@ -148,7 +148,7 @@ int run_verify(const RaycastOptions& o) {
 
 /// A backend with options: "embree", "embree:unit-quads+packet1",
 /// "octomap:unclipped". Options: unit-quads, leaf-boxes, no-robust, high (BVH quality),
-/// packet1/4/8/16 (Embree), unclipped (OctoMap).
+/// packet1/4/8/16 (Embree), unclipped (OctoMap), threadsN (either).
 struct BackendSpec {
   std::string label;
   std::string backend;
@@ -177,6 +177,8 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
       b.params.robust = false;
     } else if (b.backend == "embree" && opt.rfind("packet", 0) == 0) {
       b.params.packet_width = std::atoi(opt.c_str() + 6);
+    } else if (opt.rfind("threads", 0) == 0) {
+      b.params.threads = std::atoi(opt.c_str() + 7);  // overrides --threads
     } else if (b.backend == "octomap" && opt == "unclipped") {
       b.params.clip_to_map = false;
     } else {
@@ -226,6 +228,9 @@ int run_bench(const RaycastOptions& o) {
     const double rate = static_cast<double>(w.rays.size()) / median;
     j["backends"][specs[b].label] = {
         {"rays_per_s", rate},
+        {"threads", specs[b].params.threads > 0
+                        ? specs[b].params.threads
+                        : static_cast<int>(std::thread::hardware_concurrency())},
         {"cast_s", median},
         {"rounds", t.size()},
         {"build_s", info.build_s},
@@ -249,6 +254,12 @@ int run_bench(const RaycastOptions& o) {
                      be["octomap:unclipped"]["rays_per_s"].get<double>();
     j["speedup_vs_unclipped_castray"] = s;
     std::printf("speedup  %.1fx (embree over plain castRay, as upstream calls it)\n", s);
+  }
+  if (be.contains("embree") && be.contains("embree:threads2") && o.threads == 1) {
+    const double s = be["embree:threads2"]["rays_per_s"].get<double>() /
+                     be["embree"]["rays_per_s"].get<double>();
+    j["embree_scaling_2_threads"] = s;
+    std::printf("scaling  %.2fx (embree on 2 threads over 1)\n", s);
   }
   write_json(o.json_out, j);
   return 0;
@@ -286,7 +297,7 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
       ->add_option("--backends", o.backends,
                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
                    "leaf-boxes, "
-                   "no-robust, high, packet1/4/8/16; octomap: unclipped)")
+                   "no-robust, high, packet1/4/8/16; octomap: unclipped; both: threadsN)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")
