@@ -211,6 +211,11 @@ int run_bench(const RaycastOptions& o) {
   for (int r = 0; r < o.repeats; ++r) {
     for (std::size_t b = 0; b < specs.size(); ++b) {
       std::cerr << "round " << r + 1 << "/" << o.repeats << ": " << specs[b].label << " ...\n";
+      // A short untimed cast first wakes the caster's worker threads, so the
+      // timed one measures throughput, not thread wake-up.
+      const std::size_t warm = std::min<std::size_t>(w.rays.size(), 16384);
+      casters[b]->cast(std::span<const Ray>(w.rays).first(warm),
+                       std::span<RayResult>(results).first(warm));
       const auto t0 = Clock::now();
       casters[b]->cast(w.rays, results);
       times[b].push_back(seconds_since(t0));
