@@ -147,8 +147,8 @@ int run_verify(const RaycastOptions& o) {
 }
 
 /// A backend with options: "embree", "embree:unit-quads+packet1",
-/// "octomap:unclipped". Options: unit-quads, leaf-boxes, no-robust, high (BVH quality),
-/// packet1/4/8/16 (Embree), unclipped (OctoMap), threadsN (either).
+/// "octomap:unclipped". Options: merged-quads, unit-quads, leaf-boxes, no-robust, high (BVH
+/// quality), packet1/4/8/16 (Embree), unclipped (OctoMap), threadsN (either).
 struct BackendSpec {
   std::string label;
   std::string backend;
@@ -167,7 +167,9 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
   while (!rest.empty()) {
     const std::string opt = rest.substr(0, rest.find('+'));
     rest = rest.find('+') == std::string::npos ? "" : rest.substr(rest.find('+') + 1);
-    if (b.backend == "embree" && opt == "unit-quads") {
+    if (b.backend == "embree" && opt == "merged-quads") {
+      b.params.geometry = raycast::CasterParams::Geometry::kMergedQuads;
+    } else if (b.backend == "embree" && opt == "unit-quads") {
       b.params.geometry = raycast::CasterParams::Geometry::kUnitQuads;
     } else if (b.backend == "embree" && opt == "leaf-boxes") {
       b.params.geometry = raycast::CasterParams::Geometry::kLeafBoxes;

@@ -513,6 +513,21 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
   impl_ = std::make_unique<Impl>(tree, params);
   BuildInfo& info = impl_->info;
   switch (params.geometry) {
+    case CasterParams::Geometry::kAuto: {
+      impl_->quads = detail::exposed_faces(impl_->grid, /*merge=*/true);
+      std::size_t leaves = 0;
+      for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+        leaves += tree.isNodeOccupied(*it) ? 1 : 0;
+      }
+      if (2 * impl_->quads.size() > 3 * leaves) {
+        impl_->quads = {};
+        impl_->boxes = leaf_boxes(tree, impl_->frame);
+        info.representation = "leaf-boxes";
+      } else {
+        info.representation = "merged-quads";
+      }
+      break;
+    }
     case CasterParams::Geometry::kMergedQuads:
       impl_->quads = detail::exposed_faces(impl_->grid, /*merge=*/true);
       info.representation = "merged-quads";

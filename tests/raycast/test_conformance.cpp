@@ -24,6 +24,14 @@ struct EmbreeBackend {
   static constexpr const char* kName = "embree";
   static CasterParams params() { return {}; }
 };
+struct EmbreeMergedQuadsBackend {
+  static constexpr const char* kName = "embree";
+  static CasterParams params() {
+    CasterParams p;
+    p.geometry = CasterParams::Geometry::kMergedQuads;
+    return p;
+  }
+};
 struct EmbreeLeafBoxesBackend {
   static constexpr const char* kName = "embree";
   static CasterParams params() {
@@ -62,7 +70,8 @@ class CasterConformance : public ::testing::Test {
 };
 
 #ifdef INCLINE_HAVE_EMBREE
-using Backends = ::testing::Types<EmbreeBackend, EmbreeLeafBoxesBackend, OctomapBackend>;
+using Backends = ::testing::Types<EmbreeBackend, EmbreeMergedQuadsBackend, EmbreeLeafBoxesBackend,
+                                  OctomapBackend>;
 #else
 using Backends = ::testing::Types<OctomapBackend>;
 #endif
@@ -398,14 +407,35 @@ TEST(EmbreeCaster, MergesCoplanarFacesAndRejectsBadPacketWidth) {
   const auto tree = tree_with([](octomap::OcTree& t) {
     add_box(t, {0.0, 0.0, 0.0}, {1.0, 1.0, 1.0});
   });
-  const auto merged = make_caster("embree", *tree);
+  CasterParams merge;
+  merge.geometry = CasterParams::Geometry::kMergedQuads;
+  const auto merged = make_caster("embree", *tree, merge);
   EXPECT_EQ(merged->build_info().primitives, 6U);
+  EXPECT_EQ(merged->build_info().representation, "merged-quads");
   CasterParams unit;
   unit.geometry = CasterParams::Geometry::kUnitQuads;
   EXPECT_EQ(make_caster("embree", *tree, unit)->build_info().primitives, 600U);
   CasterParams bad;
   bad.packet_width = 3;
   EXPECT_THROW((void)make_caster("embree", *tree, bad), std::invalid_argument);
+}
+
+TEST(EmbreeCaster, AutoGeometryPicksLeafBoxesOnlyWhereQuadsOutnumberLeaves) {
+  // A flat floor: many leaves, a handful of merged quads.
+  const auto floor = tree_with([](octomap::OcTree& t) {
+    add_box(t, {-5.0, -5.0, -0.3}, {5.0, 5.0, 0.0});
+  });
+  EXPECT_EQ(make_caster("embree", *floor)->build_info().representation, "merged-quads");
+  // Scattered single voxels: six quads per leaf.
+  const auto dust = tree_with([](octomap::OcTree& t) {
+    for (int i = 0; i < 50; ++i) {
+      const double x = 0.3 * i;
+      add_box(t, {x, 0.0, 0.0}, {x + 0.1, 0.1, 0.1});
+    }
+  });
+  const auto caster = make_caster("embree", *dust);
+  EXPECT_EQ(caster->build_info().representation, "leaf-boxes");
+  EXPECT_EQ(caster->build_info().primitives, 50U);
 }
 
 TEST(EmbreeCaster, CastRayWithoutIgnoreUnknownIsRefused) {

@@ -29,13 +29,19 @@ struct CasterParams {
   int packet_width{16};
   /// Embree only: what the BVH is built over.
   enum class Geometry {
+    /// Merged quads, unless they outnumber the occupied leaves by more than
+    /// 1.5x, then leaf boxes. Measured (`incline raycast bench --backends
+    /// embree:merged-quads,embree:leaf-boxes`): on the simulated maps, with
+    /// 0.01-0.5 quads per leaf, merged quads are 1.4-2.5x faster; on the
+    /// real catec.bt scan, 2.9 quads per leaf, leaf boxes are 1.2x faster.
+    kAuto,
     /// Exposed voxel faces merged into maximal coplanar rectangles (greedy
-    /// meshing): the fastest on every map measured (bench/raycast_bench.cpp).
+    /// meshing).
     kMergedQuads,
     kUnitQuads,  ///< one quad per exposed voxel face
     kLeafBoxes,  ///< one user-geometry box per occupied octree leaf (slab test)
   };
-  Geometry geometry{Geometry::kMergedQuads};
+  Geometry geometry{Geometry::kAuto};
   /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST. Without it,
   /// packet traversal can step past a merged quad (its bounding box is flat)
   /// and report the voxel's far face: seen on real/catec.bt. It costs nothing
