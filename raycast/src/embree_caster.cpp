@@ -19,6 +19,7 @@
 #endif
 
 #include "face_mesher.hpp"
+#include "octree_leaves.hpp"
 #include "ray_math.hpp"
 
 namespace incline::raycast {
@@ -135,22 +136,16 @@ void leaf_box_intersect(const RTCIntersectFunctionNArguments* args) {
 /// One box per occupied leaf of `tree`, coarse leaves at their real size.
 std::vector<LeafBox> leaf_boxes(const octomap::OcTree& tree, const KeyFrame& frame) {
   std::vector<LeafBox> boxes;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const int size = 1 << (static_cast<int>(tree.getTreeDepth()) - static_cast<int>(it.getDepth()));
-    const double offset = 0.5 * (size - 1) * frame.resolution;
-    const octomap::point3d c = it.getCoordinate();
+  detail::for_each_occupied_leaf(tree, frame, [&](const VoxelKey& lo, int size) {
     LeafBox b{};
     b.size = static_cast<std::uint16_t>(size);
     for (int a = 0; a < 3; ++a) {
-      int k = 0;
-      (void)frame.key_of(static_cast<double>(c(a)) - offset, k);  // a leaf is inside the tree
-      b.lo[a] = static_cast<std::uint16_t>(k);
-      b.lower[a] = static_cast<float>(frame.lower(k));
-      b.upper[a] = static_cast<float>(frame.lower(k + size));
+      b.lo[a] = static_cast<std::uint16_t>(lo[a]);
+      b.lower[a] = static_cast<float>(frame.lower(lo[a]));
+      b.upper[a] = static_cast<float>(frame.lower(lo[a] + size));
     }
     boxes.push_back(b);
-  }
+  });
   return boxes;
 }
 
@@ -515,10 +510,7 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
   switch (params.geometry) {
     case CasterParams::Geometry::kAuto: {
       impl_->quads = detail::exposed_faces(impl_->grid, /*merge=*/true);
-      std::size_t leaves = 0;
-      for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-        leaves += tree.isNodeOccupied(*it) ? 1 : 0;
-      }
+      const std::size_t leaves = impl_->grid.occupied_leaves();
       if (2 * impl_->quads.size() > 3 * leaves) {
         impl_->quads = {};
         impl_->boxes = leaf_boxes(tree, impl_->frame);

@@ -7,32 +7,9 @@
 
 #include <octomap/OcTree.h>
 
+#include "octree_leaves.hpp"
+
 namespace incline::raycast {
-namespace {
-
-/// Finest-level key range [lo, lo + size) covered by the leaf at `it`.
-struct LeafSpan {
-  VoxelKey lo;
-  int size;
-};
-
-LeafSpan leaf_span(const octomap::OcTree& tree, const octomap::OcTree::leaf_iterator& it,
-                   const KeyFrame& frame) {
-  const int size = 1 << (static_cast<int>(tree.getTreeDepth()) - static_cast<int>(it.getDepth()));
-  // The centre of the leaf's lowest finest-level voxel, half a voxel away
-  // from any boundary, so flooring it gives the exact key.
-  const double offset = 0.5 * (size - 1) * frame.resolution;
-  const octomap::point3d c = it.getCoordinate();
-  LeafSpan span{{0, 0, 0}, size};
-  for (int a = 0; a < 3; ++a) {
-    if (!frame.key_of(static_cast<double>(c(a)) - offset, span.lo[a])) {
-      throw std::runtime_error("octree leaf outside the addressable key range");
-    }
-  }
-  return span;
-}
-
-}  // namespace
 
 VoxelGrid::VoxelGrid(const octomap::OcTree& tree) {
   frame_.resolution = tree.getResolution();
@@ -46,15 +23,14 @@ VoxelGrid::VoxelGrid(const octomap::OcTree& tree) {
   VoxelKey hi{std::numeric_limits<int>::min(), std::numeric_limits<int>::min(),
               std::numeric_limits<int>::min()};
   bool any = false;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const LeafSpan s = leaf_span(tree, it, frame_);
+  detail::for_each_occupied_leaf(tree, frame_, [&](const VoxelKey& leaf_lo, int size) {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], s.lo[a]);
-      hi[a] = std::max(hi[a], s.lo[a] + s.size - 1);
+      lo[a] = std::min(lo[a], leaf_lo[a]);
+      hi[a] = std::max(hi[a], leaf_lo[a] + size - 1);
     }
+    ++occupied_leaves_;
     any = true;
-  }
+  });
   if (!any) return;
   min_ = lo;
   max_ = hi;
@@ -71,15 +47,13 @@ VoxelGrid::VoxelGrid(const octomap::OcTree& tree) {
   index_.assign(bricks_total, -1);
 
   // Pass 2: set every finest-level voxel of every occupied leaf.
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const LeafSpan s = leaf_span(tree, it, frame_);
-    for (int z = 0; z < s.size; ++z) {
-      for (int y = 0; y < s.size; ++y) {
-        for (int x = 0; x < s.size; ++x) set(s.lo[0] + x, s.lo[1] + y, s.lo[2] + z);
+  detail::for_each_occupied_leaf(tree, frame_, [&](const VoxelKey& leaf_lo, int size) {
+    for (int z = 0; z < size; ++z) {
+      for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) set(leaf_lo[0] + x, leaf_lo[1] + y, leaf_lo[2] + z);
       }
     }
-  }
+  });
 }
 
 void VoxelGrid::set(int kx, int ky, int kz) {

@@ -16,6 +16,7 @@ TEST(VoxelGrid, MatchesOctreeOccupancyIncludingPrunedLeaves) {
   });
   const VoxelGrid grid(*tree);
   EXPECT_EQ(grid.occupied_count(), 16U * 16U * 16U + 5U * 1U * 4U);
+  EXPECT_EQ(grid.occupied_leaves(), 1U + 5U * 1U * 4U);  // the cube is one pruned leaf
   // Every voxel of the bounding box plus a margin agrees with the tree.
   const VoxelKey lo = grid.min_key();
   const VoxelKey hi = grid.max_key();

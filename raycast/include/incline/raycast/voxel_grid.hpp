@@ -71,6 +71,9 @@ class VoxelGrid {
   [[nodiscard]] bool empty() const { return occupied_count_ == 0; }
   /// Number of occupied finest-level voxels.
   [[nodiscard]] std::size_t occupied_count() const { return occupied_count_; }
+  /// Number of occupied leaves of the tree it was built from (pruned leaves
+  /// count once).
+  [[nodiscard]] std::size_t occupied_leaves() const { return occupied_leaves_; }
   /// Smallest and largest occupied key on each axis (inclusive); meaningless when empty.
   [[nodiscard]] const VoxelKey& min_key() const { return min_; }
   [[nodiscard]] const VoxelKey& max_key() const { return max_; }
@@ -127,6 +130,7 @@ class VoxelGrid {
   std::vector<std::int32_t> index_;  ///< brick number or -1, x fastest
   std::vector<std::uint64_t> bits_;  ///< 8 words per brick: word = z, bit = 8 y + x
   std::size_t occupied_count_{0};
+  std::size_t occupied_leaves_{0};
 };
 
 }  // namespace incline::raycast
