@@ -1,0 +1,31 @@
+#pragma once
+/// \file
+/// Where the ground is: the one question the filter asks of an elevation
+/// map. `core` declares it; `mapping::ElevationGrid` answers it.
+
+#include <cstdint>
+
+namespace incline {
+
+/// What a ground lookup found.
+enum class GroundStatus : std::uint8_t {
+  kTraversable = 0,     ///< known free ground; `z_m` is its height
+  kNotTraversable = 1,  ///< on the map but an obstacle or unknown; `z_m` may be NaN
+  kOffMap = 2,          ///< outside the map's cells; `z_m` is NaN
+};
+
+/// The answer of a ground lookup.
+struct GroundHeight {
+  GroundStatus status{GroundStatus::kOffMap};
+  float z_m{0.0F};  ///< ground height, map frame
+};
+
+/// A 2.5D ground model: height at (x, y) in the map frame.
+class ElevationMap {
+ public:
+  virtual ~ElevationMap() = default;
+  /// The ground at (x_m, y_m). Const and thread-safe.
+  [[nodiscard]] virtual GroundHeight ground_at(double x_m, double y_m) const = 0;
+};
+
+}  // namespace incline

@@ -1,0 +1,111 @@
+#pragma once
+/// \file
+/// The localizer's map: an OctoMap (what is occupied in 3D) plus an elevation
+/// grid (where the ground is), read from and written to the
+/// extended_map_server format (a Nav2 map YAML with `elevation_image`,
+/// `min_height`, `max_height`, `octomap_file` and `binary`).
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "incline/core/elevation_map.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace incline::mapping {
+
+/// Where the cells of a grid lie in the map frame.
+struct GridGeometry {
+  double resolution_m{0.1};  ///< cell side
+  double origin_x_m{0.0};    ///< the lower-left corner of cell (0, 0)
+  double origin_y_m{0.0};
+  double origin_yaw_rad{0.0};  ///< rotation of the grid about its origin (Nav2 `origin[2]`)
+  int width{0};                ///< cells along x
+  int height{0};               ///< cells along y
+
+  /// The cell (col, row) containing (x, y), row 0 at the lowest y (the image's
+  /// bottom row); false when (x, y) is off the grid. Any origin works.
+  [[nodiscard]] bool cell_of(double x_m, double y_m, int& col, int& row) const;
+  /// Centre of cell (col, row) in the map frame.
+  [[nodiscard]] Eigen::Vector2d cell_centre(int col, int row) const;
+  [[nodiscard]] std::size_t cells() const {
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  }
+};
+
+/// Occupancy values, as in a Nav2 OccupancyGrid.
+inline constexpr std::int8_t kFree = 0;
+inline constexpr std::int8_t kOccupied = 100;
+inline constexpr std::int8_t kUnknown = -1;
+
+/// The 2.5D layers: ground elevation and occupancy, one value per cell,
+/// row-major with row 0 at the lowest y.
+class ElevationGrid final : public ElevationMap {
+ public:
+  GridGeometry geometry;
+  std::vector<float> elevation_m;      ///< ground height; NaN where unknown
+  std::vector<std::int8_t> occupancy;  ///< kFree, kOccupied, kUnknown, or 1..99 (scale mode)
+
+  /// Index of cell (col, row) in the layers.
+  [[nodiscard]] std::size_t index(int col, int row) const {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(geometry.width) +
+           static_cast<std::size_t>(col);
+  }
+  /// Traversable: known ground whose occupancy is below 50.
+  [[nodiscard]] bool traversable(std::size_t i) const {
+    return occupancy[i] >= 0 && occupancy[i] < 50 && elevation_m[i] == elevation_m[i];
+  }
+  [[nodiscard]] GroundHeight ground_at(double x_m, double y_m) const override;
+};
+
+/// What a map YAML said, kept so that a map saves back as it came.
+struct MapSource {
+  std::filesystem::path yaml;   ///< the file it was read from
+  std::string mode{"trinary"};  ///< occupancy image mode: trinary, scale or raw
+  bool negate{false};
+  double occupied_thresh{0.65};
+  double free_thresh{0.25};
+  bool has_elevation{false};  ///< an `elevation_image` was given
+  double min_height_m{0.0};
+  double max_height_m{0.0};
+  bool binary_octomap{false};
+};
+
+/// A map: the 2.5D layers and, when the YAML names one, the OctoMap.
+struct Map {
+  ElevationGrid grid;
+  std::shared_ptr<const octomap::OcTree> octree;  ///< null without `octomap_file`
+  MapSource source;
+};
+
+/// Options for `load_map`.
+struct MapLoadOptions {
+  /// Load the `octomap_file` too (off: the 2.5D layers only, e.g. for maps
+  /// whose OctoMap is absent, as the paper's simple_uneven_house).
+  bool octomap{true};
+};
+
+/// Loads a map YAML exactly as extended_map_server does: the occupancy image
+/// by `mode` (trinary, scale, raw), `negate` and the thresholds; the
+/// elevation image as z = min + (1 - v) (max - min), v the pixel brightness in
+/// [0, 1] (v itself with `negate`); relative paths against the YAML's folder;
+/// `.ot` or `.bt`. Throws MapError naming the file and the key for missing,
+/// unknown or mistyped keys, missing or corrupt files, and layers whose sizes
+/// disagree.
+Map load_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options = {});
+
+/// Writes `map` as `<yaml_path>` plus `<stem>.pgm`, `<stem>_ele.pgm` and
+/// `<stem>_octo.ot` (`.bt` when `source.binary_octomap`), in the same format:
+/// trinary occupancy (free 254, occupied 0, unknown 205) and 8-bit elevation
+/// over the finite elevation range. Throws MapError when a file cannot be
+/// written.
+void save_map(const Map& map, const std::filesystem::path& yaml_path);
+
+}  // namespace incline::mapping

@@ -1,0 +1,281 @@
+#include "incline/mapping/map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+
+#include <octomap/OcTree.h>
+#include <yaml-cpp/yaml.h>
+
+#include "incline/mapping/octree_io.hpp"
+#include "incline/mapping/pgm.hpp"
+
+namespace incline::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+/// Typed access to a map YAML's keys; every error names the file and the key.
+class YamlKeys {
+ public:
+  explicit YamlKeys(const fs::path& path) : path_(path) {
+    try {
+      root_ = YAML::LoadFile(path.string());
+    } catch (const YAML::BadFile&) {
+      throw MapError(path, "file not found or unreadable");
+    } catch (const YAML::Exception& e) {
+      throw MapError(path, std::string("invalid YAML: ") + e.what());
+    }
+    if (!root_.IsMap()) throw MapError(path, "not a map YAML (expected key: value pairs)");
+    static const std::set<std::string> kKnown{
+        "image", "resolution",      "origin",     "negate",     "occupied_thresh", "free_thresh",
+        "mode",  "elevation_image", "min_height", "max_height", "octomap_file",    "binary"};
+    for (const auto& kv : root_) {
+      const auto key = kv.first.as<std::string>();
+      if (kKnown.count(key) == 0) throw MapError(path, "unknown key '" + key + "'");
+    }
+  }
+
+  [[nodiscard]] bool has(const std::string& key) const { return static_cast<bool>(root_[key]); }
+
+  template <class T>
+  T get(const std::string& key) const {
+    const YAML::Node node = root_[key];
+    if (!node) throw MapError(path_, "missing key '" + key + "'");
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      throw MapError(path_, "key '" + key + "' has the wrong type");
+    }
+  }
+
+  double number(const std::string& key) const {
+    const auto v = get<double>(key);
+    if (!std::isfinite(v)) throw MapError(path_, "key '" + key + "' must be finite");
+    return v;
+  }
+
+  /// Nav2 accepts 0/1 and true/false for `negate` and `binary`.
+  bool flag(const std::string& key) const {
+    const YAML::Node node = root_[key];
+    if (!node) throw MapError(path_, "missing key '" + key + "'");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+    }
+    try {
+      const int v = node.as<int>();
+      if (v == 0 || v == 1) return v == 1;
+    } catch (const YAML::Exception&) {
+    }
+    throw MapError(path_, "key '" + key + "' must be 0, 1, true or false");
+  }
+
+  fs::path file(const std::string& key) const {
+    const auto name = get<std::string>(key);
+    if (name.empty()) throw MapError(path_, "key '" + key + "' is empty");
+    const fs::path p(name);
+    return p.is_absolute() ? p : path_.parent_path() / p;
+  }
+
+ private:
+  fs::path path_;
+  YAML::Node root_;
+};
+
+std::int8_t decode_occupancy(double shade, std::uint16_t raw, const MapSource& s) {
+  const double occ = s.negate ? shade : 1.0 - shade;
+  if (s.mode == "raw") return raw <= 100 ? static_cast<std::int8_t>(raw) : kUnknown;
+  if (occ > s.occupied_thresh) return kOccupied;
+  if (occ < s.free_thresh) return kFree;
+  if (s.mode == "trinary") return kUnknown;
+  // scale: between the thresholds, linearly onto 0..100
+  const double v = std::rint((occ - s.free_thresh) / (s.occupied_thresh - s.free_thresh) * 100.0);
+  return static_cast<std::int8_t>(std::clamp(v, 0.0, 100.0));
+}
+
+}  // namespace
+
+bool GridGeometry::cell_of(double x_m, double y_m, int& col, int& row) const {
+  double dx = x_m - origin_x_m;
+  double dy = y_m - origin_y_m;
+  if (origin_yaw_rad != 0.0) {
+    const double c = std::cos(origin_yaw_rad);
+    const double s = std::sin(origin_yaw_rad);
+    const double gx = c * dx + s * dy;
+    dy = -s * dx + c * dy;
+    dx = gx;
+  }
+  const double fc = std::floor(dx / resolution_m);
+  const double fr = std::floor(dy / resolution_m);
+  if (!(fc >= 0.0 && fc < width && fr >= 0.0 && fr < height)) return false;
+  col = static_cast<int>(fc);
+  row = static_cast<int>(fr);
+  return true;
+}
+
+Eigen::Vector2d GridGeometry::cell_centre(int col, int row) const {
+  const double gx = (col + 0.5) * resolution_m;
+  const double gy = (row + 0.5) * resolution_m;
+  const double c = std::cos(origin_yaw_rad);
+  const double s = std::sin(origin_yaw_rad);
+  return {origin_x_m + c * gx - s * gy, origin_y_m + s * gx + c * gy};
+}
+
+GroundHeight ElevationGrid::ground_at(double x_m, double y_m) const {
+  int col = 0;
+  int row = 0;
+  if (!geometry.cell_of(x_m, y_m, col, row)) return {GroundStatus::kOffMap, kNaN};
+  const std::size_t i = index(col, row);
+  return {traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
+          elevation_m[i]};
+}
+
+Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
+  const YamlKeys keys(yaml_path);
+  Map map;
+  MapSource& s = map.source;
+  s.yaml = yaml_path;
+  GridGeometry& g = map.grid.geometry;
+  g.resolution_m = keys.number("resolution");
+  if (!(g.resolution_m > 0.0)) throw MapError(yaml_path, "key 'resolution' must be > 0");
+  const auto origin = keys.get<std::vector<double>>("origin");
+  if (origin.size() != 3 ||
+      !std::all_of(origin.begin(), origin.end(), [](double v) { return std::isfinite(v); })) {
+    throw MapError(yaml_path, "key 'origin' must be [x, y, yaw] (three finite numbers)");
+  }
+  g.origin_x_m = origin[0];
+  g.origin_y_m = origin[1];
+  g.origin_yaw_rad = origin[2];
+  s.negate = keys.flag("negate");
+  s.occupied_thresh = keys.number("occupied_thresh");
+  s.free_thresh = keys.number("free_thresh");
+  if (!(s.free_thresh >= 0.0 && s.free_thresh < s.occupied_thresh && s.occupied_thresh <= 1.0)) {
+    throw MapError(yaml_path, "need 0 <= free_thresh < occupied_thresh <= 1");
+  }
+  if (keys.has("mode")) s.mode = keys.get<std::string>("mode");
+  if (s.mode != "trinary" && s.mode != "scale" && s.mode != "raw") {
+    throw MapError(yaml_path, "key 'mode' must be trinary, scale or raw (got '" + s.mode + "')");
+  }
+
+  const fs::path image_path = keys.file("image");
+  const GrayImage image = read_pgm(image_path);
+  g.width = image.width;
+  g.height = image.height;
+  ElevationGrid& grid = map.grid;
+  grid.occupancy.resize(g.cells());
+  grid.elevation_m.assign(g.cells(), 0.0F);  // upstream: 0 without an elevation image
+  for (int r = 0; r < image.height; ++r) {
+    for (int c = 0; c < image.width; ++c) {
+      const std::uint16_t px = image.at(c, r);
+      grid.occupancy[grid.index(c, image.height - 1 - r)] =
+          decode_occupancy(static_cast<double>(px) / image.max_value, px, s);
+    }
+  }
+
+  if (keys.has("elevation_image")) {
+    s.has_elevation = true;
+    s.min_height_m = keys.number("min_height");
+    s.max_height_m = keys.number("max_height");
+    const fs::path ele_path = keys.file("elevation_image");
+    const GrayImage ele = read_pgm(ele_path);
+    if (ele.width != image.width || ele.height != image.height) {
+      throw MapError(ele_path, "elevation image is " + std::to_string(ele.width) + "x" +
+                                   std::to_string(ele.height) + " but " + image_path.string() +
+                                   " is " + std::to_string(image.width) + "x" +
+                                   std::to_string(image.height));
+    }
+    for (int r = 0; r < ele.height; ++r) {
+      for (int c = 0; c < ele.width; ++c) {
+        const double v = static_cast<double>(ele.at(c, r)) / ele.max_value;
+        const double occ = s.negate ? v : 1.0 - v;
+        grid.elevation_m[grid.index(c, ele.height - 1 - r)] =
+            static_cast<float>(s.min_height_m + occ * (s.max_height_m - s.min_height_m));
+      }
+    }
+  } else if (keys.has("min_height") || keys.has("max_height")) {
+    throw MapError(yaml_path, "'min_height'/'max_height' given without 'elevation_image'");
+  }
+
+  if (keys.has("octomap_file")) {
+    if (keys.has("binary")) s.binary_octomap = keys.flag("binary");
+    if (options.octomap) {
+      const fs::path octo = keys.file("octomap_file");
+      std::error_code ec;
+      if (!fs::exists(octo, ec)) {
+        throw MapError(yaml_path, "its octomap_file '" + octo.string() + "' does not exist");
+      }
+      map.octree = load_octree(octo);
+    }
+  }
+  return map;
+}
+
+void save_map(const Map& map, const fs::path& yaml_path) {
+  const ElevationGrid& grid = map.grid;
+  const GridGeometry& g = grid.geometry;
+  const std::string stem = yaml_path.stem().string();
+  const fs::path dir = yaml_path.parent_path();
+  const std::string image_name = stem + ".pgm";
+  const std::string ele_name = stem + "_ele.pgm";
+  const std::string octo_name = stem + (map.source.binary_octomap ? "_octo.bt" : "_octo.ot");
+
+  GrayImage occ{g.width, g.height, 255, std::vector<std::uint16_t>(g.cells())};
+  GrayImage ele{g.width, g.height, 255, std::vector<std::uint16_t>(g.cells())};
+  float zmin = std::numeric_limits<float>::infinity();
+  float zmax = -zmin;
+  for (const float z : grid.elevation_m) {
+    if (std::isfinite(z)) {
+      zmin = std::min(zmin, z);
+      zmax = std::max(zmax, z);
+    }
+  }
+  if (!(zmin <= zmax)) zmin = zmax = 0.0F;
+  const double span = static_cast<double>(zmax) - zmin;
+  for (int r = 0; r < g.height; ++r) {
+    for (int c = 0; c < g.width; ++c) {
+      const std::size_t i = grid.index(c, r);
+      const std::size_t px = static_cast<std::size_t>(g.height - 1 - r) * g.width + c;
+      const std::int8_t o = grid.occupancy[i];
+      occ.pixels[px] = o == kUnknown ? 205 : (o >= 50 ? 0 : 254);
+      const float z = grid.elevation_m[i];
+      // z = min + (1 - v) (max - min), so v = 1 - (z - min) / (max - min).
+      const double v = span > 0.0 && std::isfinite(z) ? 1.0 - (z - zmin) / span : 1.0;
+      ele.pixels[px] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    }
+  }
+  write_pgm(dir / image_name, occ);
+  write_pgm(dir / ele_name, ele);
+  if (map.octree) {
+    const fs::path octo = dir / octo_name;
+    const bool ok = map.source.binary_octomap ? map.octree->writeBinaryConst(octo.string())
+                                              : map.octree->write(octo.string());
+    if (!ok) throw MapError(octo, "cannot write the OctoMap");
+  }
+  std::ofstream out(yaml_path);
+  if (!out) throw MapError(yaml_path, "cannot open for writing");
+  out.precision(9);
+  out << "image: " << image_name << "\n"
+      << "mode: trinary\n"
+      << "resolution: " << g.resolution_m << "\n"
+      << "origin: [" << g.origin_x_m << ", " << g.origin_y_m << ", " << g.origin_yaw_rad << "]\n"
+      << "negate: 0\n"
+      << "occupied_thresh: 0.65\n"
+      // 205 decodes to occupancy 0.196, just above this: unknown stays unknown.
+      << "free_thresh: 0.196\n"
+      << "#  elevation layer\n"
+      << "elevation_image: " << ele_name << "\n"
+      << "min_height: " << zmin << "\n"
+      << "max_height: " << zmax << "\n";
+  if (map.octree) {
+    out << "#  octomap\n"
+        << "octomap_file: " << octo_name << "\n"
+        << "binary: " << (map.source.binary_octomap ? "true" : "false") << "\n";
+  }
+  if (!out) throw MapError(yaml_path, "write failed");
+}
+
+}  // namespace incline::mapping

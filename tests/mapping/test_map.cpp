@@ -1,0 +1,281 @@
+// The extended_map_server format: the paper's maps decode to their known
+// facts, incline's own maps round-trip, and bad files are clear errors.
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+#include <unistd.h>
+
+#include "incline/mapping/map.hpp"
+#include "incline/mapping/octree_io.hpp"
+#include "incline/mapping/pgm.hpp"
+#include "test_maps.hpp"
+
+namespace incline::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path shared(const std::string& rel) { return fs::path(INCLINE_SHARED_DATA_DIR) / rel; }
+
+std::pair<float, float> elevation_range(const Map& m) {
+  const auto [lo, hi] = std::minmax_element(m.grid.elevation_m.begin(), m.grid.elevation_m.end());
+  return {*lo, *hi};
+}
+
+/// The most common elevation, to 1 cm.
+double dominant_elevation(const Map& m) {
+  std::map<long, int> counts;
+  for (const float z : m.grid.elevation_m) ++counts[std::lround(z * 100.0F)];
+  const long cm = std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
+                    return a.second < b.second;
+                  })->first;
+  return static_cast<double>(cm) / 100.0;
+}
+
+struct SharedMapFacts {
+  std::string yaml;
+  int width, height;
+  double origin_x, origin_y;
+  std::size_t octree_nodes;
+};
+
+class SharedMap : public ::testing::TestWithParam<SharedMapFacts> {};
+
+// Facts from ../shared/reference/mh_amcl_upstream.md, section 7.
+TEST_P(SharedMap, DecodesToItsKnownFacts) {
+  const SharedMapFacts& f = GetParam();
+  if (!fs::exists(shared(f.yaml))) GTEST_SKIP() << "shared data absent: " << shared(f.yaml);
+  const Map m = load_map(shared(f.yaml));
+  const GridGeometry& g = m.grid.geometry;
+  EXPECT_EQ(g.width, f.width);
+  EXPECT_EQ(g.height, f.height);
+  EXPECT_DOUBLE_EQ(g.resolution_m, 0.1);
+  EXPECT_DOUBLE_EQ(g.origin_x_m, f.origin_x);
+  EXPECT_DOUBLE_EQ(g.origin_y_m, f.origin_y);
+  // The elevation spans min_height..max_height within one 8-bit step.
+  const double step = (m.source.max_height_m - m.source.min_height_m) / 255.0 + 1e-6;
+  const auto [lo, hi] = elevation_range(m);
+  EXPECT_NEAR(lo, m.source.min_height_m, step);
+  EXPECT_NEAR(hi, m.source.max_height_m, step);
+  // The ground floor of every shipped 3D map is at about z = 0.
+  EXPECT_NEAR(dominant_elevation(m), 0.0, 0.05);
+  ASSERT_NE(m.octree, nullptr);
+  EXPECT_DOUBLE_EQ(m.octree->getResolution(), 0.1);
+  EXPECT_EQ(m.octree->size(), f.octree_nodes);
+  // The maps are centred on (0, 0): the centre cell is on the map.
+  EXPECT_NE(m.grid.ground_at(0.05, 0.05).status, GroundStatus::kOffMap);
+  EXPECT_EQ(m.grid.ground_at(f.origin_x - 0.05, 0.0).status, GroundStatus::kOffMap);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PaperMaps, SharedMap,
+    ::testing::Values(SharedMapFacts{"maps/home.yaml", 240, 300, -12, -15, 166408},
+                      SharedMapFacts{"maps/uneven_floor.yaml", 190, 170, -9.5, -8.5, 46981},
+                      SharedMapFacts{"maps/house_uneven.yaml", 300, 520, -15, -26, 505743}),
+    [](const ::testing::TestParamInfo<SharedMapFacts>& p) {
+      return fs::path(p.param.yaml).stem().string();
+    });
+
+TEST(SharedMapHome, IsFlat) {
+  if (!fs::exists(shared("maps/home.yaml"))) GTEST_SKIP() << "shared data absent";
+  const Map m = load_map(shared("maps/home.yaml"));
+  const auto [lo, hi] = elevation_range(m);
+  EXPECT_GE(lo, -0.0101F);
+  EXPECT_LE(hi, 0.0001F);
+}
+
+TEST(SharedMapSimpleUnevenHouse, LoadsWithoutItsMissingOctomap) {
+  const fs::path yaml = shared("maps/simple_uneven_house.yaml");
+  if (!fs::exists(yaml)) GTEST_SKIP() << "shared data absent";
+  try {
+    (void)load_map(yaml);
+    FAIL() << "expected an error for the absent OctoMap";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("simple_uneven_house_octo.ot"), std::string::npos);
+  }
+  MapLoadOptions no_octomap;
+  no_octomap.octomap = false;
+  const Map m = load_map(yaml, no_octomap);
+  EXPECT_EQ(m.grid.geometry.width, 780);
+  EXPECT_EQ(m.grid.geometry.height, 780);
+  EXPECT_EQ(m.octree, nullptr);
+  const auto [lo, hi] = elevation_range(m);
+  EXPECT_NEAR(lo, -2.61, 0.03);
+  EXPECT_NEAR(hi, 3.09, 0.03);
+}
+
+class MapFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("incline_map_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+    return dir_ / name;
+  }
+  /// A 4 x 2 PGM with the given pixels (top row first).
+  fs::path pgm(const std::string& name, std::vector<std::uint16_t> px, int w = 4, int h = 2) const {
+    write_pgm(dir_ / name, GrayImage{w, h, 255, std::move(px)});
+    return dir_ / name;
+  }
+  static std::string yaml(const std::string& extra = "") {
+    return "image: occ.pgm\nresolution: 0.5\norigin: [100.0, 50.0, 0.0]\nnegate: 0\n"
+           "occupied_thresh: 0.65\nfree_thresh: 0.25\n" +
+           extra;
+  }
+  void expect_error(const fs::path& p, const std::string& what) const {
+    try {
+      (void)load_map(p);
+      ADD_FAILURE() << "expected an error loading " << p;
+    } catch (const MapError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+  fs::path dir_;
+};
+
+TEST_F(MapFiles, DecodesTrinaryScaleRawAndNegate) {
+  // Pixels: white, black, mid-grey (unknown in trinary), light grey.
+  pgm("occ.pgm", {254, 0, 128, 200, 254, 254, 254, 254});
+  Map m = load_map(write("t.yaml", yaml()));
+  // Top image row is the highest y: grid row 1.
+  const ElevationGrid& g = m.grid;
+  EXPECT_EQ(g.occupancy[g.index(0, 1)], kFree);
+  EXPECT_EQ(g.occupancy[g.index(1, 1)], kOccupied);
+  EXPECT_EQ(g.occupancy[g.index(2, 1)], kUnknown);
+  EXPECT_EQ(g.occupancy[g.index(3, 1)], kFree);  // occ = 0.216 < 0.25
+  m = load_map(write("s.yaml", yaml("mode: scale\n")));
+  // occ = 1 - 128/255 = 0.498: (0.498 - 0.25) / 0.4 * 100 = 62.
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(2, 1)], 62);
+  m = load_map(write("n.yaml",
+                     "image: occ.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"));
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(0, 1)], kOccupied);
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(1, 1)], kFree);
+  pgm("raw.pgm", {0, 50, 100, 101, 0, 0, 0, 0});
+  m = load_map(write("r.yaml",
+                     "image: raw.pgm\nmode: raw\nresolution: 0.5\norigin: [0, 0, 0]\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"));
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(1, 1)], 50);
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(3, 1)], kUnknown);
+}
+
+TEST_F(MapFiles, ElevationDecodingAndLookupAtAnyOrigin) {
+  pgm("occ.pgm", {254, 254, 254, 0, 254, 254, 128, 254});
+  pgm("ele.pgm", {255, 0, 51, 0, 255, 255, 255, 255});  // darker is higher
+  const Map m = load_map(
+      write("e.yaml", yaml("elevation_image: ele.pgm\nmin_height: -1.0\nmax_height: 4.0\n")));
+  const ElevationGrid& g = m.grid;
+  // Cell (1, 1) (pixel column 1, top row) spans x 100.5..101, y 50.5..51.
+  const GroundHeight top = g.ground_at(100.7, 50.9);
+  EXPECT_EQ(top.status, GroundStatus::kTraversable);
+  EXPECT_FLOAT_EQ(top.z_m, 4.0F);
+  EXPECT_FLOAT_EQ(g.ground_at(100.2, 50.7).z_m, -1.0F);
+  EXPECT_NEAR(g.ground_at(101.2, 50.7).z_m, -1.0 + 0.8 * 5.0, 1e-5);
+  EXPECT_EQ(g.ground_at(101.7, 50.7).status, GroundStatus::kNotTraversable);  // occupied
+  EXPECT_EQ(g.ground_at(101.2, 50.2).status, GroundStatus::kNotTraversable);  // unknown
+  EXPECT_EQ(g.ground_at(0.0, 0.0).status, GroundStatus::kOffMap);  // upstream would look here
+  EXPECT_EQ(g.ground_at(99.99, 50.2).status, GroundStatus::kOffMap);
+  EXPECT_EQ(g.ground_at(102.01, 50.2).status, GroundStatus::kOffMap);
+  EXPECT_TRUE(std::isnan(g.ground_at(102.01, 50.2).z_m));
+}
+
+TEST_F(MapFiles, RoundTripKeepsLayersWithinOneStep) {
+  Map m;
+  GridGeometry& geo = m.grid.geometry;
+  geo = GridGeometry{0.1, -3.2, 7.5, 0.0, 40, 30};
+  m.grid.elevation_m.resize(geo.cells());
+  m.grid.occupancy.resize(geo.cells());
+  for (int r = 0; r < geo.height; ++r) {
+    for (int c = 0; c < geo.width; ++c) {
+      m.grid.elevation_m[m.grid.index(c, r)] = 0.05F * static_cast<float>(c) - 0.5F;
+      m.grid.occupancy[m.grid.index(c, r)] =
+          (c + r) % 7 == 0 ? kOccupied : (r == 3 ? kUnknown : kFree);
+    }
+  }
+  m.octree = incline::testing::tree_with([](octomap::OcTree& t) {
+    add_box(t, {-3.0, 7.5, 0.0}, {-1.0, 9.0, 1.0});
+  });
+  save_map(m, dir_ / "saved.yaml");
+  for (const char* f : {"saved.yaml", "saved.pgm", "saved_ele.pgm", "saved_octo.ot"}) {
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  }
+  const Map back = load_map(dir_ / "saved.yaml");
+  ASSERT_EQ(back.grid.geometry.width, 40);
+  ASSERT_EQ(back.grid.geometry.height, 30);
+  EXPECT_DOUBLE_EQ(back.grid.geometry.origin_x_m, -3.2);
+  EXPECT_DOUBLE_EQ(back.grid.geometry.origin_y_m, 7.5);
+  const double step = (1.95 + 0.5) / 255.0;
+  for (std::size_t i = 0; i < geo.cells(); ++i) {
+    ASSERT_NEAR(back.grid.elevation_m[i], m.grid.elevation_m[i], step) << i;
+    ASSERT_EQ(back.grid.occupancy[i], m.grid.occupancy[i]) << i;
+  }
+  ASSERT_NE(back.octree, nullptr);
+  EXPECT_EQ(back.octree->size(), m.octree->size());
+}
+
+TEST_F(MapFiles, BadYamlKeys) {
+  pgm("occ.pgm", std::vector<std::uint16_t>(8, 254));
+  expect_error(write("unknown.yaml", yaml("colour: red\n")), "unknown key 'colour'");
+  expect_error(write("missing.yaml",
+                     "image: occ.pgm\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "missing key 'resolution'");
+  expect_error(write("type.yaml",
+                     "image: occ.pgm\nresolution: fine\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "key 'resolution' has the wrong type");
+  expect_error(write("origin.yaml",
+                     "image: occ.pgm\nresolution: 0.1\norigin: [0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "key 'origin' must be [x, y, yaw]");
+  expect_error(write("mode.yaml", yaml("mode: fancy\n")),
+               "key 'mode' must be trinary, scale or raw");
+  expect_error(write("negate.yaml",
+                     "image: occ.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 3\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "key 'negate' must be 0, 1, true or false");
+  expect_error(write("heights.yaml", yaml("min_height: 0\nmax_height: 1\n")),
+               "without 'elevation_image'");
+  expect_error(write("noheight.yaml", yaml("elevation_image: occ.pgm\n")),
+               "missing key 'min_height'");
+  expect_error(dir_ / "absent.yaml", "absent.yaml");
+}
+
+TEST_F(MapFiles, BadImages) {
+  pgm("occ.pgm", std::vector<std::uint16_t>(8, 254));
+  pgm("small_ele.pgm", std::vector<std::uint16_t>(6, 0), 3, 2);
+  expect_error(
+      write("size.yaml", yaml("elevation_image: small_ele.pgm\nmin_height: 0\nmax_height: 1\n")),
+      "elevation image is 3x2 but");
+  write("notpgm.png", "\x89PNG\r\n\x1a\n....");
+  expect_error(write("png.yaml",
+                     "image: notpgm.png\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "notpgm.png: not a PGM image");
+  write("cut.pgm", "P5\n4 2\n255\n\xfe\xfe");
+  expect_error(write("cut.yaml",
+                     "image: cut.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "cut.pgm: truncated PGM");
+  expect_error(write("gone.yaml",
+                     "image: gone.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "gone.pgm: file not found");
+  write("bad.ot", "# Octomap OcTree file\nid OcTree\nsize 3\nres 0.1\ndata\n\x01");
+  expect_error(write("octo.yaml", yaml("octomap_file: bad.ot\nbinary: false\n")),
+               "bad.ot: truncated");
+}
+
+}  // namespace
+}  // namespace incline::mapping
