@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "map_commands.hpp"
 #include "raycast_commands.hpp"
 
 int main(int argc, char** argv) {
@@ -14,6 +15,8 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   incline::cli::RaycastOptions raycast;
   incline::cli::add_raycast_commands(app, raycast, exit_code);
+  incline::cli::MapOptions map;
+  incline::cli::add_map_commands(app, map, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

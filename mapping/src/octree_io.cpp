@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <vector>
 
@@ -153,6 +154,19 @@ class NodeWalker {
   std::size_t pos_;
 };
 
+/// Points std::cerr at nothing while in scope. Map loading is not a hot path
+/// and runs before any worker threads print.
+class CerrSilencer {
+ public:
+  CerrSilencer() : saved_(std::cerr.rdbuf(nullptr)) {}
+  ~CerrSilencer() { std::cerr.rdbuf(saved_); }
+  CerrSilencer(const CerrSilencer&) = delete;
+  CerrSilencer& operator=(const CerrSilencer&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
+
 std::unique_ptr<octomap::OcTree> load_octomap_file(const fs::path& path) {
   const std::string bytes = read_file(path);
   const Header h = parse_header(path, bytes);
@@ -163,6 +177,9 @@ std::unique_ptr<octomap::OcTree> load_octomap_file(const fs::path& path) {
                              " nodes, the data holds " + std::to_string(nodes));
   }
   std::istringstream in(bytes);
+  // OctoMap's readers chat on std::cerr ("Reading octree type ..."); the data
+  // is already checked, so silence them for the read.
+  const CerrSilencer quiet;
   if (h.binary) {
     auto tree = std::make_unique<octomap::OcTree>(h.resolution);
     if (!tree->readBinary(in)) throw MapError(path, "OctoMap could not read the binary tree");

@@ -23,6 +23,15 @@ if(Python3_FOUND)
   set_tests_properties(cli.bench_json_keys PROPERTIES DEPENDS cli.bench_builtin)
 endif()
 
+get_filename_component(shared_maps "${PROJECT_SOURCE_DIR}/../shared/data/maps" ABSOLUTE)
+if(EXISTS ${shared_maps}/home.yaml AND Python3_FOUND)
+  add_test(NAME cli.map_info_home COMMAND ${cli} map info ${shared_maps}/home.yaml --json ${out}/info.json)
+  add_test(NAME cli.map_info_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/info.json
+            width height resolution_m origin elevation_min_m traversable_area_m2 octomap.nodes)
+  set_tests_properties(cli.map_info_json_keys PROPERTIES DEPENDS cli.map_info_home)
+endif()
+
 # Bad input: a clear message naming the file or option, and a non-zero exit.
 function(incline_cli_error name regex)
   add_test(NAME cli.error.${name} COMMAND ${cli} ${ARGN})
@@ -40,4 +49,5 @@ incline_cli_error(yaml_without_octomap "no_octomap\\.yaml: missing key 'octomap_
 incline_cli_error(garbage_map "garbage\\.ot: not an OctoMap file" raycast bench --map ${out}/garbage.ot)
 incline_cli_error(unknown_sensor "unknown sensor 'lidar9000'" raycast verify --map builtin --sensor lidar9000)
 incline_cli_error(unknown_backend "unknown backend 'optix'" raycast bench --map builtin --backends optix)
+incline_cli_error(map_info_bad_yaml "no_octomap\\.yaml: missing key 'origin'" map info ${out}/no_octomap.yaml)
 incline_cli_error(bad_max_range "--max-range must be > 0" raycast verify --map builtin --max-range -3)
