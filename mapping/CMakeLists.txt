@@ -2,5 +2,6 @@ incline_add_module(mapping
   src/octree_io.cpp
   src/builtin_map.cpp
   src/pgm.cpp
-  src/map.cpp)
+  src/map.cpp
+  src/elevation_builder.cpp)
 target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp)

@@ -1,0 +1,59 @@
+#pragma once
+/// \file
+/// Building maps from what users have: a point set voxelised into an OcTree,
+/// and the elevation grid flood-filled over that OcTree from a seed (paper,
+/// section "Map representation").
+
+#include <memory>
+#include <optional>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "incline/mapping/map.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace incline::mapping {
+
+/// Marks occupied, at `resolution_m`, every voxel holding a finite point
+/// (NaN and inf points are skipped), then prunes. Throws
+/// std::invalid_argument when no point is finite or the resolution is not > 0.
+std::unique_ptr<octomap::OcTree> octree_from_points(std::span<const Eigen::Vector3f> points,
+                                                    double resolution_m);
+
+/// Parameters of the elevation flood fill.
+struct ElevationBuildParams {
+  /// Start of the fill (map frame). Without z the lowest ground under (x, y)
+  /// with `robot_height_m` of headroom is taken; with z, the highest ground at
+  /// or below z (to pick the level in multi-level places).
+  double seed_x_m{0.0};
+  double seed_y_m{0.0};
+  std::optional<double> seed_z_m;
+  /// Largest ground height change between neighbouring cells that the robot
+  /// climbs: one voxel of 0.1 m plus margin, so 0.1 m voxel ramps are climbed
+  /// and kerbs and walls are not.
+  double step_m{0.15};
+  /// Obstacles are what rises above the ground between `clearance_m` and
+  /// `robot_height_m` (a robot passes under anything higher).
+  double clearance_m{0.1};
+  double robot_height_m{1.0};
+};
+
+/// Flood-fills the ground of `tree` from the seed. Grid cells are the tree's
+/// voxel columns over the bounding box of its occupied voxels. A neighbour
+/// cell is accepted when it has a ground surface (the top of an occupied
+/// voxel with free space above) within `step_m` of the current cell's; it is
+/// an obstacle (occupied, with the elevation of its ground, and the fill goes
+/// on under it) when something occupied rises into [ground + clearance,
+/// ground + robot height]; a column that is solid at the current level (a
+/// wall) is an obstacle at the current elevation where the fill stops.
+/// Obstacles never change elevation. Cells the fill does
+/// not reach are unknown (NaN elevation, occupancy kUnknown). Throws
+/// std::invalid_argument naming the seed when it is off the map, has no
+/// ground, or stands inside an obstacle.
+ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params);
+
+}  // namespace incline::mapping

@@ -1,0 +1,209 @@
+#include "incline/mapping/elevation_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <octomap/OcTree.h>
+
+namespace incline::mapping {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+/// The occupied finest-level z keys of every (x, y) column, sorted.
+struct Columns {
+  int kx0{0}, ky0{0}, width{0}, height{0};
+  std::vector<std::vector<int>> z;  ///< per cell, occupied z keys ascending
+
+  [[nodiscard]] const std::vector<int>& at(int col, int row) const {
+    return z[static_cast<std::size_t>(row) * static_cast<std::size_t>(width) +
+             static_cast<std::size_t>(col)];
+  }
+};
+
+Columns columns_of(const octomap::OcTree& tree) {
+  const int depth = static_cast<int>(tree.getTreeDepth());
+  struct Leaf {
+    octomap::OcTreeKey lo;
+    int size;
+  };
+  std::vector<Leaf> leaves;
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = std::numeric_limits<int>::min(), y1 = x1;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const int size = 1 << (depth - static_cast<int>(it.getDepth()));
+    const double offset = 0.5 * (size - 1) * tree.getResolution();
+    const octomap::point3d c = it.getCoordinate();
+    octomap::OcTreeKey lo;
+    for (unsigned a = 0; a < 3; ++a) lo[a] = tree.coordToKey(static_cast<double>(c(a)) - offset);
+    leaves.push_back({lo, size});
+    x0 = std::min(x0, static_cast<int>(lo[0]));
+    y0 = std::min(y0, static_cast<int>(lo[1]));
+    x1 = std::max(x1, static_cast<int>(lo[0]) + size - 1);
+    y1 = std::max(y1, static_cast<int>(lo[1]) + size - 1);
+  }
+  Columns cols;
+  if (leaves.empty()) return cols;
+  cols.kx0 = x0;
+  cols.ky0 = y0;
+  cols.width = x1 - x0 + 1;
+  cols.height = y1 - y0 + 1;
+  cols.z.resize(static_cast<std::size_t>(cols.width) * static_cast<std::size_t>(cols.height));
+  for (const Leaf& l : leaves) {
+    for (int dx = 0; dx < l.size; ++dx) {
+      for (int dy = 0; dy < l.size; ++dy) {
+        auto& column = cols.z[static_cast<std::size_t>(l.lo[1] - y0 + dy) * cols.width +
+                              static_cast<std::size_t>(l.lo[0] - x0 + dx)];
+        for (int dz = 0; dz < l.size; ++dz) column.push_back(l.lo[2] + dz);
+      }
+    }
+  }
+  for (auto& column : cols.z) std::sort(column.begin(), column.end());
+  return cols;
+}
+
+}  // namespace
+
+std::unique_ptr<octomap::OcTree> octree_from_points(std::span<const Eigen::Vector3f> points,
+                                                    double resolution_m) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    throw std::invalid_argument("octree_from_points: resolution must be > 0");
+  }
+  auto tree = std::make_unique<octomap::OcTree>(resolution_m);
+  std::size_t used = 0;
+  for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) continue;
+    octomap::OcTreeKey key;
+    if (!tree->coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), key)) continue;
+    tree->updateNode(key, true, /*lazy_eval=*/true);
+    ++used;
+  }
+  if (used == 0) {
+    throw std::invalid_argument("octree_from_points: the point cloud has no finite points");
+  }
+  tree->updateInnerOccupancy();
+  tree->toMaxLikelihood();
+  tree->prune();
+  return tree;
+}
+
+ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& p) {
+  if (!(p.step_m > 0.0) || !(p.clearance_m >= 0.0) || !(p.robot_height_m > p.clearance_m)) {
+    throw std::invalid_argument("elevation build: need step > 0 and 0 <= clearance < robot height");
+  }
+  const double res = tree.getResolution();
+  const Columns cols = columns_of(tree);
+  if (cols.z.empty())
+    throw std::invalid_argument("elevation build: the map has no occupied voxels");
+
+  ElevationGrid grid;
+  GridGeometry& g = grid.geometry;
+  g.resolution_m = res;
+  g.origin_x_m = tree.keyToCoord(static_cast<octomap::key_type>(cols.kx0)) - 0.5 * res;
+  g.origin_y_m = tree.keyToCoord(static_cast<octomap::key_type>(cols.ky0)) - 0.5 * res;
+  g.width = cols.width;
+  g.height = cols.height;
+  grid.elevation_m.assign(g.cells(), kNaN);
+  grid.occupancy.assign(g.cells(), kUnknown);
+
+  const octomap::key_type zero = tree.coordToKey(0.0);
+  // Height of the top face of occupied voxel key z.
+  auto top_of = [&](int z) { return (z - static_cast<int>(zero) + 1) * res; };
+  // Ground surfaces of a column: occupied voxels with a free voxel above.
+  auto is_top = [](const std::vector<int>& c, std::size_t i) {
+    return i + 1 == c.size() || c[i + 1] != c[i] + 1;
+  };
+  // Anything occupied with its centre in (h + clearance, h + robot height]?
+  auto obstructed = [&](const std::vector<int>& c, double h) {
+    for (const int z : c) {
+      const double centre = top_of(z) - 0.5 * res;
+      if (centre > h + p.clearance_m && centre <= h + p.robot_height_m) return true;
+    }
+    return false;
+  };
+
+  int seed_col = 0;
+  int seed_row = 0;
+  if (!g.cell_of(p.seed_x_m, p.seed_y_m, seed_col, seed_row)) {
+    std::ostringstream msg;
+    msg << "seed (" << p.seed_x_m << ", " << p.seed_y_m << ") is off the map (x " << g.origin_x_m
+        << " .. " << g.origin_x_m + g.width * res << ", y " << g.origin_y_m << " .. "
+        << g.origin_y_m + g.height * res << ")";
+    throw std::invalid_argument(msg.str());
+  }
+  const std::vector<int>& seed_column = cols.at(seed_col, seed_row);
+  std::optional<double> seed_ground;
+  for (std::size_t i = 0; i < seed_column.size(); ++i) {
+    if (!is_top(seed_column, i)) continue;
+    const double h = top_of(seed_column[i]);
+    if (p.seed_z_m) {
+      if (h <= *p.seed_z_m + 0.5 * res) seed_ground = h;  // the highest at or below z
+    } else {
+      const bool headroom =
+          i + 1 == seed_column.size() || top_of(seed_column[i + 1]) - res - h >= p.robot_height_m;
+      if (headroom) {
+        seed_ground = h;  // the lowest with headroom
+        break;
+      }
+    }
+  }
+  if (!seed_ground) {
+    throw std::invalid_argument("seed (" + std::to_string(p.seed_x_m) + ", " +
+                                std::to_string(p.seed_y_m) + ") has no ground to stand on");
+  }
+  if (obstructed(seed_column, *seed_ground)) {
+    throw std::invalid_argument("seed (" + std::to_string(p.seed_x_m) + ", " +
+                                std::to_string(p.seed_y_m) + ") is inside an obstacle");
+  }
+
+  std::deque<std::pair<int, int>> queue;
+  // A cell with ground keeps the fill going, obstacle above it or not (the
+  // ground runs on under a table); a solid column (a wall) stops it.
+  auto settle = [&](int col, int row, double h, bool obstacle, bool expand) {
+    const std::size_t i = grid.index(col, row);
+    grid.elevation_m[i] = static_cast<float>(h);
+    grid.occupancy[i] = obstacle ? kOccupied : kFree;
+    if (expand) queue.emplace_back(col, row);
+  };
+  settle(seed_col, seed_row, *seed_ground, false, true);
+  constexpr int kDx[4] = {1, -1, 0, 0};
+  constexpr int kDy[4] = {0, 0, 1, -1};
+  while (!queue.empty()) {
+    const auto [col, row] = queue.front();
+    queue.pop_front();
+    const double h = grid.elevation_m[grid.index(col, row)];
+    for (int k = 0; k < 4; ++k) {
+      const int nc = col + kDx[k];
+      const int nr = row + kDy[k];
+      if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+      if (grid.occupancy[grid.index(nc, nr)] != kUnknown) continue;
+      const std::vector<int>& column = cols.at(nc, nr);
+      // The ground within a step of ours, nearest in height.
+      std::optional<double> ground;
+      for (std::size_t i = 0; i < column.size(); ++i) {
+        if (!is_top(column, i)) continue;
+        const double t = top_of(column[i]);
+        if (std::abs(t - h) <= p.step_m && (!ground || std::abs(t - h) < std::abs(*ground - h))) {
+          ground = t;
+        }
+      }
+      if (ground) {
+        settle(nc, nr, *ground, obstructed(column, *ground), true);
+        continue;
+      }
+      // No ground here, but something solid at our level: a wall's foot.
+      const bool solid = std::any_of(column.begin(), column.end(), [&](int z) {
+        const double top = top_of(z);
+        return top > h - p.step_m && top - res < h + p.robot_height_m;
+      });
+      if (solid) settle(nc, nr, h, true, false);
+    }
+  }
+  return grid;
+}
+
+}  // namespace incline::mapping
