@@ -10,6 +10,7 @@ packages=(
   liboctomap-dev       # raycast + mapping: OctoMap reference backend and map files
   libtbb-dev           # raycast: batch parallelism
   libyaml-cpp-dev      # mapping: map YAML files
+  libassimp-dev        # mapping: meshes (DAE, OBJ, STL, PLY) to build maps from
   libcli11-dev         # bindings: the incline CLI
   nlohmann-json3-dev   # bindings: JSON reports
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks

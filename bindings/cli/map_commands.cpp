@@ -1,5 +1,6 @@
 #include "map_commands.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,7 +9,10 @@
 #include <octomap/OcTree.h>
 #include <nlohmann/json.hpp>
 
+#include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/map.hpp"
+#include "incline/mapping/map_compare.hpp"
+#include "incline/mapping/point_source.hpp"
 
 namespace incline::cli {
 namespace {
@@ -80,15 +84,106 @@ int run_info(const MapOptions& o) {
   return 0;
 }
 
+void write_json(const std::string& path, const json& j) {
+  if (path.empty()) return;
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << j.dump(2) << "\n";
+}
+
+int run_build(const MapOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  if (o.seed.size() != 2 && o.seed.size() != 3) {
+    throw std::invalid_argument("--seed must be X,Y or X,Y,Z");
+  }
+  if (!(o.resolution_m > 0.0)) throw std::invalid_argument("--resolution must be > 0");
+  if (o.out.size() < 6 || o.out.substr(o.out.size() - 5) != ".yaml") {
+    throw std::invalid_argument("--out must name a .yaml file");
+  }
+  const auto t0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  std::cerr << "[1/4] reading " << o.input << " ...\n";
+  const auto points = mapping::load_points(o.input, o.resolution_m);
+  std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
+  std::cerr << "[2/4] voxelising at " << o.resolution_m << " m ...\n";
+  mapping::Map map;
+  map.octree = mapping::octree_from_points(points, o.resolution_m);
+  std::cerr << "      " << map.octree->size() << " octree nodes (" << elapsed() << " s)\n";
+  std::cerr << "[3/4] flood-filling the elevation from the seed ...\n";
+  mapping::ElevationBuildParams params;
+  params.seed_x_m = o.seed[0];
+  params.seed_y_m = o.seed[1];
+  if (o.seed.size() == 3) params.seed_z_m = o.seed[2];
+  params.step_m = o.step_m;
+  params.clearance_m = o.clearance_m;
+  params.robot_height_m = o.robot_height_m;
+  const mapping::SurfaceHeights surface(points, *map.octree);
+  map.grid = mapping::build_elevation(*map.octree, params, &surface);
+  std::cerr << "      " << elapsed() << " s\n";
+  std::cerr << "[4/4] writing " << o.out << " ...\n";
+  mapping::save_map(map, o.out);
+  std::printf("built %s in %.1f s\n", o.out.c_str(), elapsed());
+  return 0;
+}
+
+int run_compare(const MapOptions& o) {
+  mapping::MapLoadOptions no_octomap;
+  no_octomap.octomap = false;
+  const mapping::Map built = mapping::load_map(o.map, no_octomap);
+  const mapping::Map reference = mapping::load_map(o.reference, no_octomap);
+  const mapping::MapComparison c = mapping::compare_maps(built.grid, reference.grid);
+  const json j{{"map", o.map},
+               {"reference", o.reference},
+               {"common_traversable_cells", c.common_traversable},
+               {"elevation_diff_median_m", c.elevation_diff_median_m},
+               {"elevation_diff_p95_m", c.elevation_diff_p95_m},
+               {"traversable_iou", c.traversable_iou},
+               {"occupied_f1", c.occupied_f1},
+               {"occupied_precision", c.occupied_precision},
+               {"occupied_recall", c.occupied_recall}};
+  std::printf(
+      "elevation |dz|  median %.3f m, p95 %.3f m over %zu common traversable cells\n"
+      "traversable IoU %.3f\noccupied F1     %.3f (precision %.3f, recall %.3f; one-cell "
+      "tolerance)\n",
+      c.elevation_diff_median_m, c.elevation_diff_p95_m, c.common_traversable, c.traversable_iou,
+      c.occupied_f1, c.occupied_precision, c.occupied_recall);
+  write_json(o.json_out, j);
+  return 0;
+}
+
 }  // namespace
 
 void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
-  CLI::App* map = app.add_subcommand("map", "maps: inspect (build and render are coming)");
+  CLI::App* map = app.add_subcommand("map", "maps: inspect, build, compare");
   map->require_subcommand(1);
   CLI::App* info = map->add_subcommand("info", "sizes, extent, elevation range, OctoMap of a map");
   info->add_option("map", o.map, "map YAML")->required();
   info->add_option("--json", o.json_out, "write the facts as JSON to this file");
   info->callback([&] { exit_code = run_info(o); });
+
+  CLI::App* build = map->add_subcommand("build", "build OctoMap + elevation map from a mesh");
+  build->add_option("--input", o.input, "mesh: .dae .obj .stl .ply")->required();
+  build->add_option("--resolution", o.resolution_m, "voxel and cell size, metres")
+      ->capture_default_str();
+  build->add_option("--seed", o.seed, "where the flood fill starts: X,Y[,Z]")
+      ->delimiter(',')
+      ->required();
+  build->add_option("--step", o.step_m, "largest climbable height change between cells, m")
+      ->capture_default_str();
+  build->add_option("--clearance", o.clearance_m, "obstacles start this high above the ground, m")
+      ->capture_default_str();
+  build->add_option("--robot-height", o.robot_height_m, "... and end this high, m")
+      ->capture_default_str();
+  build->add_option("--out", o.out, "PATH.yaml (also PATH.pgm, PATH_ele.pgm, PATH_octo.ot)")
+      ->required();
+  build->callback([&] { exit_code = run_build(o); });
+
+  CLI::App* compare = map->add_subcommand(
+      "compare", "elevation, traversability and obstacles against a reference map");
+  compare->add_option("map", o.map, "map YAML to judge")->required();
+  compare->add_option("reference", o.reference, "reference map YAML")->required();
+  compare->add_option("--json", o.json_out, "write the figures as JSON to this file");
+  compare->callback([&] { exit_code = run_compare(o); });
 }
 
 }  // namespace incline::cli

@@ -2,6 +2,7 @@
 // `incline map ...`.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +12,16 @@ namespace incline::cli {
 struct MapOptions {
   std::string map;
   std::string json_out;
+  // build
+  std::string input;
+  double resolution_m{0.1};
+  std::vector<double> seed;  ///< x, y[, z]
+  double step_m{0.15};
+  double clearance_m{0.1};
+  double robot_height_m{1.0};
+  std::string out;
+  // compare
+  std::string reference;
 };
 
 /// Adds the `map` command group to `app`; the chosen command sets `exit_code`.

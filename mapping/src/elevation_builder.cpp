@@ -91,7 +91,30 @@ std::unique_ptr<octomap::OcTree> octree_from_points(std::span<const Eigen::Vecto
   return tree;
 }
 
-ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& p) {
+SurfaceHeights::SurfaceHeights(std::span<const Eigen::Vector3f> points,
+                               const octomap::OcTree& tree) {
+  for (const Eigen::Vector3f& q : points) {
+    octomap::OcTreeKey k;
+    if (!q.allFinite() || !tree.coordToKeyChecked(octomap::point3d(q.x(), q.y(), q.z()), k))
+      continue;
+    const std::uint64_t packed = static_cast<std::uint64_t>(k[0]) |
+                                 (static_cast<std::uint64_t>(k[1]) << 16U) |
+                                 (static_cast<std::uint64_t>(k[2]) << 32U);
+    auto [it, inserted] = max_z_.try_emplace(packed, q.z());
+    if (!inserted) it->second = std::max(it->second, q.z());
+  }
+}
+
+std::optional<double> SurfaceHeights::top(unsigned kx, unsigned ky, unsigned kz) const {
+  const auto it =
+      max_z_.find(static_cast<std::uint64_t>(kx) | (static_cast<std::uint64_t>(ky) << 16U) |
+                  (static_cast<std::uint64_t>(kz) << 32U));
+  if (it == max_z_.end()) return std::nullopt;
+  return static_cast<double>(it->second);
+}
+
+ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& p,
+                              const SurfaceHeights* surface) {
   if (!(p.step_m > 0.0) || !(p.clearance_m >= 0.0) || !(p.robot_height_m > p.clearance_m)) {
     throw std::invalid_argument("elevation build: need step > 0 and 0 <= clearance < robot height");
   }
@@ -113,6 +136,17 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
   const octomap::key_type zero = tree.coordToKey(0.0);
   // Height of the top face of occupied voxel key z.
   auto top_of = [&](int z) { return (z - static_cast<int>(zero) + 1) * res; };
+  // Where the ground of column (col, row) is when it stands on voxel z.
+  auto ground_of = [&](int col, int row, int z) {
+    if (surface != nullptr) {
+      if (const auto h =
+              surface->top(static_cast<unsigned>(cols.kx0 + col),
+                           static_cast<unsigned>(cols.ky0 + row), static_cast<unsigned>(z))) {
+        return *h;
+      }
+    }
+    return top_of(z);
+  };
   // Ground surfaces of a column: occupied voxels with a free voxel above.
   auto is_top = [](const std::vector<int>& c, std::size_t i) {
     return i + 1 == c.size() || c[i + 1] != c[i] + 1;
@@ -139,7 +173,7 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
   std::optional<double> seed_ground;
   for (std::size_t i = 0; i < seed_column.size(); ++i) {
     if (!is_top(seed_column, i)) continue;
-    const double h = top_of(seed_column[i]);
+    const double h = ground_of(seed_col, seed_row, seed_column[i]);
     if (p.seed_z_m) {
       if (h <= *p.seed_z_m + 0.5 * res) seed_ground = h;  // the highest at or below z
     } else {
@@ -186,7 +220,7 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
       std::optional<double> ground;
       for (std::size_t i = 0; i < column.size(); ++i) {
         if (!is_top(column, i)) continue;
-        const double t = top_of(column[i]);
+        const double t = ground_of(nc, nr, column[i]);
         if (std::abs(t - h) <= p.step_m && (!ground || std::abs(t - h) < std::abs(*ground - h))) {
           ground = t;
         }

@@ -1,12 +1,18 @@
 // The elevation flood fill on worlds built in code, with answers by hand.
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include "incline/mapping/elevation_builder.hpp"
+#include "incline/mapping/map_compare.hpp"
+#include "incline/mapping/octree_io.hpp"
+#include "incline/mapping/point_source.hpp"
 #include "test_maps.hpp"
 
 namespace incline::mapping {
@@ -131,6 +137,81 @@ TEST(OctreeFromPoints, VoxelisesFinitePointsAndRejectsEmptyClouds) {
   EXPECT_THROW((void)octree_from_points(none, 0.1), std::invalid_argument);
   const std::vector<Eigen::Vector3f> all_nan{{nan, nan, nan}};
   EXPECT_THROW((void)octree_from_points(all_nan, 0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incline::mapping
+
+namespace incline::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(SurfaceHeights, PlaceTheGroundInsideItsTopVoxel) {
+  // A floor sampled at z = 0.03: voxel top is 0.1, the surface 0.03.
+  std::vector<Eigen::Vector3f> points;
+  for (float x = -1.0F; x < 1.0F; x += 0.03F) {
+    for (float y = -1.0F; y < 1.0F; y += 0.03F) points.emplace_back(x, y, 0.03F);
+  }
+  const auto tree = octree_from_points(points, 0.1);
+  const SurfaceHeights surface(points, *tree);
+  const ElevationGrid coarse = build_elevation(*tree, {});
+  const ElevationGrid fine = build_elevation(*tree, {}, &surface);
+  EXPECT_NEAR(coarse.ground_at(0.25, 0.25).z_m, 0.1, 1e-6);
+  EXPECT_NEAR(fine.ground_at(0.25, 0.25).z_m, 0.03, 1e-6);
+}
+
+TEST(MeshSampling, ObjFloorAndBlockBecomeAMap) {
+  const fs::path dir = fs::temp_directory_path() / ("incline_mesh_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // A 4 x 4 m floor at z = 0 and a 1 m cube standing on it at (1..2, 1..2).
+  std::ofstream(dir / "world.obj")
+      << "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\n"
+         "v 1 1 0\nv 2 1 0\nv 2 2 0\nv 1 2 0\n"
+         "v 1 1 1\nv 2 1 1\nv 2 2 1\nv 1 2 1\n"
+         "f 1 2 3 4\n"
+         "f 5 6 10 9\nf 6 7 11 10\nf 7 8 12 11\nf 8 5 9 12\nf 9 10 11 12\n";
+  const auto points = load_points(dir / "world.obj", 0.1);
+  EXPECT_GT(points.size(), 4000U);
+  for (const auto& p : points) {
+    ASSERT_GE(p.z(), -1e-4F);
+    ASSERT_LE(p.z(), 1.0F + 1e-4F);
+  }
+  const auto tree = octree_from_points(points, 0.1);
+  const SurfaceHeights surface(points, *tree);
+  ElevationBuildParams params;
+  params.seed_x_m = -1.0;
+  params.seed_y_m = -1.0;
+  const ElevationGrid g = build_elevation(*tree, params, &surface);
+  EXPECT_EQ(g.ground_at(-1.0, 0.5).status, GroundStatus::kTraversable);
+  EXPECT_NEAR(g.ground_at(-1.0, 0.5).z_m, 0.0, 1e-4);
+  EXPECT_EQ(g.ground_at(1.05, 1.5).status, GroundStatus::kNotTraversable);  // the cube's side
+  EXPECT_THROW((void)load_points(dir / "absent.obj", 0.1), MapError);
+  std::ofstream(dir / "junk.stl") << "this is not a mesh";
+  EXPECT_THROW((void)load_points(dir / "junk.stl", 0.1), MapError);
+  EXPECT_THROW((void)load_points(dir / "cloud.xyz", 0.1), MapError);
+  fs::remove_all(dir);
+}
+
+// The paper's world, built at 0.1 m from the origin, against the paper's own
+// map (see the closing note of the maps issue for why occupied-cell F1 stays
+// below 0.8: trees and border lines in the paper's map are not in the mesh).
+TEST(PaperWorld, BuildsCloseToThePapersMap) {
+  const fs::path dae = fs::path(INCLINE_SHARED_DATA_DIR) / "worlds/simple_uneven_house.dae";
+  const fs::path yaml = fs::path(INCLINE_SHARED_DATA_DIR) / "maps/simple_uneven_house.yaml";
+  if (!fs::exists(dae) || !fs::exists(yaml)) GTEST_SKIP() << "shared data absent: " << dae;
+  const auto points = load_points(dae, 0.1);
+  const auto tree = octree_from_points(points, 0.1);
+  const SurfaceHeights surface(points, *tree);
+  const ElevationGrid built = build_elevation(*tree, {}, &surface);
+  MapLoadOptions no_octomap;
+  no_octomap.octomap = false;
+  const MapComparison c = compare_maps(built, load_map(yaml, no_octomap).grid);
+  EXPECT_LE(c.elevation_diff_median_m, 0.06);
+  EXPECT_LE(c.elevation_diff_p95_m, 0.15);
+  EXPECT_GE(c.traversable_iou, 0.90);
+  EXPECT_GE(c.occupied_precision, 0.95);
+  EXPECT_GE(c.occupied_f1, 0.70);  // measured 0.727; the bar of 0.8 is not met (see above)
 }
 
 }  // namespace

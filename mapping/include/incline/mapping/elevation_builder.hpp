@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <unordered_map>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,20 @@ struct ElevationBuildParams {
   double robot_height_m{1.0};
 };
 
+/// The highest point that fell in each voxel: places the ground inside its
+/// top voxel instead of at the voxel's top face (half a voxel too high on
+/// average).
+class SurfaceHeights {
+ public:
+  /// Keys `points` as `tree` would (its resolution).
+  SurfaceHeights(std::span<const Eigen::Vector3f> points, const octomap::OcTree& tree);
+  /// The highest point in voxel (kx, ky, kz), or nothing.
+  [[nodiscard]] std::optional<double> top(unsigned kx, unsigned ky, unsigned kz) const;
+
+ private:
+  std::unordered_map<std::uint64_t, float> max_z_;
+};
+
 /// Flood-fills the ground of `tree` from the seed. Grid cells are the tree's
 /// voxel columns over the bounding box of its occupied voxels. A neighbour
 /// cell is accepted when it has a ground surface (the top of an occupied
@@ -54,6 +69,9 @@ struct ElevationBuildParams {
 /// not reach are unknown (NaN elevation, occupancy kUnknown). Throws
 /// std::invalid_argument naming the seed when it is off the map, has no
 /// ground, or stands inside an obstacle.
-ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params);
+/// With `surface`, a ground voxel's height is the highest point in it
+/// rather than its top face.
+ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params,
+                              const SurfaceHeights* surface = nullptr);
 
 }  // namespace incline::mapping

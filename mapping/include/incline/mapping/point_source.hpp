@@ -1,0 +1,23 @@
+#pragma once
+/// \file
+/// Points from the files users have: triangle meshes (DAE, OBJ, STL, PLY via
+/// Assimp) sampled densely enough to mark every voxel their surface crosses.
+
+#include <filesystem>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace incline::mapping {
+
+/// Points on the surface of the mesh in `path`, no farther than `spacing_m`
+/// apart along any triangle edge (node transforms applied; COLLADA files keep
+/// their Z-up axes). Point and line primitives are kept as they are. Throws
+/// MapError naming the file when Assimp cannot read it or it has no geometry.
+std::vector<Eigen::Vector3f> sample_mesh(const std::filesystem::path& path, double spacing_m);
+
+/// The points to voxelise at `resolution_m` from `path`: a mesh is sampled at
+/// a third of the resolution. Throws MapError for an unsupported type.
+std::vector<Eigen::Vector3f> load_points(const std::filesystem::path& path, double resolution_m);
+
+}  // namespace incline::mapping

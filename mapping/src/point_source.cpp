@@ -1,0 +1,87 @@
+#include "incline/mapping/point_source.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+
+#include "incline/mapping/octree_io.hpp"
+
+namespace incline::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+Eigen::Vector3f to_eigen(const aiVector3D& v) { return {v.x, v.y, v.z}; }
+
+/// A barycentric grid over triangle (a, b, c), `n` steps along each edge.
+void sample_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+                     double spacing, std::vector<Eigen::Vector3f>& out) {
+  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n - i; ++j) {
+      const float u = static_cast<float>(i) / static_cast<float>(n);
+      const float v = static_cast<float>(j) / static_cast<float>(n);
+      out.push_back(a + u * (b - a) + v * (c - a));
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> sample_mesh(const fs::path& path, double spacing_m) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw MapError(path, "file not found");
+  if (!(spacing_m > 0.0)) throw MapError(path, "sampling spacing must be > 0");
+  Assimp::Importer importer;
+  // Keep COLLADA's Z-up coordinates instead of Assimp's Y-up convention.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene =
+      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                                           aiProcess_SortByPType);
+  if (scene == nullptr)
+    throw MapError(path, std::string("cannot read the mesh: ") + importer.GetErrorString());
+  std::vector<Eigen::Vector3f> points;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices == 3) {
+        sample_triangle(to_eigen(mesh->mVertices[face.mIndices[0]]),
+                        to_eigen(mesh->mVertices[face.mIndices[1]]),
+                        to_eigen(mesh->mVertices[face.mIndices[2]]), spacing_m, points);
+      } else if (face.mNumIndices == 2) {
+        const Eigen::Vector3f a = to_eigen(mesh->mVertices[face.mIndices[0]]);
+        const Eigen::Vector3f b = to_eigen(mesh->mVertices[face.mIndices[1]]);
+        sample_triangle(a, b, b, spacing_m, points);
+      } else if (face.mNumIndices == 1) {
+        points.push_back(to_eigen(mesh->mVertices[face.mIndices[0]]));
+      }
+    }
+    if (mesh->mNumFaces == 0) {  // a bare point cloud
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+        points.push_back(to_eigen(mesh->mVertices[v]));
+    }
+  }
+  if (points.empty()) throw MapError(path, "the file holds no geometry");
+  return points;
+}
+
+std::vector<Eigen::Vector3f> load_points(const fs::path& path, double resolution_m) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".dae" || ext == ".obj" || ext == ".stl" || ext == ".ply") {
+    return sample_mesh(path, resolution_m / 3.0);
+  }
+  throw MapError(path,
+                 "unsupported input type '" + ext +
+                     "' (meshes: .dae .obj .stl .ply; PCD point clouds are not supported yet)");
+}
+
+}  // namespace incline::mapping
