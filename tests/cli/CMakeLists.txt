@@ -50,4 +50,13 @@ incline_cli_error(garbage_map "garbage\\.ot: not an OctoMap file" raycast bench 
 incline_cli_error(unknown_sensor "unknown sensor 'lidar9000'" raycast verify --map builtin --sensor lidar9000)
 incline_cli_error(unknown_backend "unknown backend 'optix'" raycast bench --map builtin --backends optix)
 incline_cli_error(map_info_bad_yaml "no_octomap\\.yaml: missing key 'origin'" map info ${out}/no_octomap.yaml)
+file(WRITE ${out}/floor.obj "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\nf 1 2 3 4\n")
+add_test(NAME cli.map_build_floor
+  COMMAND ${cli} map build --input ${out}/floor.obj --resolution 0.1 --seed 0,0 --out ${out}/floor.yaml)
+incline_cli_error(map_build_missing_input "missing\\.dae: file not found"
+                  map build --input ${out}/missing.dae --seed 0,0 --out ${out}/x.yaml)
+incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"
+                  map build --input ${out}/floor.obj --seed 1 --out ${out}/x.yaml)
+incline_cli_error(map_build_seed_off_map "seed \\(50.*off the map"
+                  map build --input ${out}/floor.obj --seed 50,0 --out ${out}/x.yaml)
 incline_cli_error(bad_max_range "--max-range must be > 0" raycast verify --map builtin --max-range -3)
