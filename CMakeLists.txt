@@ -31,6 +31,7 @@ find_package(octomap REQUIRED)
 find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
+find_package(PNG REQUIRED)
 if(INCLINE_WITH_EMBREE)
   # A requested backend whose dependency is missing is a configure error.
   find_package(embree 3 REQUIRED)

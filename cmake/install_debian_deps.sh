@@ -11,6 +11,7 @@ packages=(
   libtbb-dev           # raycast: batch parallelism
   libyaml-cpp-dev      # mapping: map YAML files
   libassimp-dev        # mapping: meshes (DAE, OBJ, STL, PLY) to build maps from
+  libpng-dev           # mapping: map pictures
   libcli11-dev         # bindings: the incline CLI
   nlohmann-json3-dev   # bindings: JSON reports
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks

@@ -5,5 +5,6 @@ incline_add_module(mapping
   src/map.cpp
   src/elevation_builder.cpp
   src/map_compare.cpp
-  src/point_source.cpp)
-target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp assimp::assimp)
+  src/point_source.cpp
+  src/render.cpp)
+target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp assimp::assimp PNG::PNG)

@@ -13,6 +13,7 @@
 #include "incline/mapping/map.hpp"
 #include "incline/mapping/map_compare.hpp"
 #include "incline/mapping/point_source.hpp"
+#include "incline/mapping/render.hpp"
 
 namespace incline::cli {
 namespace {
@@ -151,10 +152,24 @@ int run_compare(const MapOptions& o) {
   return 0;
 }
 
+int run_render(const MapOptions& o) {
+  if (o.out.size() < 5 || o.out.substr(o.out.size() - 4) != ".png") {
+    throw std::invalid_argument("--out must name a .png file");
+  }
+  mapping::MapLoadOptions no_octomap;
+  no_octomap.octomap = false;
+  const mapping::Map m = mapping::load_map(o.map, no_octomap);
+  mapping::RenderOptions options;
+  options.pixels_per_cell = o.pixels_per_cell;
+  mapping::render_map(m.grid, o.out, options);
+  std::printf("wrote %s\n", o.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
-  CLI::App* map = app.add_subcommand("map", "maps: inspect, build, compare");
+  CLI::App* map = app.add_subcommand("map", "maps: inspect, build, compare, render");
   map->require_subcommand(1);
   CLI::App* info = map->add_subcommand("info", "sizes, extent, elevation range, OctoMap of a map");
   info->add_option("map", o.map, "map YAML")->required();
@@ -184,6 +199,12 @@ void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
   compare->add_option("reference", o.reference, "reference map YAML")->required();
   compare->add_option("--json", o.json_out, "write the figures as JSON to this file");
   compare->callback([&] { exit_code = run_compare(o); });
+
+  CLI::App* render = map->add_subcommand("render", "elevation, obstacles and unknown as a PNG");
+  render->add_option("map", o.map, "map YAML")->required();
+  render->add_option("--out", o.out, "FILE.png")->required();
+  render->add_option("--pixels-per-cell", o.pixels_per_cell, "1..16")->capture_default_str();
+  render->callback([&] { exit_code = run_render(o); });
 }
 
 }  // namespace incline::cli

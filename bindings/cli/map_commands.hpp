@@ -22,6 +22,8 @@ struct MapOptions {
   std::string out;
   // compare
   std::string reference;
+  // render
+  int pixels_per_cell{2};
 };
 
 /// Adds the `map` command group to `app`; the chosen command sets `exit_code`.

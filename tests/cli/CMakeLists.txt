@@ -53,6 +53,10 @@ incline_cli_error(map_info_bad_yaml "no_octomap\\.yaml: missing key 'origin'" ma
 file(WRITE ${out}/floor.obj "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\nf 1 2 3 4\n")
 add_test(NAME cli.map_build_floor
   COMMAND ${cli} map build --input ${out}/floor.obj --resolution 0.1 --seed 0,0 --out ${out}/floor.yaml)
+add_test(NAME cli.map_render_floor COMMAND ${cli} map render ${out}/floor.yaml --out ${out}/floor.png)
+set_tests_properties(cli.map_render_floor PROPERTIES DEPENDS cli.map_build_floor)
+incline_cli_error(map_render_not_png "--out must name a .png file"
+                  map render ${out}/floor.yaml --out ${out}/floor.jpg)
 incline_cli_error(map_build_missing_input "missing\\.dae: file not found"
                   map build --input ${out}/missing.dae --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"
