@@ -14,6 +14,7 @@
 #include "incline/mapping/map_compare.hpp"
 #include "incline/mapping/point_source.hpp"
 #include "incline/mapping/render.hpp"
+#include "json_report.hpp"
 
 namespace incline::cli {
 namespace {
@@ -77,19 +78,8 @@ int run_info(const MapOptions& o) {
                 j["octomap"]["occupied_leaves"].get<std::size_t>(),
                 j["octomap"]["memory_mb"].get<double>());
   }
-  if (!o.json_out.empty()) {
-    std::ofstream out(o.json_out);
-    if (!out) throw std::runtime_error(o.json_out + ": cannot open for writing");
-    out << j.dump(2) << "\n";
-  }
+  write_json(o.json_out, j);
   return 0;
-}
-
-void write_json(const std::string& path, const json& j) {
-  if (path.empty()) return;
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << j.dump(2) << "\n";
 }
 
 int run_build(const MapOptions& o) {

@@ -18,6 +18,7 @@
 #include "incline/raycast/caster.hpp"
 #include "incline/raycast/voxel_grid.hpp"
 #include "incline/raycast/workload.hpp"
+#include "json_report.hpp"
 
 namespace incline::cli {
 namespace {
@@ -68,15 +69,6 @@ json result_json(const RayResult& r) {
     j["voxel_centre"] = {r.voxel_centre.x(), r.voxel_centre.y(), r.voxel_centre.z()};
   }
   return j;
-}
-
-void write_json(const std::string& path, const json& j) {
-  if (path.empty()) return;
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": write failed");
-  std::cerr << "wrote " << path << "\n";
 }
 
 json common_json(const RaycastOptions& o, const Workload& w) {
