@@ -32,6 +32,10 @@ find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
 find_package(PNG REQUIRED)
+# Debian 12's PCL pulls in VTK, whose targets need MPI::MPI_C: find MPI first
+# (see debian12_build_notes.md in the shared reference folder).
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 if(INCLINE_WITH_EMBREE)
   # A requested backend whose dependency is missing is a configure error.
   find_package(embree 3 REQUIRED)

@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev      # mapping: map YAML files
   libassimp-dev        # mapping: meshes (DAE, OBJ, STL, PLY) to build maps from
   libpng-dev           # mapping: map pictures
+  libpcl-dev           # mapping: PCD point clouds (about 3 minutes to install)
   libcli11-dev         # bindings: the incline CLI
   nlohmann-json3-dev   # bindings: JSON reports
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks

@@ -6,5 +6,12 @@ incline_add_module(mapping
   src/elevation_builder.cpp
   src/map_compare.cpp
   src/point_source.cpp
-  src/render.cpp)
-target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp assimp::assimp PNG::PNG)
+  src/render.cpp
+  src/pcd_source.cpp)
+target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp assimp::assimp PNG::PNG ${PCL_LIBRARIES})
+# PCL's headers stay inside pcd_source.cpp. Its include list holds
+# /usr/include itself, which must not become a -I (it breaks #include_next).
+set(incline_pcl_includes ${PCL_INCLUDE_DIRS})
+list(REMOVE_ITEM incline_pcl_includes /usr/include)
+set_source_files_properties(src/pcd_source.cpp PROPERTIES INCLUDE_DIRECTORIES "${incline_pcl_includes}")
+target_compile_definitions(incline_mapping PRIVATE ${PCL_DEFINITIONS})

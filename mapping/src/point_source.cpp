@@ -12,6 +12,9 @@
 #include "incline/mapping/octree_io.hpp"
 
 namespace incline::mapping {
+namespace detail {
+std::vector<Eigen::Vector3f> read_pcd(const std::filesystem::path& path);  // pcd_source.cpp
+}  // namespace detail
 namespace {
 
 namespace fs = std::filesystem;
@@ -79,9 +82,18 @@ std::vector<Eigen::Vector3f> load_points(const fs::path& path, double resolution
   if (ext == ".dae" || ext == ".obj" || ext == ".stl" || ext == ".ply") {
     return sample_mesh(path, resolution_m / 3.0);
   }
-  throw MapError(path,
-                 "unsupported input type '" + ext +
-                     "' (meshes: .dae .obj .stl .ply; PCD point clouds are not supported yet)");
+  if (ext == ".pcd") {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw MapError(path, "file not found");
+    auto points = detail::read_pcd(path);
+    if (std::none_of(points.begin(), points.end(),
+                     [](const Eigen::Vector3f& p) { return p.allFinite(); })) {
+      throw MapError(path, "the point cloud has no finite points");
+    }
+    return points;
+  }
+  throw MapError(path, "unsupported input type '" + ext +
+                           "' (point clouds: .pcd; meshes or clouds: .dae .obj .stl .ply)");
 }
 
 }  // namespace incline::mapping

@@ -193,6 +193,50 @@ TEST(MeshSampling, ObjFloorAndBlockBecomeAMap) {
   fs::remove_all(dir);
 }
 
+TEST(PointClouds, PcdLoadsAndBadCloudsAreErrors) {
+  const fs::path dir = fs::temp_directory_path() / ("incline_pcd_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto pcd = [&](const std::string& name, const std::string& points, int n) {
+    std::ofstream(dir / name) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                 "COUNT 1 1 1\nWIDTH "
+                              << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n
+                              << "\nDATA ascii\n"
+                              << points;
+    return dir / name;
+  };
+  std::string floor;
+  int n = 0;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j, ++n)
+      floor += std::to_string(0.1 * i + 0.05) + " " + std::to_string(0.1 * j + 0.05) + " 0.02\n";
+  }
+  const auto points = load_points(pcd("floor.pcd", floor, n), 0.1);
+  ASSERT_EQ(points.size(), 400U);
+  const auto tree = octree_from_points(points, 0.1);
+  const SurfaceHeights surface(points, *tree);
+  ElevationBuildParams params;
+  params.seed_x_m = 1.0;
+  params.seed_y_m = 1.0;
+  const ElevationGrid g = build_elevation(*tree, params, &surface);
+  EXPECT_NEAR(g.ground_at(0.55, 1.85).z_m, 0.02, 1e-5);
+  EXPECT_EQ(g.ground_at(0.55, 1.85).status, GroundStatus::kTraversable);
+  try {
+    (void)load_points(pcd("nan.pcd", "nan nan nan\nnan nan nan\n", 2), 0.1);
+    ADD_FAILURE() << "expected an error";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("no finite points"), std::string::npos);
+  }
+  EXPECT_THROW((void)load_points(pcd("short.pcd", "1 2 3\n", 5), 0.1), MapError);
+  std::ofstream(dir / "cut.pcd")
+      << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\nabcdefgh";
+  EXPECT_THROW((void)load_points(dir / "cut.pcd", 0.1), MapError);
+  std::ofstream(dir / "junk.pcd") << "hello";  // PCL's own reader crashes on this one
+  EXPECT_THROW((void)load_points(dir / "junk.pcd", 0.1), MapError);
+  EXPECT_THROW((void)load_points(dir / "absent.pcd", 0.1), MapError);
+  fs::remove_all(dir);
+}
+
 // The paper's world, built at 0.1 m from the origin, against the paper's own
 // map (see the closing note of the maps issue for why occupied-cell F1 stays
 // below 0.8: trees and border lines in the paper's map are not in the mesh).

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Points from the files users have: triangle meshes (DAE, OBJ, STL, PLY via
-/// Assimp) sampled densely enough to mark every voxel their surface crosses.
+/// Points from the files users have: point clouds (PCD via PCL) and triangle
+/// meshes (DAE, OBJ, STL, PLY via Assimp) sampled densely enough to mark every
+/// voxel their surface crosses.
 
 #include <filesystem>
 #include <vector>
@@ -16,8 +17,10 @@ namespace incline::mapping {
 /// MapError naming the file when Assimp cannot read it or it has no geometry.
 std::vector<Eigen::Vector3f> sample_mesh(const std::filesystem::path& path, double spacing_m);
 
-/// The points to voxelise at `resolution_m` from `path`: a mesh is sampled at
-/// a third of the resolution. Throws MapError for an unsupported type.
+/// The points to voxelise at `resolution_m` from `path`: a PCD point cloud
+/// (via PCL) as it is, a mesh (or a PLY point cloud) through Assimp, meshes
+/// sampled at a third of the resolution. Throws MapError naming the file for
+/// an unsupported type, a file it cannot read, or a cloud with no finite point.
 std::vector<Eigen::Vector3f> load_points(const std::filesystem::path& path, double resolution_m);
 
 }  // namespace incline::mapping
