@@ -229,6 +229,22 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
         settle(nc, nr, *ground, obstructed(column, *ground), true);
         continue;
       }
+      if (column.empty() && p.bridge_gaps) {
+        // A hole in the scan: bridge it when the ground goes on beyond.
+        const int fc = nc + kDx[k];
+        const int fr = nr + kDy[k];
+        if (fc < 0 || fr < 0 || fc >= g.width || fr >= g.height) continue;
+        const std::vector<int>& far = cols.at(fc, fr);
+        for (std::size_t i = 0; i < far.size(); ++i) {
+          if (!is_top(far, i)) continue;
+          const double t = ground_of(fc, fr, far[i]);
+          if (std::abs(t - h) <= p.step_m) {
+            settle(nc, nr, 0.5 * (h + t), false, true);
+            break;
+          }
+        }
+        continue;
+      }
       // No ground here, but something solid at our level: a wall's foot.
       const bool solid = std::any_of(column.begin(), column.end(), [&](int z) {
         const double top = top_of(z);

@@ -99,6 +99,24 @@ TEST(ElevationBuilder, WorksForAMapFarFromTheOrigin) {
   EXPECT_NEAR(z_at(g, 203.9, -77.1), 10.0, 1e-5);
 }
 
+TEST(ElevationBuilder, BridgesOneCellHolesButNotWiderOnes) {
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {0.0, 0.0, -0.1}, {1.0, 1.0, 0.0});
+    add_box(t, {1.1, 0.0, -0.1}, {2.0, 1.0, 0.0});  // after a one-cell hole at x 1.0..1.1
+    add_box(t, {2.3, 0.0, -0.1}, {3.0, 1.0, 0.0});  // after a three-cell hole
+  });
+  ElevationBuildParams params;
+  params.seed_x_m = 0.5;
+  params.seed_y_m = 0.5;
+  const ElevationGrid bridged = build_elevation(*tree, params);
+  EXPECT_EQ(bridged.ground_at(1.05, 0.5).status, GroundStatus::kTraversable);
+  EXPECT_EQ(bridged.ground_at(1.5, 0.5).status, GroundStatus::kTraversable);
+  EXPECT_NE(bridged.ground_at(2.5, 0.5).status, GroundStatus::kTraversable);
+  params.bridge_gaps = false;
+  const ElevationGrid strict = build_elevation(*tree, params);
+  EXPECT_NE(strict.ground_at(1.5, 0.5).status, GroundStatus::kTraversable);
+}
+
 TEST(ElevationBuilder, BadSeedsAreErrors) {
   const auto tree = tree_with([](octomap::OcTree& t) {
     add_box(t, {-2.0, -2.0, -0.2}, {2.0, 2.0, 0.0});

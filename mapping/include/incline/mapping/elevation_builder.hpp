@@ -41,6 +41,10 @@ struct ElevationBuildParams {
   /// `robot_height_m` (a robot passes under anything higher).
   double clearance_m{0.1};
   double robot_height_m{1.0};
+  /// Cross a cell with no voxel at all when the cell beyond it has ground
+  /// within a step: sparse real scans leave such one-cell holes in floors.
+  /// The hole gets the mean of the two grounds.
+  bool bridge_gaps{true};
 };
 
 /// The highest point that fell in each voxel: places the ground inside its
