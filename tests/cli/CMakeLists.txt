@@ -57,6 +57,12 @@ add_test(NAME cli.map_render_floor COMMAND ${cli} map render ${out}/floor.yaml -
 set_tests_properties(cli.map_render_floor PROPERTIES DEPENDS cli.map_build_floor)
 incline_cli_error(map_render_not_png "--out must name a .png file"
                   map render ${out}/floor.yaml --out ${out}/floor.jpg)
+file(WRITE ${out}/nan.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n")
+file(WRITE ${out}/empty.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n")
+incline_cli_error(map_build_all_nan_cloud "nan\\.pcd: the point cloud has no finite points"
+                  map build --input ${out}/nan.pcd --seed 0,0 --out ${out}/x.yaml)
+incline_cli_error(map_build_empty_cloud "empty\\.pcd: .*(no finite points|cannot read)"
+                  map build --input ${out}/empty.pcd --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_missing_input "missing\\.dae: file not found"
                   map build --input ${out}/missing.dae --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"
