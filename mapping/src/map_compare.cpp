@@ -7,12 +7,9 @@ namespace incline::mapping {
 namespace {
 
 bool occupied_at(const ElevationGrid& g, double x, double y) {
-  const GroundHeight h = g.ground_at(x, y);
-  if (h.status == GroundStatus::kOffMap) return false;
   int c = 0;
   int r = 0;
-  (void)g.geometry.cell_of(x, y, c, r);
-  return g.occupancy[g.index(c, r)] >= 50;
+  return g.geometry.cell_of(x, y, c, r) && g.occupancy[g.index(c, r)] >= 50;
 }
 
 /// Whether `g` has an occupied cell within one cell of (x, y).
