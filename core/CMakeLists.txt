@@ -1,4 +1,12 @@
 incline_add_module(core
   src/ray_caster.cpp
-  src/beam_pattern.cpp)
+  src/beam_pattern.cpp
+  src/pose.cpp
+  src/motion_model.cpp
+  src/terrain.cpp
+  src/beam_model.cpp
+  src/correction.cpp
+  src/resampling.cpp
+  src/estimate.cpp
+  src/localizer.cpp)
 target_link_libraries(incline_core PUBLIC Eigen3::Eigen)

@@ -16,7 +16,10 @@ function(incline_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-incline_add_test(test_core core/test_beam_pattern.cpp core/test_random.cpp)
+incline_add_test(test_core core/test_beam_pattern.cpp core/test_random.cpp core/test_pose.cpp
+  core/test_motion_model.cpp core/test_terrain.cpp core/test_resampling.cpp
+  core/test_beam_model.cpp)
+incline_add_test(test_localizer core/test_localizer.cpp)
 incline_add_test(test_raycast
   raycast/test_conformance.cpp
   raycast/test_voxel_grid.cpp

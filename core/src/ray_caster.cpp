@@ -1,5 +1,8 @@
 #include "incline/core/ray_caster.hpp"
 
+#include <algorithm>
+#include <vector>
+
 namespace incline {
 
 std::string_view to_string(RayStatus status) {
@@ -16,6 +19,35 @@ std::string_view to_string(RayStatus status) {
       return "invalid_ray";
   }
   return "unknown";
+}
+
+void RayCaster::cast_beams(std::span<const SensorFrame> frames,
+                           std::span<const Eigen::Vector3f> directions, float max_range_m,
+                           const BeamSink& sink) const {
+  // Several frames per batch so that `cast` has enough rays to spread.
+  constexpr std::size_t kBatchRays = 1U << 16U;
+  const std::size_t beams = directions.size();
+  if (beams == 0 || frames.empty()) return;
+  const std::size_t frames_per_batch = std::max<std::size_t>(1, kBatchRays / beams);
+  std::vector<Ray> rays;
+  std::vector<RayResult> results;
+  for (std::size_t f0 = 0; f0 < frames.size(); f0 += frames_per_batch) {
+    const std::size_t f1 = std::min(frames.size(), f0 + frames_per_batch);
+    rays.resize((f1 - f0) * beams);
+    results.resize(rays.size());
+    for (std::size_t f = f0; f < f1; ++f) {
+      for (std::size_t b = 0; b < beams; ++b) {
+        Ray& ray = rays[(f - f0) * beams + b];
+        ray.origin = frames[f].position;
+        ray.direction = frames[f].rotation * directions[b];
+        ray.max_range_m = max_range_m;
+      }
+    }
+    cast(rays, results);
+    for (std::size_t f = f0; f < f1; ++f) {
+      sink(f, 0, std::span<const RayResult>(results).subspan((f - f0) * beams, beams));
+    }
+  }
 }
 
 }  // namespace incline

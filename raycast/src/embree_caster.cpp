@@ -20,6 +20,7 @@
 
 #include "face_mesher.hpp"
 #include "octree_leaves.hpp"
+#include "beam_blocks.hpp"
 #include "ray_math.hpp"
 
 namespace incline::raycast {
@@ -561,6 +562,16 @@ void EmbreeCaster::cast(std::span<const Ray> rays, std::span<RayResult> results)
                                    results.subspan(begin, end - begin));
                       });
   });
+}
+
+void EmbreeCaster::cast_beams(std::span<const SensorFrame> frames,
+                              std::span<const Eigen::Vector3f> directions, float max_range_m,
+                              const BeamSink& sink) const {
+  const Impl& impl = *impl_;
+  detail::cast_beams_blocked(impl.arena, frames, directions, max_range_m, sink,
+                             [&](std::span<const Ray> rays, std::span<RayResult> results) {
+                               impl.trace(rays, results);
+                             });
 }
 
 const BuildInfo& EmbreeCaster::build_info() const { return impl_->info; }

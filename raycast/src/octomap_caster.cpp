@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "beam_blocks.hpp"
 #include "ray_math.hpp"
 
 namespace incline::raycast {
@@ -109,6 +110,18 @@ void OctomapCaster::cast(std::span<const Ray> rays, std::span<RayResult> results
                         }
                       });
   });
+}
+
+void OctomapCaster::cast_beams(std::span<const SensorFrame> frames,
+                               std::span<const Eigen::Vector3f> directions, float max_range_m,
+                               const BeamSink& sink) const {
+  const Impl& impl = *impl_;
+  detail::cast_beams_blocked(impl.arena, frames, directions, max_range_m, sink,
+                             [&](std::span<const Ray> rays, std::span<RayResult> results) {
+                               for (std::size_t i = 0; i < rays.size(); ++i) {
+                                 impl.cast_one(rays[i], results[i]);
+                               }
+                             });
 }
 
 const BuildInfo& OctomapCaster::build_info() const { return impl_->info; }

@@ -4,7 +4,9 @@
 /// "how far is the map along this beam?". `core` declares it; the `raycast`
 /// module implements it (Embree BVH and the OctoMap reference).
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string_view>
 
@@ -43,6 +45,17 @@ struct RayResult {
   Eigen::Vector3f voxel_centre{0.0F, 0.0F, 0.0F};
 };
 
+/// Where a sensor is in the map frame: its beams start at `position` and a
+/// beam direction d (sensor frame) points along `rotation * d`.
+struct SensorFrame {
+  Eigen::Matrix3f rotation{Eigen::Matrix3f::Identity()};
+  Eigen::Vector3f position{0.0F, 0.0F, 0.0F};
+};
+
+/// Receives the results of beams `first_beam ..` of sensor frame `frame`.
+using BeamSink =
+    std::function<void(std::size_t frame, std::size_t first_beam, std::span<const RayResult>)>;
+
 /// Casts batches of rays against an occupancy map.
 ///
 /// Occupied means OctoMap's `isNodeOccupied`; unknown space counts as free.
@@ -57,6 +70,19 @@ class RayCaster {
   /// Casts `rays[i]` into `results[i]`. Throws std::invalid_argument when the
   /// spans differ in length; per-ray problems are reported in the status.
   virtual void cast(std::span<const Ray> rays, std::span<RayResult> results) const = 0;
+
+  /// Casts every beam of `directions` (sensor frame, unit or not) from every
+  /// frame of `frames`, all with `max_range_m`: frames x directions rays in
+  /// one batch, as the filter's correction needs them. Results arrive in
+  /// blocks, each inside one frame, through `sink`; blocks may arrive in any
+  /// order and from several threads at once, so `sink` must only write to
+  /// places that belong to its block. Every beam is delivered exactly once.
+  /// Same answers as `cast` on the equivalent rays. The default builds rays
+  /// block by block and calls `cast`; backends override it to build the
+  /// rays on their own threads.
+  virtual void cast_beams(std::span<const SensorFrame> frames,
+                          std::span<const Eigen::Vector3f> directions, float max_range_m,
+                          const BeamSink& sink) const;
 
   /// The backend's name as the factory knows it ("embree", "octomap").
   [[nodiscard]] virtual std::string_view name() const = 0;

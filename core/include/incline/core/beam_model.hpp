@@ -1,0 +1,113 @@
+#pragma once
+/// \file
+/// The range-sensor model of the correction (paper Eq. 5-7, Algorithm 1):
+/// which readings a scan contributes, and how one reading scores against the
+/// range the map predicts.
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "incline/core/ray_caster.hpp"
+#include "incline/core/sensor_data.hpp"
+
+namespace incline {
+
+/// One correction source (mh_amcl's `correction_sources` entry).
+struct SourceParams {
+  enum class Type { kLaser, kPointCloud };
+  std::string name;  ///< as named in the inputs
+  Type type{Type::kLaser};
+  /// Range std sigma (m) of the Gaussian. Upstream default 0.05; the paper's
+  /// simulation config uses 0.15.
+  double distance_perception_error{0.1};
+  /// Max range (m) of the expected-range casts; a laser uses the smaller of
+  /// this and its scan's range_max. 10 m as the paper's configs.
+  double max_perception_distance{10.0};
+  /// Point clouds: nearer points (the robot's own body) are skipped.
+  double min_perception_distance{0.0};
+  /// Use every k-th usable reading (upstream `point_step`).
+  int point_step{1};
+  /// Neighbouring beams are not independent measurements (Probabilistic
+  /// Robotics, section 6.3.4): one correction of this source counts as at
+  /// most this many, its log-likelihood scaled by min(1, effective_readings
+  /// / readings used). Nav2 AMCL reaches the same end by subsampling to
+  /// `max_beams` = 60; here every reading still averages the noise. 0: no
+  /// scaling (the plain product over all readings).
+  double effective_readings{60.0};
+};
+
+/// Settings of the per-reading likelihood shared by all sources.
+struct BeamModelParams {
+  /// Weight of a uniform term mixed into the Gaussian, p = (1 - f) N + f
+  /// (relative to the Gaussian's peak), so that one bad reading (a person,
+  /// a map error) cannot zero a particle.
+  double likelihood_floor{0.05};
+  /// A reading is a hit (Algorithm 1) when its error is below this many
+  /// sigma; both "no return" is a hit too.
+  double hit_threshold_sigmas{2.0};
+};
+
+/// The usable readings of a scan under `source`: NaN and too-near ranges
+/// dropped, every `point_step`-th kept, ranges above `max_range_m` (and +inf)
+/// turned into +inf ("no return"). `max_range_m` is set to the source's
+/// effective cast range.
+Readings select_readings(const Scan2D& scan, const SourceParams& source, float& max_range_m);
+/// The same for a point cloud: direction p / |p|, range |p|.
+Readings select_readings(const PointCloud& cloud, const SourceParams& source, float& max_range_m);
+
+/// log p(measured | expected) per reading, tabulated over the normalised
+/// error so that millions of readings cost a lookup each.
+class BeamLikelihood {
+ public:
+  explicit BeamLikelihood(const BeamModelParams& params = {});
+
+  /// Score of one reading: its log-likelihood (<= 0, relative to a perfect
+  /// match) and whether it is a hit.
+  struct Score {
+    float log_p;
+    bool hit;
+  };
+
+  /// `measured_m` is +inf for "no return"; `result` is the cast from the
+  /// particle. `inv_sigma` = 1 / distance_perception_error. A particle whose
+  /// sensor is outside the map, or an invalid cast, scores the floor.
+  [[nodiscard]] Score score(float measured_m, const RayResult& result, float inv_sigma) const {
+    float expected = result.range_m;
+    switch (result.status) {
+      case RayStatus::kHit:
+      case RayStatus::kOriginOccupied:
+        break;
+      case RayStatus::kNoHit:
+        if (std::isinf(measured_m)) return {0.0F, true};  // both "nothing within range"
+        return {log_floor_, false};
+      default:
+        return {log_floor_, false};
+    }
+    if (std::isinf(measured_m)) return {log_floor_, false};
+    const float u = std::abs(measured_m - expected) * inv_sigma;
+    return {lookup(u), u < hit_sigmas_};
+  }
+
+  /// log((1 - f) exp(-u^2 / 2) + f) at normalised error u (exact, no table).
+  [[nodiscard]] double exact(double u) const;
+  [[nodiscard]] float log_floor() const { return log_floor_; }
+
+ private:
+  static constexpr int kSteps = 64;  // table entries per sigma
+  static constexpr int kSigmas = 8;  // beyond, the floor term dominates
+  [[nodiscard]] float lookup(float u) const {
+    const float s = u * static_cast<float>(kSteps);
+    if (!(s < static_cast<float>(kSteps * kSigmas))) return log_floor_;
+    const auto i = static_cast<int>(s);
+    const float t = s - static_cast<float>(i);
+    return table_[static_cast<std::size_t>(i)] +
+           t * (table_[static_cast<std::size_t>(i) + 1] - table_[static_cast<std::size_t>(i)]);
+  }
+  std::array<float, kSteps * kSigmas + 1> table_{};
+  float log_floor_;
+  float hit_sigmas_;
+  double floor_;
+};
+
+}  // namespace incline

@@ -1,0 +1,144 @@
+#pragma once
+/// \file
+/// The 6-DoF Monte Carlo localizer (paper Algorithm 1): prediction from
+/// odometry, correction by batched ray casting, reseed, each at its own rate
+/// and all driven by the inputs' timestamps.
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "incline/core/beam_model.hpp"
+#include "incline/core/correction.hpp"
+#include "incline/core/elevation_map.hpp"
+#include "incline/core/estimate.hpp"
+#include "incline/core/motion_model.hpp"
+#include "incline/core/particles.hpp"
+#include "incline/core/ray_caster.hpp"
+#include "incline/core/resampling.hpp"
+#include "incline/core/sensor_data.hpp"
+#include "incline/core/terrain.hpp"
+
+namespace incline {
+
+/// Everything the localizer is configured with. Names follow mh_amcl / Nav2
+/// AMCL where the concept is the same; `mapping::load_localizer_params`
+/// reads them from YAML.
+struct LocalizerParams {
+  Pose3 init_pose;             ///< `init_pose` {x, y, z, roll, pitch, yaw}
+  double init_error_x{0.1};    ///< std (m) of the initial x spread (upstream default)
+  double init_error_y{0.1};    ///< std (m) of the initial y spread
+  double init_error_yaw{0.05}; ///< std (rad) of the initial yaw spread
+  MotionParams motion;         ///< `translation_noise`, `rotation_noise`, `heading_noise_per_m`
+  TerrainParams terrain;       ///< `slope_half_baseline`, `planar`
+  BeamModelParams beam_model;  ///< `likelihood_floor`, `hit_threshold_sigmas`
+  std::vector<SourceParams> sources;  ///< `correction_sources`
+  ReseedParams reseed;         ///< `reseed_*`, `min_particles`, `max_particles`, ...
+  double predict_rate_hz{100.0};  ///< paper: 100 Hz
+  /// Each source corrects at most this often (paper: 10 Hz); scans in
+  /// between are accepted and skipped.
+  double correct_rate_hz{10.0};
+  double reseed_rate_hz{0.3};  ///< paper: every ~3 s
+  /// Scans and inclinations more than this far (s) from the latest odometry
+  /// are rejected as too old (or too far ahead).
+  double max_input_age_s{0.5};
+  std::string backend{"embree"};  ///< ray caster, for whoever builds it
+  int threads{0};                 ///< caster threads, 0 = all cores
+  std::uint64_t seed{1};
+
+  /// Throws std::invalid_argument naming the first bad parameter.
+  void validate() const;
+  /// The source named `name`, or nullptr.
+  [[nodiscard]] const SourceParams* source(const std::string& name) const;
+};
+
+/// What the localizer did with one input.
+struct InputResult {
+  bool accepted{true};
+  std::string reason;  ///< why it was rejected, or why a scan was skipped
+  bool predicted{false};
+  bool corrected{false};
+  bool reseeded{false};
+};
+
+/// Wall time spent in one phase.
+struct PhaseTime {
+  std::size_t count{0};
+  double total_s{0.0};
+  double last_s{0.0};
+  [[nodiscard]] double mean_ms() const {
+    return count == 0 ? 0.0 : 1e3 * total_s / static_cast<double>(count);
+  }
+};
+
+/// Time spent in each phase since construction or `reset`.
+struct PhaseTimes {
+  PhaseTime predict, correct, reseed;
+};
+
+/// The filter. Not thread-safe: feed it from one thread (the caster spreads
+/// each correction over its own threads).
+class Localizer {
+ public:
+  /// Keeps references to `caster` and `ground`, which must outlive it.
+  /// Throws std::invalid_argument for invalid parameters.
+  Localizer(LocalizerParams params, const RayCaster& caster, const ElevationMap& ground);
+
+  /// Starts over around `pose` with the configured init errors:
+  /// (min + max) / 2 particles, as upstream.
+  void reset(const Pose3& pose);
+
+  /// Odometry (odom -> base_footprint). Predicts when a prediction period
+  /// has passed since the last one. Rejects non-finite and out-of-order input.
+  InputResult add_odometry(const Odometry& odometry);
+  /// Roll and pitch of the base; used instead of the slope while recent.
+  InputResult add_inclination(const Inclination& inclination);
+  /// A 2D scan of a `laser` source, its extrinsic base -> sensor at its time.
+  /// Throws std::invalid_argument for a sensor that is not configured, or
+  /// configured as a point cloud.
+  InputResult add_scan(const Scan2D& scan, const Pose3& base_to_sensor);
+  /// A point set of a `pointcloud` source.
+  InputResult add_cloud(const PointCloud& cloud, const Pose3& base_to_sensor);
+
+  /// Weighted mean pose, covariance and quality of the current particles.
+  [[nodiscard]] PoseEstimate estimate() const;
+  [[nodiscard]] const ParticleSet& particles() const { return particles_; }
+  [[nodiscard]] const PhaseTimes& timings() const { return times_; }
+  [[nodiscard]] const LocalizerParams& params() const { return params_; }
+  /// Stamp of the state the particles are in (latest odometry used), s.
+  [[nodiscard]] double stamp_s() const { return stamp_s_; }
+  /// Rays cast by the last correction.
+  [[nodiscard]] std::size_t last_correction_rays() const { return last_rays_; }
+
+ private:
+  void predict_to_latest();
+  InputResult correct(SourceBatch batch, double stamp_s, std::size_t source_index);
+  void settle(Pose3& pose) const;
+  [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
+  const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
+
+  LocalizerParams params_;
+  const RayCaster& caster_;
+  const ElevationMap& ground_;
+  Corrector corrector_;
+  ParticleSet particles_;
+  PhaseTimes times_;
+  double quality_{0.0};
+  std::size_t last_rays_{0};
+
+  std::deque<Odometry> odometry_;       // recent odometry, oldest first
+  std::optional<Pose3> predicted_odom_; // odometry pose the particles are at
+  double predicted_stamp_s_{0.0};
+  double stamp_s_{0.0};
+  std::optional<Inclination> inclination_;
+  std::vector<double> last_correct_s_;  // per source, NaN = never
+  std::vector<double> last_scan_s_;     // per source, NaN = none yet
+  std::optional<double> last_reseed_s_;
+  std::uint64_t predict_events_{0};
+  std::uint64_t reseed_events_{0};
+};
+
+}  // namespace incline

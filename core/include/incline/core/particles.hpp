@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// The particle set, stored as parallel arrays: the correction reads poses
+/// only, the weight update touches weights only.
+
+#include <cstddef>
+#include <vector>
+
+#include "incline/core/pose.hpp"
+
+namespace incline {
+
+/// Particles of the filter (paper, section "Monte Carlo localization in
+/// non-planar maps"): a 6-DoF pose in the map frame, a weight, and the hits
+/// and possible hits of the last correction (Algorithm 1).
+struct ParticleSet {
+  std::vector<Pose3> poses;
+  std::vector<double> weights;      ///< normalised: they sum to 1
+  std::vector<float> hits;          ///< readings that matched, last correction
+  std::vector<float> possible_hits; ///< readings used, last correction
+
+  [[nodiscard]] std::size_t size() const { return poses.size(); }
+  /// Resizes every array; new particles get weight 0 and no hits.
+  void resize(std::size_t n) {
+    poses.resize(n);
+    weights.resize(n, 0.0);
+    hits.resize(n, 0.0F);
+    possible_hits.resize(n, 0.0F);
+  }
+  /// Sets every weight to 1/N.
+  void set_uniform_weights() {
+    const double w = poses.empty() ? 0.0 : 1.0 / static_cast<double>(poses.size());
+    weights.assign(poses.size(), w);
+  }
+};
+
+}  // namespace incline

@@ -1,0 +1,35 @@
+#pragma once
+/// \file
+/// Keeping particles on the ground: z from the elevation grid at (x, y), and
+/// roll and pitch from the robot's inclination or from the local slope.
+
+#include <optional>
+
+#include "incline/core/elevation_map.hpp"
+#include "incline/core/pose.hpp"
+
+namespace incline {
+
+/// How a pose is put on the terrain.
+struct TerrainParams {
+  /// Half the baseline (m) over which the slope is measured by central
+  /// differences of the elevation; about half a robot's wheelbase.
+  double slope_half_baseline_m{0.25};
+  /// Assume flat ground: z stays at the initial pose's z and roll = pitch =
+  /// 0, what a planar 2D localizer assumes (the paper's Nav2 AMCL baseline).
+  bool planar{false};
+};
+
+/// The roll and pitch (rad) that align a robot heading `yaw_rad` with the
+/// ground plane of slope (dz/dx, dz/dy).
+Rpy attitude_on_slope(double dz_dx, double dz_dy, double yaw_rad);
+
+/// Puts `pose` on the ground: z = elevation at (x, y) when the cell has a
+/// finite height (B7 of reference/mh_amcl_upstream.md: any map origin
+/// works); roll/pitch = `inclination` when given, else from the slope
+/// around (x, y) when all four neighbours have a height. What cannot be
+/// looked up keeps the pose's own value. x, y and yaw never change.
+Pose3 settle_on_terrain(const Pose3& pose, const ElevationMap& map, const TerrainParams& params,
+                        const std::optional<Rpy>& inclination);
+
+}  // namespace incline

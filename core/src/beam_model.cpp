@@ -1,0 +1,66 @@
+#include "incline/core/beam_model.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace incline {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// Keeps every `step`-th usable reading.
+struct Subsampler {
+  int step;
+  int counter{0};
+  bool keep() { return (counter++ % step) == 0; }
+};
+
+}  // namespace
+
+Readings select_readings(const Scan2D& scan, const SourceParams& source, float& max_range_m) {
+  max_range_m = std::min(static_cast<float>(source.max_perception_distance), scan.range_max_m);
+  Readings out;
+  Subsampler sub{std::max(1, source.point_step)};
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const float r = scan.ranges_m[i];
+    if (std::isnan(r) || r < scan.range_min_m || r <= 0.0F) continue;
+    if (!sub.keep()) continue;
+    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    out.directions.emplace_back(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)),
+                                0.0F);
+    out.ranges_m.push_back(r > max_range_m ? kInf : r);
+  }
+  return out;
+}
+
+Readings select_readings(const PointCloud& cloud, const SourceParams& source, float& max_range_m) {
+  max_range_m = static_cast<float>(source.max_perception_distance);
+  const auto min_range = static_cast<float>(source.min_perception_distance);
+  Readings out;
+  Subsampler sub{std::max(1, source.point_step)};
+  for (const Eigen::Vector3f& p : cloud.points) {
+    if (p.hasNaN()) continue;
+    const float r = p.norm();
+    if (!(r > 0.0F) || r < min_range) continue;
+    if (!sub.keep()) continue;
+    if (std::isinf(r)) continue;  // an infinite point has no direction
+    out.directions.push_back(p / r);
+    out.ranges_m.push_back(r > max_range_m ? kInf : r);
+  }
+  return out;
+}
+
+BeamLikelihood::BeamLikelihood(const BeamModelParams& params)
+    : hit_sigmas_(static_cast<float>(params.hit_threshold_sigmas)),
+      floor_(params.likelihood_floor) {
+  log_floor_ = static_cast<float>(std::log(floor_));
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    table_[i] = static_cast<float>(exact(static_cast<double>(i) / kSteps));
+  }
+}
+
+double BeamLikelihood::exact(double u) const {
+  return std::log((1.0 - floor_) * std::exp(-0.5 * u * u) + floor_);
+}
+
+}  // namespace incline

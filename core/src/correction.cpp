@@ -1,0 +1,89 @@
+#include "incline/core/correction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace incline {
+
+double quality(const ParticleSet& particles) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (particles.possible_hits[i] > 0.0F) {
+      sum += static_cast<double>(particles.hits[i] / particles.possible_hits[i]);
+      ++n;
+    }
+  }
+  return n == 0 ? 0.0 : sum / static_cast<double>(n);
+}
+
+CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const SourceBatch> batches,
+                                   const RayCaster& caster) {
+  const std::size_t n = particles.size();
+  CorrectionStats stats;
+  std::fill(particles.hits.begin(), particles.hits.end(), 0.0F);
+  std::fill(particles.possible_hits.begin(), particles.possible_hits.end(), 0.0F);
+  log_weight_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) log_weight_[i] = std::log(particles.weights[i]);
+
+  for (const SourceBatch& batch : batches) {
+    const std::size_t beams = batch.readings.ranges_m.size();
+    if (beams == 0 || n == 0) continue;
+    frames_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pose3 sensor = particles.poses[i] * batch.base_to_sensor;
+      frames_[i].rotation = sensor.rotation().toRotationMatrix().cast<float>();
+      frames_[i].position = sensor.translation().cast<float>();
+    }
+    log_p_.resize(n * beams);
+    hit_.resize(n * beams);
+    const auto inv_sigma = static_cast<float>(1.0 / batch.source->distance_perception_error);
+    const std::span<const float> measured(batch.readings.ranges_m);
+    caster.cast_beams(frames_, batch.readings.directions, batch.max_range_m,
+                      [&](std::size_t f, std::size_t first, std::span<const RayResult> results) {
+                        float* lp = log_p_.data() + f * beams + first;
+                        std::uint8_t* h = hit_.data() + f * beams + first;
+                        for (std::size_t b = 0; b < results.size(); ++b) {
+                          const BeamLikelihood::Score s =
+                              model_.score(measured[first + b], results[b], inv_sigma);
+                          lp[b] = s.log_p;
+                          h[b] = s.hit ? 1 : 0;
+                        }
+                      });
+    const double effective = batch.source->effective_readings;
+    const double scale =
+        effective > 0.0 ? std::min(1.0, effective / static_cast<double>(beams)) : 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* lp = log_p_.data() + i * beams;
+      const std::uint8_t* h = hit_.data() + i * beams;
+      double sum = 0.0;
+      unsigned hits = 0;
+      for (std::size_t b = 0; b < beams; ++b) {
+        sum += static_cast<double>(lp[b]);
+        hits += h[b];
+      }
+      log_weight_[i] += scale * sum;
+      particles.hits[i] += static_cast<float>(hits);
+      particles.possible_hits[i] += static_cast<float>(beams);
+    }
+    stats.rays += n * beams;
+  }
+  // Normalise in log space: the largest weight becomes exp(0) before scaling.
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (const double lw : log_weight_) max_lw = std::max(max_lw, lw);
+  if (std::isfinite(max_lw)) {
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      particles.weights[i] = std::exp(log_weight_[i] - max_lw);
+      total += particles.weights[i];
+    }
+    for (double& w : particles.weights) w /= total;
+  } else {
+    particles.set_uniform_weights();  // every weight had underflowed: start afresh
+  }
+  stats.quality = quality(particles);
+  return stats;
+}
+
+}  // namespace incline

@@ -1,0 +1,338 @@
+#include "incline/core/localizer.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace incline {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Periods are compared with this slack so that inputs at exactly the rate
+// (0.1 s apart in floating point) are not skipped.
+constexpr double kPeriodSlack_s = 1e-6;
+// Odometry kept for motion-compensating scans.
+constexpr double kOdometryHistory_s = 5.0;
+
+using Clock = std::chrono::steady_clock;
+
+void record(PhaseTime& phase, Clock::time_point t0) {
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  ++phase.count;
+  phase.total_s += s;
+  phase.last_s = s;
+}
+
+void require(bool ok, const std::string& key, const std::string& what) {
+  if (!ok) throw std::invalid_argument("parameter '" + key + "' " + what);
+}
+
+std::string format_s(double t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << std::fixed << t << " s";
+  return os.str();
+}
+
+InputResult rejected(std::string reason) {
+  InputResult r;
+  r.accepted = false;
+  r.reason = std::move(reason);
+  return r;
+}
+
+}  // namespace
+
+void LocalizerParams::validate() const {
+  require(init_pose.all_finite(), "init_pose", "must be finite");
+  for (const auto& [key, v] : {std::pair{"init_error_x", init_error_x},
+                               std::pair{"init_error_y", init_error_y},
+                               std::pair{"init_error_yaw", init_error_yaw},
+                               std::pair{"translation_noise", motion.translation_noise},
+                               std::pair{"rotation_noise", motion.rotation_noise},
+                               std::pair{"heading_noise_per_m", motion.heading_noise_per_m},
+                               std::pair{"reseed_noise_xy", reseed.noise_xy_m},
+                               std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad}}) {
+    require(std::isfinite(v) && v >= 0.0, key, "must be a finite number >= 0");
+  }
+  require(terrain.slope_half_baseline_m > 0.0 && std::isfinite(terrain.slope_half_baseline_m),
+          "slope_half_baseline", "must be > 0");
+  require(beam_model.likelihood_floor > 0.0 && beam_model.likelihood_floor < 1.0,
+          "likelihood_floor", "must be in (0, 1)");
+  require(beam_model.hit_threshold_sigmas > 0.0 && std::isfinite(beam_model.hit_threshold_sigmas),
+          "hit_threshold_sigmas", "must be > 0");
+  require(reseed.percentage_losers >= 0.0 && reseed.percentage_losers <= 1.0,
+          "reseed_percentage_losers", "must be in [0, 1]");
+  require(reseed.percentage_winners > 0.0 && reseed.percentage_winners <= 1.0,
+          "reseed_percentage_winners", "must be in (0, 1]");
+  require(reseed.min_particles >= 1, "min_particles", "must be >= 1");
+  require(reseed.max_particles >= reseed.min_particles, "max_particles",
+          "must be >= min_particles");
+  require(reseed.max_particles <= 1000000, "max_particles", "must be <= 1000000");
+  require(reseed.low_quality_threshold <= reseed.good_quality_threshold, "low_quality_threshold",
+          "must be <= good_quality_threshold");
+  for (const auto& [key, v] : {std::pair{"predict_rate", predict_rate_hz},
+                               std::pair{"correct_rate", correct_rate_hz},
+                               std::pair{"reseed_rate", reseed_rate_hz},
+                               std::pair{"max_input_age", max_input_age_s}}) {
+    require(std::isfinite(v) && v > 0.0, key, "must be a finite number > 0");
+  }
+  require(threads >= 0, "threads", "must be >= 0");
+  require(!sources.empty(), "correction_sources", "must name at least one source");
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const SourceParams& s = sources[i];
+    const std::string prefix = "correction_sources." + s.name + ".";
+    require(!s.name.empty(), "correction_sources", "entries need a name");
+    for (std::size_t j = 0; j < i; ++j) {
+      require(sources[j].name != s.name, "correction_sources", "names '" + s.name + "' twice");
+    }
+    require(s.distance_perception_error > 0.0 && std::isfinite(s.distance_perception_error),
+            prefix + "distance_perception_error", "must be > 0");
+    require(s.max_perception_distance > 0.0 && std::isfinite(s.max_perception_distance),
+            prefix + "max_perception_distance", "must be > 0 and finite");
+    require(s.min_perception_distance >= 0.0 &&
+                s.min_perception_distance < s.max_perception_distance,
+            prefix + "min_perception_distance", "must be in [0, max_perception_distance)");
+    require(s.point_step >= 1, prefix + "point_step", "must be >= 1");
+    require(s.effective_readings >= 0.0 && std::isfinite(s.effective_readings),
+            prefix + "effective_readings", "must be >= 0");
+  }
+}
+
+const SourceParams* LocalizerParams::source(const std::string& name) const {
+  for (const SourceParams& s : sources) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+Localizer::Localizer(LocalizerParams params, const RayCaster& caster, const ElevationMap& ground)
+    : params_(std::move(params)), caster_(caster), ground_(ground), corrector_(params_.beam_model) {
+  params_.validate();
+  reset(params_.init_pose);
+}
+
+void Localizer::reset(const Pose3& pose) {
+  const std::size_t n = (params_.reseed.min_particles + params_.reseed.max_particles) / 2;
+  particles_ = ParticleSet{};
+  particles_.resize(n);
+  const Rpy rpy = pose.rpy();
+  for (std::size_t i = 0; i < n; ++i) {
+    Rng rng(params_.seed, (0x1ULL << 60U) ^ i);
+    Pose3 p = Pose3::from_xyz_rpy(pose.x() + params_.init_error_x * rng.normal(),
+                                  pose.y() + params_.init_error_y * rng.normal(), pose.z(),
+                                  rpy.roll_rad, rpy.pitch_rad,
+                                  rpy.yaw_rad + params_.init_error_yaw * rng.normal());
+    settle(p);
+    particles_.poses[i] = p;
+  }
+  particles_.set_uniform_weights();
+  times_ = PhaseTimes{};
+  quality_ = 0.0;
+  last_correct_s_.assign(params_.sources.size(), kNaN);
+  last_scan_s_.assign(params_.sources.size(), kNaN);
+  last_reseed_s_.reset();
+  // Odometry stays: the next step is measured from where it was.
+  if (!odometry_.empty()) {
+    predicted_odom_ = odometry_.back().odom_to_base;
+    predicted_stamp_s_ = odometry_.back().stamp_s;
+  }
+}
+
+void Localizer::settle(Pose3& pose) const {
+  std::optional<Rpy> incl;
+  if (inclination_ && !odometry_.empty() &&
+      std::abs(odometry_.back().stamp_s - inclination_->stamp_s) <= params_.max_input_age_s) {
+    incl = Rpy{inclination_->roll_rad, inclination_->pitch_rad, 0.0};
+  } else if (inclination_ && odometry_.empty()) {
+    incl = Rpy{inclination_->roll_rad, inclination_->pitch_rad, 0.0};
+  }
+  pose = settle_on_terrain(pose, ground_, params_.terrain, incl);
+}
+
+InputResult Localizer::add_odometry(const Odometry& odometry) {
+  if (!std::isfinite(odometry.stamp_s)) return rejected("odometry stamp is not finite");
+  if (!odometry.odom_to_base.all_finite()) return rejected("odometry pose is not finite");
+  if (!odometry_.empty() && !(odometry.stamp_s > odometry_.back().stamp_s)) {
+    return rejected("odometry out of order: stamp " + format_s(odometry.stamp_s) +
+                    " is not after the previous " + format_s(odometry_.back().stamp_s));
+  }
+  odometry_.push_back(odometry);
+  while (odometry_.size() > 2 && odometry_.front().stamp_s < odometry.stamp_s - kOdometryHistory_s) {
+    odometry_.pop_front();
+  }
+  InputResult result;
+  if (!predicted_odom_) {  // the first odometry: nothing has moved yet
+    predicted_odom_ = odometry.odom_to_base;
+    predicted_stamp_s_ = odometry.stamp_s;
+    stamp_s_ = odometry.stamp_s;
+    return result;
+  }
+  if (odometry.stamp_s - predicted_stamp_s_ >= 1.0 / params_.predict_rate_hz - kPeriodSlack_s) {
+    predict_to_latest();
+    result.predicted = true;
+  }
+  return result;
+}
+
+void Localizer::predict_to_latest() {
+  const Odometry& latest = odometry_.back();
+  const auto t0 = Clock::now();
+  // Eq. (3): u = odom2bf(t-1)^-1 * odom2bf(t), applied in each particle's frame (Eq. 4).
+  const Pose3 delta = predicted_odom_->inverse() * latest.odom_to_base;
+  const std::uint64_t event = predict_events_++;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    Rng rng(params_.seed, (0x3ULL << 60U) ^ (event << 24U) ^ i);
+    Pose3 p = sample_motion(particles_.poses[i], delta, params_.motion, rng);
+    settle(p);
+    particles_.poses[i] = p;
+  }
+  predicted_odom_ = latest.odom_to_base;
+  predicted_stamp_s_ = latest.stamp_s;
+  stamp_s_ = latest.stamp_s;
+  record(times_.predict, t0);
+}
+
+InputResult Localizer::add_inclination(const Inclination& inclination) {
+  if (!std::isfinite(inclination.stamp_s)) return rejected("inclination stamp is not finite");
+  if (!std::isfinite(inclination.roll_rad) || !std::isfinite(inclination.pitch_rad)) {
+    return rejected("inclination roll/pitch is not finite");
+  }
+  if (inclination_ && !(inclination.stamp_s > inclination_->stamp_s)) {
+    return rejected("inclination out of order: stamp " + format_s(inclination.stamp_s) +
+                    " is not after the previous " + format_s(inclination_->stamp_s));
+  }
+  inclination_ = inclination;
+  return {};
+}
+
+const SourceParams& Localizer::checked_source(const std::string& name,
+                                              SourceParams::Type type) const {
+  const SourceParams* s = params_.source(name);
+  if (s == nullptr) {
+    std::string known;
+    for (const SourceParams& p : params_.sources) known += (known.empty() ? "" : ", ") + p.name;
+    throw std::invalid_argument("unknown sensor '" + name + "' (configured sources: " + known +
+                                ")");
+  }
+  if (s->type != type) {
+    throw std::invalid_argument(
+        "sensor '" + name + "' is configured as a " +
+        (s->type == SourceParams::Type::kLaser ? "laser" : "pointcloud") + ", not a " +
+        (type == SourceParams::Type::kLaser ? "laser" : "pointcloud"));
+  }
+  return *s;
+}
+
+InputResult Localizer::add_scan(const Scan2D& scan, const Pose3& base_to_sensor) {
+  const SourceParams& source = checked_source(scan.sensor, SourceParams::Type::kLaser);
+  if (scan.ranges_m.empty()) return rejected("scan of '" + scan.sensor + "' is empty");
+  if (!std::isfinite(scan.angle_min_rad) || !std::isfinite(scan.angle_increment_rad) ||
+      !std::isfinite(scan.range_min_m) || !(scan.range_max_m > 0.0F)) {
+    return rejected("scan of '" + scan.sensor + "' has non-finite angles or range limits");
+  }
+  SourceBatch batch;
+  batch.source = &source;
+  batch.base_to_sensor = base_to_sensor;
+  batch.readings = select_readings(scan, source, batch.max_range_m);
+  return correct(std::move(batch), scan.stamp_s,
+                 static_cast<std::size_t>(&source - params_.sources.data()));
+}
+
+InputResult Localizer::add_cloud(const PointCloud& cloud, const Pose3& base_to_sensor) {
+  const SourceParams& source = checked_source(cloud.sensor, SourceParams::Type::kPointCloud);
+  if (cloud.points.empty()) return rejected("point cloud of '" + cloud.sensor + "' is empty");
+  SourceBatch batch;
+  batch.source = &source;
+  batch.base_to_sensor = base_to_sensor;
+  batch.readings = select_readings(cloud, source, batch.max_range_m);
+  return correct(std::move(batch), cloud.stamp_s,
+                 static_cast<std::size_t>(&source - params_.sources.data()));
+}
+
+std::optional<Pose3> Localizer::odometry_at(double stamp_s) const {
+  if (odometry_.empty()) return std::nullopt;
+  if (stamp_s >= odometry_.back().stamp_s) return odometry_.back().odom_to_base;
+  if (stamp_s <= odometry_.front().stamp_s) return odometry_.front().odom_to_base;
+  std::size_t hi = 1;
+  while (odometry_[hi].stamp_s < stamp_s) ++hi;
+  const Odometry& a = odometry_[hi - 1];
+  const Odometry& b = odometry_[hi];
+  const double s = (stamp_s - a.stamp_s) / (b.stamp_s - a.stamp_s);
+  return a.odom_to_base.interpolate(b.odom_to_base, s);
+}
+
+InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t source_index) {
+  const std::string& name = batch.source->name;
+  if (!std::isfinite(stamp_s)) return rejected("stamp of '" + name + "' is not finite");
+  if (!batch.base_to_sensor.all_finite()) {
+    return rejected("extrinsic base -> '" + name + "' is not finite");
+  }
+  if (const double prev = last_scan_s_[source_index]; !std::isnan(prev) && !(stamp_s > prev)) {
+    return rejected("'" + name + "' out of order: stamp " + format_s(stamp_s) +
+                    " is not after its previous " + format_s(prev));
+  }
+  if (!odometry_.empty()) {
+    const double latest = odometry_.back().stamp_s;
+    if (stamp_s < latest - params_.max_input_age_s) {
+      return rejected("'" + name + "' at " + format_s(stamp_s) + " is too old: odometry is at " +
+                      format_s(latest) + " (max_input_age " + format_s(params_.max_input_age_s) +
+                      ")");
+    }
+    if (stamp_s > latest + params_.max_input_age_s) {
+      return rejected("'" + name + "' at " + format_s(stamp_s) +
+                      " is ahead of the latest odometry at " + format_s(latest) +
+                      " by more than max_input_age");
+    }
+  }
+  last_scan_s_[source_index] = stamp_s;
+  if (batch.readings.ranges_m.empty()) {
+    return rejected("'" + name + "' at " + format_s(stamp_s) +
+                    " has no usable reading (all NaN, too near or at the origin)");
+  }
+  InputResult result;
+  if (const double prev = last_correct_s_[source_index];
+      !std::isnan(prev) && stamp_s - prev < 1.0 / params_.correct_rate_hz - kPeriodSlack_s) {
+    result.reason = "skipped: '" + name + "' corrected less than 1/correct_rate ago";
+    return result;
+  }
+  if (predicted_odom_ && !odometry_.empty() && predicted_stamp_s_ < odometry_.back().stamp_s) {
+    predict_to_latest();
+    result.predicted = true;
+  }
+  // The particles are at the latest odometry; the scan was taken where the
+  // odometry says the base was at its stamp.
+  if (const std::optional<Pose3> then = odometry_at(stamp_s); then && predicted_odom_) {
+    batch.base_to_sensor = predicted_odom_->inverse() * *then * batch.base_to_sensor;
+  }
+  const auto t0 = Clock::now();
+  const CorrectionStats stats =
+      corrector_.correct(particles_, std::span<const SourceBatch>(&batch, 1), caster_);
+  record(times_.correct, t0);
+  quality_ = stats.quality;
+  last_rays_ = stats.rays;
+  last_correct_s_[source_index] = stamp_s;
+  result.corrected = true;
+
+  if (!last_reseed_s_) {
+    last_reseed_s_ = stamp_s;
+  } else if (stamp_s - *last_reseed_s_ >= 1.0 / params_.reseed_rate_hz - kPeriodSlack_s) {
+    const auto t1 = Clock::now();
+    const std::size_t count = adapted_count(particles_.size(), quality_, params_.reseed);
+    renew(particles_, count, params_.reseed, params_.seed, reseed_events_++);
+    for (Pose3& p : particles_.poses) settle(p);
+    record(times_.reseed, t1);
+    last_reseed_s_ = stamp_s;
+    result.reseeded = true;
+  }
+  return result;
+}
+
+PoseEstimate Localizer::estimate() const {
+  PoseEstimate e = incline::estimate(particles_);
+  e.quality = quality_;
+  return e;
+}
+
+}  // namespace incline

@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// The localizer's YAML configuration (core is Eigen-only, so the file
+/// format lives here beside the map YAML reader).
+///
+/// One flat YAML map; every key is optional and defaults to the value in
+/// `incline::LocalizerParams`. Names follow mh_amcl / Nav2 AMCL:
+///
+/// ```yaml
+/// seed: 1
+/// backend: embree            # or octomap
+/// max_particles: 200
+/// min_particles: 60
+/// init_pose: {x: 0.0, y: 0.0, z: 0.0, roll: 0.0, pitch: 0.0, yaw: 0.0}
+/// init_error_x: 0.1
+/// translation_noise: 0.05
+/// reseed_percentage_losers: 0.9
+/// correct_rate: 10.0
+/// correction_sources:
+///   front_laser: {type: laser, distance_perception_error: 0.1}
+///   pc_0: {type: pointcloud, max_perception_distance: 10.0, point_step: 4}
+/// ```
+
+#include <filesystem>
+#include <string>
+
+#include "incline/core/localizer.hpp"
+
+namespace incline::mapping {
+
+/// Reads a configuration file. Throws MapError naming the file and the key
+/// for unknown keys, wrong types and out-of-range values.
+LocalizerParams load_localizer_params(const std::filesystem::path& path);
+
+/// The same from YAML text; `origin` names it in error messages.
+LocalizerParams parse_localizer_params(const std::string& yaml, const std::string& origin);
+
+/// `params` as YAML that `parse_localizer_params` reads back to the same values.
+std::string localizer_params_yaml(const LocalizerParams& params);
+
+}  // namespace incline::mapping

@@ -1,0 +1,105 @@
+#include "incline/core/beam_model.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace incline {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+RayResult hit_at(float r) {
+  RayResult out;
+  out.status = RayStatus::kHit;
+  out.range_m = r;
+  return out;
+}
+
+RayResult no_hit(float max_range) {
+  RayResult out;
+  out.status = RayStatus::kNoHit;
+  out.range_m = max_range;
+  return out;
+}
+
+TEST(BeamLikelihood, TableMatchesTheExactLogLikelihood) {
+  const BeamLikelihood model;
+  for (float u = 0.0F; u < 9.0F; u += 0.013F) {
+    const float measured = 5.0F + u * 0.1F;
+    const auto s = model.score(measured, hit_at(5.0F), 10.0F);
+    EXPECT_NEAR(s.log_p, model.exact(static_cast<double>(u)), 2e-4) << u;
+  }
+}
+
+TEST(BeamLikelihood, FloorHitsAndNoReturns) {
+  BeamModelParams params;
+  params.likelihood_floor = 0.05;
+  params.hit_threshold_sigmas = 2.0;
+  const BeamLikelihood model(params);
+  const float inv_sigma = 10.0F;  // sigma 0.1 m
+  EXPECT_NEAR(model.score(5.0F, hit_at(5.0F), inv_sigma).log_p, 0.0, 1e-6);
+  EXPECT_TRUE(model.score(5.19F, hit_at(5.0F), inv_sigma).hit);
+  EXPECT_FALSE(model.score(5.21F, hit_at(5.0F), inv_sigma).hit);
+  // Far off: the floor, never lower, so one bad reading cannot zero a particle.
+  EXPECT_NEAR(model.score(9.0F, hit_at(5.0F), inv_sigma).log_p, std::log(0.05), 1e-6);
+  // Both "nothing within range": a perfect match.
+  const auto both = model.score(kInf, no_hit(10.0F), inv_sigma);
+  EXPECT_TRUE(both.hit);
+  EXPECT_EQ(both.log_p, 0.0F);
+  // Exactly one side infinite: the floor.
+  EXPECT_FALSE(model.score(kInf, hit_at(5.0F), inv_sigma).hit);
+  EXPECT_NEAR(model.score(kInf, hit_at(5.0F), inv_sigma).log_p, std::log(0.05), 1e-6);
+  EXPECT_NEAR(model.score(4.0F, no_hit(10.0F), inv_sigma).log_p, std::log(0.05), 1e-6);
+  RayResult outside;
+  outside.status = RayStatus::kOriginOutsideMap;
+  EXPECT_NEAR(model.score(4.0F, outside, inv_sigma).log_p, std::log(0.05), 1e-6);
+  // Monotone in the error.
+  float prev = 1.0F;
+  for (float e = 0.0F; e < 1.0F; e += 0.01F) {
+    const float lp = model.score(5.0F + e, hit_at(5.0F), inv_sigma).log_p;
+    EXPECT_LE(lp, prev + 1e-7F);
+    prev = lp;
+  }
+}
+
+TEST(SelectReadings, ScanSkipsNaNAndNearAndMarksNoReturns) {
+  Scan2D scan;
+  scan.angle_min_rad = -1.0;
+  scan.angle_increment_rad = 0.5;
+  scan.range_min_m = 0.1F;
+  scan.range_max_m = 30.0F;
+  scan.ranges_m = {1.0F, std::nanf(""), 0.05F, kInf, 12.0F, 2.0F};
+  SourceParams source;
+  source.max_perception_distance = 10.0;
+  float max_range = 0;
+  const Readings r = select_readings(scan, source, max_range);
+  EXPECT_EQ(max_range, 10.0F);
+  ASSERT_EQ(r.ranges_m.size(), 4U);
+  EXPECT_EQ(r.ranges_m[0], 1.0F);
+  EXPECT_EQ(r.ranges_m[1], kInf);
+  EXPECT_EQ(r.ranges_m[2], kInf);  // 12 m is beyond the 10 m cast range: no return
+  EXPECT_EQ(r.ranges_m[3], 2.0F);
+  EXPECT_NEAR(r.directions[3].x(), std::cos(1.5), 1e-6);
+  EXPECT_NEAR(r.directions[3].y(), std::sin(1.5), 1e-6);
+  source.point_step = 2;
+  EXPECT_EQ(select_readings(scan, source, max_range).ranges_m.size(), 2U);
+}
+
+TEST(SelectReadings, CloudDirectionsAndSkips) {
+  PointCloud cloud;
+  cloud.points = {{3, 4, 0}, {0, 0, 0}, {std::nanf(""), 1, 1}, {0.01F, 0, 0}, {0, 0, 20}};
+  SourceParams source;
+  source.type = SourceParams::Type::kPointCloud;
+  source.min_perception_distance = 0.1;
+  float max_range = 0;
+  const Readings r = select_readings(cloud, source, max_range);
+  ASSERT_EQ(r.ranges_m.size(), 2U);
+  EXPECT_NEAR(r.ranges_m[0], 5.0F, 1e-6);
+  EXPECT_NEAR(r.directions[0].x(), 0.6F, 1e-6);
+  EXPECT_EQ(r.ranges_m[1], kInf);
+}
+
+}  // namespace
+}  // namespace incline

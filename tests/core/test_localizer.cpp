@@ -1,0 +1,345 @@
+// The localizer on the ramp world (tests/test_worlds.hpp), with both ray
+// casters: correction ranking, convergence, determinism, rates and inputs.
+
+#include "incline/core/localizer.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "incline/core/beam_pattern.hpp"
+#include "incline/raycast/caster.hpp"
+#include "test_worlds.hpp"
+
+namespace incline {
+namespace {
+
+using testing::RampWorld;
+
+const RampWorld& world() {
+  static const RampWorld w = testing::make_ramp_world(0.1);
+  return w;
+}
+
+std::vector<std::string> backends() { return raycast::caster_backends(); }
+
+const Pose3 kLaserMount = Pose3::from_xyz_rpy(0.2, 0.0, 0.4, 0, 0, 0);
+const Pose3 kLidarMount = Pose3::from_xyz_rpy(0.0, 0.0, 0.8, 0, 0, 0);
+
+LocalizerParams base_params(int laser_step = 1) {
+  LocalizerParams p;
+  SourceParams laser;
+  laser.name = "laser";
+  laser.type = SourceParams::Type::kLaser;
+  laser.point_step = laser_step;
+  SourceParams lidar;
+  lidar.name = "lidar";
+  lidar.type = SourceParams::Type::kPointCloud;
+  p.sources = {laser, lidar};
+  return p;
+}
+
+Scan2D laser_scan(const raycast::OctreeRayCaster& caster, const Pose3& base, double stamp,
+                  Rng& rng, double sigma = 0.02) {
+  const BeamPattern pattern = beam_pattern("hokuyo-ut");
+  Scan2D scan;
+  scan.stamp_s = stamp;
+  scan.sensor = "laser";
+  scan.angle_min_rad = -0.75 * std::numbers::pi;
+  scan.angle_increment_rad = 1.5 * std::numbers::pi / 1080.0;
+  scan.range_min_m = 0.1F;
+  scan.range_max_m = 30.0F;
+  scan.ranges_m =
+      testing::simulate_ranges(caster, base * kLaserMount, pattern.directions, 10.0F, sigma, rng);
+  return scan;
+}
+
+PointCloud lidar_cloud(const raycast::OctreeRayCaster& caster, const Pose3& base, double stamp,
+                       Rng& rng, int step = 8) {
+  const BeamPattern pattern = beam_pattern("vlp16");
+  std::vector<Eigen::Vector3f> dirs;
+  for (std::size_t i = 0; i < pattern.directions.size(); i += static_cast<std::size_t>(step)) {
+    dirs.push_back(pattern.directions[i]);
+  }
+  const std::vector<float> ranges =
+      testing::simulate_ranges(caster, base * kLidarMount, dirs, 10.0F, 0.03, rng);
+  PointCloud cloud;
+  cloud.stamp_s = stamp;
+  cloud.sensor = "lidar";
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    if (std::isfinite(ranges[i])) cloud.points.push_back(dirs[i] * ranges[i]);
+  }
+  return cloud;
+}
+
+class LocalizerBackend : public ::testing::TestWithParam<std::string> {};
+
+// Eq. 5-7: from the same scan, the true pose outweighs poses 0.15 m or
+// 0.05 rad off, on the ramp (pitched 14 deg), with either backend.
+TEST_P(LocalizerBackend, CorrectionRanksTheTruePoseFirst) {
+  const auto caster = raycast::make_caster(GetParam(), *world().tree);
+  const auto sim = raycast::make_caster(GetParam(), *world().tree);
+  LocalizerParams params = base_params();
+  params.reseed.min_particles = params.reseed.max_particles = 7;
+  Localizer loc(params, *caster, world().grid);
+  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(4.0, 1.0, 0, 0, 0, 0.3),
+                                        world().grid, {}, std::nullopt);
+  // Seven particles by hand: the truth and six offsets.
+  ParticleSet set;
+  const double offsets[7][3] = {{0, 0, 0},     {0.15, 0, 0}, {-0.15, 0, 0}, {0, 0.15, 0},
+                                {0, -0.15, 0}, {0, 0, 0.05}, {0, 0, -0.05}};
+  for (const auto& o : offsets) {
+    Pose3 p = Pose3::from_xyz_rpy(truth.x() + o[0], truth.y() + o[1], 0, 0, 0, truth.yaw() + o[2]);
+    set.poses.push_back(settle_on_terrain(p, world().grid, {}, std::nullopt));
+  }
+  set.resize(7);
+  set.set_uniform_weights();
+  Rng rng(5);
+  const Scan2D scan = laser_scan(*sim, truth, 1.0, rng);
+  const PointCloud cloud = lidar_cloud(*sim, truth, 1.0, rng);
+  for (const bool use_cloud : {false, true}) {
+    Corrector corrector;
+    ParticleSet p = set;
+    SourceBatch batch;
+    batch.source = params.source(use_cloud ? "lidar" : "laser");
+    batch.base_to_sensor = use_cloud ? kLidarMount : kLaserMount;
+    batch.readings = use_cloud ? select_readings(cloud, *batch.source, batch.max_range_m)
+                               : select_readings(scan, *batch.source, batch.max_range_m);
+    const CorrectionStats stats = corrector.correct(p, {&batch, 1}, *caster);
+    EXPECT_EQ(stats.rays, 7 * batch.readings.ranges_m.size());
+    for (std::size_t i = 1; i < 7; ++i) {
+      EXPECT_GT(p.weights[0], 2.0 * p.weights[i]) << "offset " << i << " cloud " << use_cloud;
+    }
+    EXPECT_GE(stats.quality, 0.0);
+    EXPECT_LE(stats.quality, 1.0);
+    // The true particle matches nearly every reading.
+    EXPECT_GT(p.hits[0] / p.possible_hits[0], 0.9F);
+    EXPECT_LT(p.hits[1] / p.possible_hits[1], p.hits[0] / p.possible_hits[0]);
+  }
+}
+
+/// Drives the robot up the ramp world and localizes it; returns the
+/// translation error (3D) of the estimate after each correction.
+struct RunResult {
+  std::vector<double> errors_m;
+  std::vector<double> yaw_errors_rad;
+  ParticleSet final_particles;
+  std::size_t min_count{1000000}, max_count{0};
+};
+
+RunResult drive(const raycast::OctreeRayCaster& filter_caster,
+                const raycast::OctreeRayCaster& sim_caster, LocalizerParams params,
+                double duration_s, bool with_cloud, bool with_imu = false) {
+  const ElevationMap& ground = world().grid;
+  const Pose3 start = settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), ground, {},
+                                        std::nullopt);
+  // The filter starts 0.3 m and 0.1 rad off.
+  params.init_pose = Pose3::from_xyz_rpy(start.x() + 0.3 * std::cos(0.7),
+                                         start.y() + 0.3 * std::sin(0.7), 0, 0, 0,
+                                         start.yaw() + 0.1);
+  params.init_error_x = params.init_error_y = 0.3;
+  params.init_error_yaw = 0.1;
+  Localizer loc(params, filter_caster, ground);
+  Rng noise(params.seed + 1000);
+  Pose3 truth = start;
+  Pose3 odom;  // odom -> base, integrated with drift
+  RunResult out;
+  const double dt = 0.01;
+  for (int k = 0; k * dt <= duration_s; ++k) {
+    const double t = k * dt;
+    if (k > 0) {
+      const double v = 0.5;
+      const double w = 0.15 * std::sin(0.3 * t);
+      const Pose3 step = Pose3::from_xyz_rpy(v * dt, 0, 0, 0, 0, w * dt);
+      truth = settle_on_terrain(truth * step, ground, {}, std::nullopt);
+      // 3 % scale error and 0.5 deg/m heading drift.
+      odom = odom * Pose3::from_xyz_rpy(1.03 * v * dt, 0, 0, 0, 0,
+                                        w * dt + 0.0087 * v * dt);
+    }
+    EXPECT_TRUE(loc.add_odometry({t, odom}).accepted);
+    if (with_imu) {
+      const Rpy rpy = truth.rpy();
+      loc.add_inclination({t, rpy.roll_rad + 0.01 * noise.normal(),
+                           rpy.pitch_rad + 0.01 * noise.normal()});
+    }
+    if (k % 10 == 5) {
+      InputResult r = loc.add_scan(laser_scan(sim_caster, truth, t, noise), kLaserMount);
+      if (with_cloud) {
+        loc.add_cloud(lidar_cloud(sim_caster, truth, t, noise), kLidarMount);
+      }
+      EXPECT_TRUE(r.accepted) << r.reason;
+      if (r.corrected) {
+        const PoseEstimate e = loc.estimate();
+        out.errors_m.push_back((e.pose.translation() - truth.translation()).norm());
+        out.yaw_errors_rad.push_back(std::abs(wrap_angle(e.pose.yaw() - truth.yaw())));
+        EXPECT_GE(e.quality, 0.0);
+        EXPECT_LE(e.quality, 1.0);
+      }
+      out.min_count = std::min(out.min_count, loc.particles().size());
+      out.max_count = std::max(out.max_count, loc.particles().size());
+    }
+  }
+  out.final_particles = loc.particles();
+  return out;
+}
+
+double mean_tail(const std::vector<double>& v, std::size_t from) {
+  double s = 0;
+  for (std::size_t i = from; i < v.size(); ++i) s += v[i];
+  return s / static_cast<double>(v.size() - from);
+}
+
+// From 0.3 m / 0.1 rad off, 2D laser only (every 3rd beam, to keep the
+// OctoMap run short), 20 s up the ramp: after 5 s the error stays under
+// 5 cm on average and the last estimate is within 5 cm.
+TEST_P(LocalizerBackend, ConvergesOnTheRampFromAnOffset) {
+  const auto caster = raycast::make_caster(GetParam(), *world().tree);
+  const auto sim = raycast::make_caster(raycast::caster_backends().front(), *world().tree);
+  const RunResult r = drive(*caster, *sim, base_params(3), 20.0, /*with_cloud=*/false);
+  ASSERT_GT(r.errors_m.size(), 150U);
+  std::printf("DEBUG first %f last %f mean_tail %f yaw %f n %zu\n", r.errors_m.front(), r.errors_m.back(), mean_tail(r.errors_m, 50), mean_tail(r.yaw_errors_rad, 50), r.errors_m.size());
+  EXPECT_LT(r.errors_m.back(), 0.05);
+  EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
+  EXPECT_LT(mean_tail(r.yaw_errors_rad, 50), 0.02);
+  EXPECT_GE(r.min_count, 60U);
+  EXPECT_LE(r.max_count, 200U);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, LocalizerBackend, ::testing::ValuesIn(backends()),
+                         [](const auto& param_info) { return param_info.param; });
+
+TEST(Localizer, LaserAndLidarWithImuConverge) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const RunResult r = drive(*caster, *caster, base_params(), 15.0, true, true);
+  EXPECT_LT(r.errors_m.back(), 0.05);
+  EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
+}
+
+// Same seed, 1 thread or 2 in the caster: bit-identical particles.
+TEST(Localizer, OneThreadAndManyGiveIdenticalParticles) {
+  raycast::CasterParams one;
+  one.threads = 1;
+  raycast::CasterParams many;
+  many.threads = 4;
+  const auto c1 = raycast::make_caster(backends().front(), *world().tree, one);
+  const auto c4 = raycast::make_caster(backends().front(), *world().tree, many);
+  const RunResult a = drive(*c1, *c1, base_params(), 4.0, true);
+  const RunResult b = drive(*c4, *c1, base_params(), 4.0, true);
+  ASSERT_EQ(a.final_particles.size(), b.final_particles.size());
+  for (std::size_t i = 0; i < a.final_particles.size(); ++i) {
+    ASSERT_EQ(a.final_particles.poses[i].matrix(), b.final_particles.poses[i].matrix()) << i;
+    ASSERT_EQ(a.final_particles.weights[i], b.final_particles.weights[i]) << i;
+  }
+}
+
+TEST(Localizer, RatesFollowTheTimestamps) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  LocalizerParams params = base_params();
+  params.reseed_rate_hz = 0.5;
+  Localizer loc(params, *caster, world().grid);
+  Rng rng(1);
+  const Pose3 truth = loc.estimate().pose;
+  int predicted = 0, corrected = 0, reseeded = 0, scans = 0;
+  // Odometry at 400 Hz, scans at 40 Hz, for 10 s of data.
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = k / 400.0;
+    const Pose3 odom = Pose3::from_xyz_rpy(0.001 * k, 0, 0, 0, 0, 0);
+    predicted += loc.add_odometry({t, odom}).predicted ? 1 : 0;
+    if (k % 10 == 0) {
+      const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, rng), kLaserMount);
+      ++scans;
+      ASSERT_TRUE(r.accepted) << r.reason;
+      corrected += r.corrected ? 1 : 0;
+      reseeded += r.reseeded ? 1 : 0;
+    }
+  }
+  EXPECT_NEAR(predicted, 1000, 2);  // 100 Hz of 400 Hz odometry
+  EXPECT_NEAR(corrected, 100, 1);   // 10 Hz of 40 Hz scans
+  EXPECT_EQ(reseeded, 5);           // every 2 s of 10 s, the first at 2 s
+  EXPECT_EQ(loc.timings().correct.count, static_cast<std::size_t>(corrected));
+  EXPECT_EQ(loc.timings().reseed.count, 5U);
+}
+
+TEST(Localizer, RejectsBadAndLateInputsWithAReason) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  Localizer loc(base_params(), *caster, world().grid);
+  Rng rng(1);
+  EXPECT_TRUE(loc.add_odometry({1.0, Pose3()}).accepted);
+  InputResult r = loc.add_odometry({0.5, Pose3()});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("out of order"), std::string::npos) << r.reason;
+  r = loc.add_odometry({std::nan(""), Pose3()});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("not finite"), std::string::npos);
+  r = loc.add_odometry(
+      {2.0, Pose3(Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Quaterniond::Identity())});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_TRUE(loc.add_odometry({3.0, Pose3()}).accepted);
+
+  Scan2D scan = laser_scan(*caster, loc.estimate().pose, 1.0, rng);
+  r = loc.add_scan(scan, kLaserMount);  // 2 s older than the odometry
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("too old"), std::string::npos) << r.reason;
+  scan.stamp_s = 3.0;
+  EXPECT_TRUE(loc.add_scan(scan, kLaserMount).corrected);
+  r = loc.add_scan(scan, kLaserMount);  // the same stamp again
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("out of order"), std::string::npos);
+  Scan2D empty = scan;
+  empty.stamp_s = 3.2;
+  empty.ranges_m.clear();
+  r = loc.add_scan(empty, kLaserMount);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("empty"), std::string::npos);
+  Scan2D all_nan = scan;
+  all_nan.stamp_s = 3.3;
+  std::fill(all_nan.ranges_m.begin(), all_nan.ranges_m.end(), std::nanf(""));
+  r = loc.add_scan(all_nan, kLaserMount);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("no usable reading"), std::string::npos);
+  Scan2D unknown = scan;
+  unknown.sensor = "rear_laser";
+  EXPECT_THROW(
+      {
+        try {
+          loc.add_scan(unknown, kLaserMount);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("rear_laser"), std::string::npos);
+          EXPECT_NE(std::string(e.what()).find("laser, lidar"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+  PointCloud as_cloud;
+  as_cloud.sensor = "laser";
+  as_cloud.points = {{1, 0, 0}};
+  EXPECT_THROW(loc.add_cloud(as_cloud, kLaserMount), std::invalid_argument);
+  EXPECT_FALSE(loc.add_inclination({3.0, std::nan(""), 0.0}).accepted);
+  // Weights stay a distribution through it all.
+  double total = 0;
+  for (double w : loc.particles().weights) total += w;
+  EXPECT_NEAR(total, 1.0, 1e-9);
+}
+
+TEST(Localizer, InvalidParametersNameTheKey) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  LocalizerParams p = base_params();
+  p.reseed.min_particles = 300;
+  try {
+    Localizer loc(p, *caster, world().grid);
+    FAIL() << "accepted min > max";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_particles"), std::string::npos) << e.what();
+  }
+  p = base_params();
+  p.sources[0].distance_perception_error = 0.0;
+  EXPECT_THROW(Localizer(p, *caster, world().grid), std::invalid_argument);
+  p = base_params();
+  p.sources.clear();
+  EXPECT_THROW(Localizer(p, *caster, world().grid), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incline
