@@ -26,7 +26,7 @@ incline_add_test(test_raycast
   raycast/test_agreement.cpp
   raycast/test_workload.cpp)
 incline_add_test(test_mapping mapping/test_octree_io.cpp mapping/test_map.cpp
-  mapping/test_elevation_builder.cpp)
+  mapping/test_elevation_builder.cpp mapping/test_localizer_config.cpp)
 incline_add_test(test_shared_maps raycast/test_shared_maps.cpp)
 
 add_subdirectory(cli)

@@ -35,6 +35,13 @@ std::string format_s(double t) {
   return os.str();
 }
 
+/// Effective sample size 1 / sum(w^2) over the particle count.
+double effective_fraction(const ParticleSet& particles) {
+  double sum_sq = 0.0;
+  for (const double w : particles.weights) sum_sq += w * w;
+  return sum_sq > 0.0 ? 1.0 / (sum_sq * static_cast<double>(particles.size())) : 1.0;
+}
+
 InputResult rejected(std::string reason) {
   InputResult r;
   r.accepted = false;
@@ -66,6 +73,8 @@ void LocalizerParams::validate() const {
           "reseed_percentage_losers", "must be in [0, 1]");
   require(reseed.percentage_winners > 0.0 && reseed.percentage_winners <= 1.0,
           "reseed_percentage_winners", "must be in (0, 1]");
+  require(reseed.ess_fraction >= 0.0 && reseed.ess_fraction <= 1.0, "reseed_ess_fraction",
+          "must be in [0, 1]");
   require(reseed.min_particles >= 1, "min_particles", "must be >= 1");
   require(reseed.max_particles >= reseed.min_particles, "max_particles",
           "must be >= min_particles");
@@ -317,7 +326,8 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
 
   if (!last_reseed_s_) {
     last_reseed_s_ = stamp_s;
-  } else if (stamp_s - *last_reseed_s_ >= 1.0 / params_.reseed_rate_hz - kPeriodSlack_s) {
+  } else if (stamp_s - *last_reseed_s_ >= 1.0 / params_.reseed_rate_hz - kPeriodSlack_s ||
+             effective_fraction(particles_) < params_.reseed.ess_fraction) {
     const auto t1 = Clock::now();
     const std::size_t count = adapted_count(particles_.size(), quality_, params_.reseed);
     renew(particles_, count, params_.reseed, params_.seed, reseed_events_++);

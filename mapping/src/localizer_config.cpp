@@ -140,6 +140,7 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
       num(lp.reseed.percentage_losers, "reseed_percentage_losers"),
       num(lp.reseed.percentage_winners, "reseed_percentage_winners"),
       num(lp.reseed.noise_xy_m, "reseed_noise_xy"),
+      num(lp.reseed.ess_fraction, "reseed_ess_fraction"),
       num(lp.reseed.noise_yaw_rad, "reseed_noise_yaw"),
       num(lp.reseed.low_quality_threshold, "low_quality_threshold"),
       num(lp.reseed.good_quality_threshold, "good_quality_threshold"),
@@ -262,6 +263,7 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   kv("reseed_percentage_winners", p.reseed.percentage_winners);
   kv("reseed_noise_xy", p.reseed.noise_xy_m);
   kv("reseed_noise_yaw", p.reseed.noise_yaw_rad);
+  kv("reseed_ess_fraction", p.reseed.ess_fraction);
   kv("low_quality_threshold", p.reseed.low_quality_threshold);
   kv("good_quality_threshold", p.reseed.good_quality_threshold);
   kv("predict_rate", p.predict_rate_hz);

@@ -192,15 +192,16 @@ double mean_tail(const std::vector<double>& v, std::size_t from) {
 }
 
 // From 0.3 m / 0.1 rad off, 2D laser only (every 3rd beam, to keep the
-// OctoMap run short), 20 s up the ramp: after 5 s the error stays under
-// 5 cm on average and the last estimate is within 5 cm.
+// OctoMap run short), 20 s up the ramp, default parameters: after 5 s the
+// error stays under 5 cm on average and the last estimate is within 5 cm.
+// Seeds 1-5 give 1.1-1.2 cm mean, 0.9-3.6 cm last (Embree).
 TEST_P(LocalizerBackend, ConvergesOnTheRampFromAnOffset) {
   const auto caster = raycast::make_caster(GetParam(), *world().tree);
   const auto sim = raycast::make_caster(raycast::caster_backends().front(), *world().tree);
   const RunResult r = drive(*caster, *sim, base_params(3), 20.0, /*with_cloud=*/false);
   ASSERT_GT(r.errors_m.size(), 150U);
-  std::printf("DEBUG first %f last %f mean_tail %f yaw %f n %zu\n", r.errors_m.front(), r.errors_m.back(), mean_tail(r.errors_m, 50), mean_tail(r.yaw_errors_rad, 50), r.errors_m.size());
   EXPECT_LT(r.errors_m.back(), 0.05);
+  EXPECT_LT(mean_tail(r.errors_m, r.errors_m.size() - 20), 0.05);  // the last 2 s
   EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
   EXPECT_LT(mean_tail(r.yaw_errors_rad, 50), 0.02);
   EXPECT_GE(r.min_count, 60U);
@@ -238,6 +239,7 @@ TEST(Localizer, RatesFollowTheTimestamps) {
   const auto caster = raycast::make_caster(backends().front(), *world().tree);
   LocalizerParams params = base_params();
   params.reseed_rate_hz = 0.5;
+  params.reseed.ess_fraction = 0.0;  // the fixed rate only
   Localizer loc(params, *caster, world().grid);
   Rng rng(1);
   const Pose3 truth = loc.estimate().pose;

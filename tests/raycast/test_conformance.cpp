@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -476,6 +477,98 @@ TEST(OctomapCaster, UnclippedModeGivesTheSameAnswers) {
       ASSERT_EQ(ra[i].voxel_centre, rb[i].voxel_centre) << i;
     }
   }
+}
+
+}  // namespace
+}  // namespace incline::raycast
+
+namespace incline::raycast {
+namespace {
+
+/// Only `cast`: exercises RayCaster's default `cast_beams`.
+class CastOnly final : public RayCaster {
+ public:
+  explicit CastOnly(const RayCaster& inner) : inner_(inner) {}
+  void cast(std::span<const Ray> rays, std::span<RayResult> results) const override {
+    inner_.cast(rays, results);
+  }
+  [[nodiscard]] std::string_view name() const override { return "cast-only"; }
+
+ private:
+  const RayCaster& inner_;
+};
+
+template <class Backend>
+class CastBeams : public CasterConformance<Backend> {};
+TYPED_TEST_SUITE(CastBeams, Backends);
+
+// Frames x beams through cast_beams give what cast gives on the same rays,
+// every beam exactly once, through the backend's override and the default.
+TYPED_TEST(CastBeams, SameAnswersAsCastOnTheSameRays) {
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {-6, -6, -0.2}, {6, 6, 0});
+    add_box(t, {2.0, -3.0, 0.0}, {2.3, 3.0, 2.0});
+    add_box(t, {-3.0, 1.0, 0.0}, {-2.0, 1.5, 3.0});
+  });
+  const auto caster = this->make(*tree, 2);
+  const CastOnly fallback(*caster);
+  std::vector<SensorFrame> frames(37);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const double yaw = 0.17 * static_cast<double>(f);
+    frames[f].rotation =
+        (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(0.05 * std::sin(yaw), Eigen::Vector3d::UnitY()))
+            .toRotationMatrix()
+            .cast<float>();
+    frames[f].position = Eigen::Vector3f(0.1F * static_cast<float>(f % 7) - 0.3F,
+                                         0.05F * static_cast<float>(f % 5), 0.5F);
+  }
+  frames[36].position = {5000.0F, 0.0F, 0.5F};  // outside the key space
+  std::vector<Eigen::Vector3f> dirs;
+  for (int i = 0; i < 2500; ++i) {  // more than one 1024-beam block
+    const double az = i * 0.0031;
+    const double el = -0.3 + (i % 31) / 50.0;
+    dirs.push_back(
+        Eigen::Vector3d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), std::sin(el))
+            .cast<float>());
+  }
+  std::vector<Ray> rays;
+  for (const SensorFrame& f : frames) {
+    for (const Eigen::Vector3f& d : dirs) rays.push_back(Ray{f.position, f.rotation * d, 5.0F});
+  }
+  std::vector<RayResult> expected(rays.size());
+  caster->cast(rays, expected);
+  for (const RayCaster* c : {static_cast<const RayCaster*>(caster.get()),
+                             static_cast<const RayCaster*>(&fallback)}) {
+    std::vector<RayResult> got(rays.size());
+    std::vector<int> seen(rays.size(), 0);
+    c->cast_beams(frames, dirs, 5.0F,
+                  [&](std::size_t f, std::size_t first, std::span<const RayResult> block) {
+                    for (std::size_t b = 0; b < block.size(); ++b) {
+                      got[f * dirs.size() + first + b] = block[b];
+                      ++seen[f * dirs.size() + first + b];  // distinct per block: no race
+                    }
+                  });
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      ASSERT_EQ(seen[i], 1) << c->name() << " ray " << i;
+      ASSERT_EQ(got[i].status, expected[i].status) << c->name() << " ray " << i;
+      if (expected[i].status == RayStatus::kHit) {
+        ++hits;
+        ASSERT_EQ(got[i].range_m, expected[i].range_m) << i;
+        ASSERT_EQ(got[i].voxel_centre, expected[i].voxel_centre) << i;
+      }
+    }
+    EXPECT_GT(hits, rays.size() / 3);
+    EXPECT_EQ(got.back().status, RayStatus::kOriginOutsideMap);
+  }
+  // Nothing to cast: the sink is never called.
+  caster->cast_beams({}, dirs, 5.0F, [](std::size_t, std::size_t, std::span<const RayResult>) {
+    FAIL() << "called for no frames";
+  });
+  caster->cast_beams(frames, {}, 5.0F, [](std::size_t, std::size_t, std::span<const RayResult>) {
+    FAIL() << "called for no beams";
+  });
 }
 
 }  // namespace

@@ -18,9 +18,10 @@ struct SourceParams {
   enum class Type { kLaser, kPointCloud };
   std::string name;  ///< as named in the inputs
   Type type{Type::kLaser};
-  /// Range std sigma (m) of the Gaussian. Upstream default 0.05; the paper's
-  /// simulation config uses 0.15.
-  double distance_perception_error{0.1};
+  /// Range std sigma (m) of the Gaussian. Upstream's default; the paper's
+  /// simulation config uses 0.15, which converged 1.5x worse on the ramp
+  /// test world (tests/core/test_localizer.cpp).
+  double distance_perception_error{0.05};
   /// Max range (m) of the expected-range casts; a laser uses the smaller of
   /// this and its scan's range_max. 10 m as the paper's configs.
   double max_perception_distance{10.0};

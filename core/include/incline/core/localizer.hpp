@@ -41,7 +41,9 @@ struct LocalizerParams {
   /// Each source corrects at most this often (paper: 10 Hz); scans in
   /// between are accepted and skipped.
   double correct_rate_hz{10.0};
-  double reseed_rate_hz{0.3};  ///< paper: every ~3 s
+  /// Reseed at least this often (paper: every ~3 s); earlier when the
+  /// weights degenerate (`ReseedParams::ess_fraction`).
+  double reseed_rate_hz{0.3};
   /// Scans and inclinations more than this far (s) from the latest odometry
   /// are rejected as too old (or too far ahead).
   double max_input_age_s{0.5};

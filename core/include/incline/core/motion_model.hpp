@@ -15,9 +15,9 @@ namespace incline {
 /// reference/mh_amcl_upstream.md, B5). No motion, no noise.
 struct MotionParams {
   /// Position std (m) in each of the robot's x and y after 1 m travelled; it
-  /// grows with the square root of the distance. Default: covers the 5 %
-  /// odometry drift of the evaluation harness over one correction period.
-  double translation_noise{0.05};
+  /// grows with the square root of the distance. Default: several times the
+  /// 3-5 % odometry drift of the test worlds over one correction period.
+  double translation_noise{0.03};
   /// Heading std (rad) after turning 1 rad; grows with the square root of
   /// the turn.
   double rotation_noise{0.05};

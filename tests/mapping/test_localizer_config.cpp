@@ -1,0 +1,110 @@
+#include "incline/mapping/localizer_config.hpp"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "incline/mapping/octree_io.hpp"
+
+namespace incline::mapping {
+namespace {
+
+const std::string kSources =
+    "correction_sources:\n"
+    "  front_laser: {type: laser, distance_perception_error: 0.15}\n"
+    "  pc_0: {type: pointcloud, max_perception_distance: 12.5, point_step: 4}\n";
+
+/// The message of the MapError that parsing `yaml` throws ("" if none).
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_localizer_params(yaml, "cfg.yaml");
+  } catch (const MapError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
+  const LocalizerParams p = parse_localizer_params(
+      "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
+      "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
+      "correct_rate: 5\nplanar: true\n" +
+          kSources,
+      "cfg.yaml");
+  EXPECT_EQ(p.reseed.max_particles, 300U);
+  EXPECT_EQ(p.reseed.min_particles, 40U);
+  EXPECT_EQ(p.seed, 42U);
+  EXPECT_EQ(p.backend, "octomap");
+  EXPECT_DOUBLE_EQ(p.init_pose.x(), 1.5);
+  EXPECT_NEAR(p.init_pose.yaw(), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(p.init_error_x, 0.4);
+  EXPECT_DOUBLE_EQ(p.init_error_y, LocalizerParams{}.init_error_y);
+  EXPECT_EQ(p.reseed.method, ReseedParams::Method::kLowVariance);
+  EXPECT_DOUBLE_EQ(p.correct_rate_hz, 5.0);
+  EXPECT_TRUE(p.terrain.planar);
+  ASSERT_EQ(p.sources.size(), 2U);
+  EXPECT_EQ(p.sources[0].name, "front_laser");
+  EXPECT_EQ(p.sources[0].type, SourceParams::Type::kLaser);
+  EXPECT_DOUBLE_EQ(p.sources[0].distance_perception_error, 0.15);
+  EXPECT_EQ(p.sources[1].type, SourceParams::Type::kPointCloud);
+  EXPECT_DOUBLE_EQ(p.sources[1].max_perception_distance, 12.5);
+  EXPECT_EQ(p.sources[1].point_step, 4);
+}
+
+TEST(LocalizerConfig, WrittenYamlReadsBackTheSame) {
+  LocalizerParams p = parse_localizer_params(kSources, "cfg.yaml");
+  p.init_pose = Pose3::from_xyz_rpy(3.25, -1.0, 0.7, 0.01, -0.02, 2.5);
+  p.motion.translation_noise = 0.123;
+  p.reseed.ess_fraction = 0.25;
+  p.seed = 7;
+  LocalizerParams q = parse_localizer_params(localizer_params_yaml(p), "round.yaml");
+  // The pose goes through roll/pitch/yaw: equal to rounding.
+  EXPECT_TRUE(q.init_pose.matrix().isApprox(p.init_pose.matrix(), 1e-12));
+  q.init_pose = p.init_pose;
+  EXPECT_EQ(localizer_params_yaml(q), localizer_params_yaml(p));
+  EXPECT_DOUBLE_EQ(q.motion.translation_noise, 0.123);
+  EXPECT_DOUBLE_EQ(q.reseed.ess_fraction, 0.25);
+}
+
+TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
+  const auto expect_error = [](const std::string& yaml, const std::string& needle) {
+    const std::string e = error_of(yaml);
+    EXPECT_NE(e.find("cfg.yaml"), std::string::npos) << e;
+    EXPECT_NE(e.find(needle), std::string::npos) << "wanted '" << needle << "' in: " << e;
+  };
+  expect_error(kSources + "max_particle: 100\n", "unknown key 'max_particle'");
+  expect_error(kSources + "max_particles: many\n", "'max_particles' must be an integer");
+  expect_error(kSources + "init_error_x: [1, 2]\n", "'init_error_x' must be a number");
+  expect_error(kSources + "init_error_x: .nan\n", "'init_error_x' must be finite");
+  expect_error(kSources + "init_error_x: -0.1\n", "'init_error_x'");
+  expect_error(kSources + "min_particles: 500\n", "'max_particles' must be >= min_particles");
+  expect_error(kSources + "reseed_percentage_losers: 1.5\n", "reseed_percentage_losers");
+  expect_error(kSources + "init_pose: {x: 1, yaww: 2}\n", "unknown key 'init_pose.yaww'");
+  expect_error(kSources + "reseed_method: best\n", "'reseed_method' must be");
+  expect_error(kSources + "planar: maybe\n", "'planar' must be true or false");
+  expect_error("seed: 1\n", "'correction_sources' must name at least one source");
+  expect_error("correction_sources:\n  l: {type: sonar}\n", "'correction_sources.l.type'");
+  expect_error("correction_sources:\n  l: {distance_perception_error: 0.1}\n",
+               "'correction_sources.l.type' is missing");
+  expect_error("correction_sources:\n  l: {type: laser, sigma: 0.1}\n",
+               "unknown key 'correction_sources.l.sigma'");
+  expect_error("correction_sources:\n  l: {type: laser, point_step: 0}\n",
+               "'correction_sources.l.point_step'");
+  expect_error("correction_sources:\n  l: {type: laser, distance_perception_error: 0}\n",
+               "correction_sources.l.distance_perception_error");
+  expect_error("correction_sources: [a, b]\n", "'correction_sources' must map");
+  expect_error("[1, 2, 3]\n", "must be a map");
+  expect_error("a: [1, 2\n", "invalid YAML");
+}
+
+TEST(LocalizerConfig, MissingFileIsAnError) {
+  try {
+    load_localizer_params("/nonexistent/cfg.yaml");
+    FAIL();
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cfg.yaml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace incline::mapping
