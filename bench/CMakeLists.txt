@@ -5,3 +5,10 @@ add_executable(raycast_bench raycast_bench.cpp)
 target_link_libraries(raycast_bench PRIVATE incline::raycast incline::mapping benchmark::benchmark
                       $<BUILD_INTERFACE:incline_warnings>)
 target_compile_definitions(raycast_bench PRIVATE INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}")
+
+add_executable(correction_bench correction_bench.cpp)
+target_link_libraries(correction_bench PRIVATE incline::raycast incline::mapping benchmark::benchmark
+                      $<BUILD_INTERFACE:incline_warnings>)
+target_compile_definitions(correction_bench PRIVATE
+  INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}"
+  $<$<BOOL:${INCLINE_WITH_EMBREE}>:INCLINE_HAVE_EMBREE>)

@@ -4,7 +4,8 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(incline
   cli/main.cpp
   cli/raycast_commands.cpp
-  cli/map_commands.cpp)
+  cli/map_commands.cpp
+  cli/bench_commands.cpp)
 target_link_libraries(incline PRIVATE
   incline::raycast incline::mapping CLI11::CLI11 nlohmann_json::nlohmann_json incline_warnings)
 target_compile_definitions(incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}")

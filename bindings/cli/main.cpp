@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench_commands.hpp"
 #include "map_commands.hpp"
 #include "raycast_commands.hpp"
 
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   incline::cli::add_raycast_commands(app, raycast, exit_code);
   incline::cli::MapOptions map;
   incline::cli::add_map_commands(app, map, exit_code);
+  incline::cli::BenchCorrectionOptions bench;
+  incline::cli::add_bench_commands(app, bench, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -30,11 +30,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::unique_ptr<octomap::OcTree> load_map(const std::string& map) {
-  if (map == "builtin") return mapping::make_builtin_octree();
-  return mapping::load_octree(map);
-}
-
 /// The workload both commands cast: poses above the map's ground, the
 /// sensor's beams from each.
 struct Workload {
@@ -49,7 +44,7 @@ Workload make_workload(const RaycastOptions& o) {
   const BeamPattern pattern = beam_pattern(o.sensor);  // unknown names throw here
   Workload w;
   std::cerr << "loading map " << o.map << " ...\n";
-  w.tree = load_map(o.map);
+  w.tree = load_octree_arg(o.map);
   const raycast::VoxelGrid grid(*w.tree);
   if (grid.empty()) throw std::runtime_error(o.map + ": the map has no occupied voxels");
   w.occupied_voxels = grid.occupied_count();
@@ -276,6 +271,11 @@ void add_common(CLI::App* cmd, RaycastOptions& o) {
 }
 
 }  // namespace
+
+std::unique_ptr<octomap::OcTree> load_octree_arg(const std::string& map) {
+  if (map == "builtin") return mapping::make_builtin_octree();
+  return mapping::load_octree(map);
+}
 
 void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   CLI::App* raycast = app.add_subcommand("raycast", "ray-casting engine: verify and benchmark");

@@ -2,12 +2,21 @@
 // `incline raycast verify` and `incline raycast bench`.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+namespace octomap {
+class OcTree;
+}
+
 namespace incline::cli {
+
+/// The OcTree a `--map` argument names: a map YAML (its `octomap_file`), an
+/// .ot/.bt file, or "builtin" (mapping::make_builtin_octree).
+std::unique_ptr<octomap::OcTree> load_octree_arg(const std::string& map);
 
 /// Options both raycast commands take.
 struct RaycastOptions {

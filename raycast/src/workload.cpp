@@ -63,4 +63,54 @@ std::vector<Ray> make_rays(std::span<const Eigen::Isometry3f> poses, const BeamP
   return rays;
 }
 
+std::unique_ptr<CorrectionWorkload> make_correction_workload(const VoxelGrid& grid,
+                                                             const RayCaster& caster,
+                                                             const BeamPattern& pattern,
+                                                             std::size_t particles, int point_step,
+                                                             float max_range_m, std::uint64_t seed) {
+  PoseSamplingParams sampling;
+  sampling.count = 1;
+  sampling.seed = seed;
+  const Eigen::Isometry3f truth = sample_sensor_poses(grid, sampling)[0];
+  auto w = std::make_unique<CorrectionWorkload>();
+  w->source.name = pattern.name;
+  w->source.point_step = point_step;
+  w->source.max_perception_distance = max_range_m;
+  w->batch.source = &w->source;
+  w->batch.max_range_m = max_range_m;
+  std::vector<Eigen::Vector3f>& dirs = w->batch.readings.directions;
+  for (std::size_t i = 0; i < pattern.directions.size();
+       i += static_cast<std::size_t>(std::max(1, point_step))) {
+    dirs.push_back(pattern.directions[i]);
+  }
+  SensorFrame frame;
+  frame.rotation = truth.linear();
+  frame.position = truth.translation();
+  std::vector<float>& ranges = w->batch.readings.ranges_m;
+  ranges.resize(dirs.size());
+  caster.cast_beams({&frame, 1}, dirs, max_range_m,
+                    [&](std::size_t, std::size_t first, std::span<const RayResult> rs) {
+                      for (std::size_t b = 0; b < rs.size(); ++b) {
+                        ranges[first + b] = rs[b].status == RayStatus::kHit
+                                                ? rs[b].range_m
+                                                : std::numeric_limits<float>::infinity();
+                      }
+                    });
+  Rng noise(seed, 1ULL << 40U);
+  for (float& r : ranges) {
+    if (std::isfinite(r)) r += static_cast<float>(0.03 * noise.normal());
+  }
+  const Pose3 sensor(truth.translation().cast<double>(),
+                     Eigen::Quaterniond(Eigen::Matrix3d(truth.linear().cast<double>())));
+  w->particles.resize(particles);
+  for (std::size_t i = 0; i < particles; ++i) {
+    Rng rng(seed, i);
+    const Pose3 offset =
+        Pose3::from_xyz_rpy(0.1 * rng.normal(), 0.1 * rng.normal(), 0, 0, 0, 0.05 * rng.normal());
+    w->particles.poses[i] = offset * sensor;  // jitter in the map frame
+  }
+  w->particles.set_uniform_weights();
+  return w;
+}
+
 }  // namespace incline::raycast

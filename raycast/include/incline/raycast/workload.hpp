@@ -5,12 +5,14 @@
 /// each. Used by `incline raycast verify|bench` and the benchmarks.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "incline/core/beam_pattern.hpp"
+#include "incline/core/correction.hpp"
 #include "incline/core/ray_caster.hpp"
 #include "incline/raycast/voxel_grid.hpp"
 
@@ -38,5 +40,27 @@ std::vector<Eigen::Isometry3f> sample_sensor_poses(const VoxelGrid& grid,
 /// then pose 1, ...), each with max range `max_range_m`.
 std::vector<Ray> make_rays(std::span<const Eigen::Isometry3f> poses, const BeamPattern& pattern,
                            float max_range_m);
+
+/// A filter's state at one correction, for benchmarks: particles scattered
+/// around a true sensor pose (0.1 m in x and y, 0.05 rad in yaw: upstream's
+/// init errors) and the readings the sensor took there.
+struct CorrectionWorkload {
+  ParticleSet particles;  ///< sensor poses (the extrinsic is the identity)
+  SourceParams source;
+  SourceBatch batch;  ///< points at `source`: do not copy the workload
+  CorrectionWorkload() = default;
+  CorrectionWorkload(const CorrectionWorkload&) = delete;
+  CorrectionWorkload& operator=(const CorrectionWorkload&) = delete;
+};
+
+/// Builds a correction workload on `grid`'s map: the true pose from
+/// `sample_sensor_poses` (stream `seed`), every `point_step`-th beam of
+/// `pattern`, ranges cast by `caster` with 3 cm Gaussian noise ("no return"
+/// beyond `max_range_m`).
+std::unique_ptr<CorrectionWorkload> make_correction_workload(const VoxelGrid& grid,
+                                                             const RayCaster& caster,
+                                                             const BeamPattern& pattern,
+                                                             std::size_t particles, int point_step,
+                                                             float max_range_m, std::uint64_t seed);
 
 }  // namespace incline::raycast
