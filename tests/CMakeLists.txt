@@ -12,6 +12,7 @@ function(incline_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}"
+    INCLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     $<$<BOOL:${INCLINE_WITH_EMBREE}>:INCLINE_HAVE_EMBREE>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

@@ -11,7 +11,15 @@ add_test(NAME cli.verify_builtin
 add_test(NAME cli.bench_builtin
   COMMAND ${cli} raycast bench --map builtin --particles 2 --repeats 1 --sensor hokuyo-ut
           --json ${out}/bench.json)
+add_test(NAME cli.bench_correction_builtin
+  COMMAND ${cli} bench correction --map builtin --particles 5 --sensor hokuyo-ut --repeats 1
+          --json ${out}/correction.json)
 if(Python3_FOUND)
+  add_test(NAME cli.bench_correction_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/correction.json
+            particles readings speedup backends.embree.ms_per_correction
+            backends.octomap.ms_per_correction)
+  set_tests_properties(cli.bench_correction_json_keys PROPERTIES DEPENDS cli.bench_correction_builtin)
   add_test(NAME cli.verify_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/verify.json
             rays same_hit_miss same_voxel range_diff_max_m disagreements)
@@ -70,3 +78,13 @@ incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"
 incline_cli_error(map_build_seed_off_map "seed \\(50.*off the map"
                   map build --input ${out}/floor.obj --seed 50,0 --out ${out}/x.yaml)
 incline_cli_error(bad_max_range "--max-range must be > 0" raycast verify --map builtin --max-range -3)
+incline_cli_error(correction_unknown_sensor "unknown sensor 'sonar'"
+                  bench correction --map builtin --sensor sonar)
+incline_cli_error(correction_bad_step "--point-step must be >= 1"
+                  bench correction --map builtin --point-step 0)
+incline_cli_error(correction_no_particles "--particles must be >= 1"
+                  bench correction --map builtin --particles 0)
+incline_cli_error(correction_unknown_backend "--backends: optix not in"
+                  bench correction --map builtin --backends optix)
+incline_cli_error(correction_missing_map "missing\\.yaml: file not found"
+                  bench correction --map ${out}/missing.yaml)

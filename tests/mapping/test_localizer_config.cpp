@@ -1,5 +1,7 @@
 #include "incline/mapping/localizer_config.hpp"
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -95,6 +97,30 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
   expect_error("correction_sources: [a, b]\n", "'correction_sources' must map");
   expect_error("[1, 2, 3]\n", "must be a map");
   expect_error("a: [1, 2\n", "invalid YAML");
+}
+
+// The defaults the README lists are the defaults the code has.
+TEST(LocalizerConfig, ReadmeDefaultsAreTheCodesDefaults) {
+  std::ifstream in(std::string(INCLINE_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string readme = text.str();
+  const std::size_t anchor = readme.find("Defaults (`incline::LocalizerParams`)");
+  ASSERT_NE(anchor, std::string::npos);
+  const std::size_t begin = readme.find("```yaml\n", anchor) + 8;
+  const std::size_t end = readme.find("```", begin);
+  LocalizerParams documented =
+      parse_localizer_params(readme.substr(begin, end - begin), "README.md");
+  LocalizerParams defaults;
+  defaults.sources = documented.sources;
+  SourceParams laser;  // the first example source spells out every default
+  laser.name = "front_laser";
+  EXPECT_EQ(localizer_params_yaml(documented), localizer_params_yaml(defaults));
+  ASSERT_FALSE(documented.sources.empty());
+  documented.sources.resize(1);
+  defaults.sources = {laser};
+  EXPECT_EQ(localizer_params_yaml(documented), localizer_params_yaml(defaults));
 }
 
 TEST(LocalizerConfig, MissingFileIsAnError) {

@@ -13,9 +13,13 @@ namespace incline {
 /// How the set is renewed.
 struct ReseedParams {
   enum class Method {
-    /// The paper's reseed (default: it is the published algorithm, it keeps
-    /// the best particles untouched, and on the evaluation runs it is at
-    /// least as accurate as low variance; see the localizer issue's note).
+    /// The paper's reseed, the default: it is the published algorithm, it
+    /// keeps the best particles untouched, and it is the more robust of the
+    /// two. On the ramp test (tests/core/test_localizer.cpp, 5 seeds, 2D
+    /// laser, 20 s) at the paper's fixed 0.3 Hz it gave 4.1 cm mean error
+    /// against 5.2 cm for low variance; with the ESS trigger on (default),
+    /// 1.08 cm against 0.95 cm; low variance also collapsed on one seed at
+    /// 3 Hz with little motion noise (15 cm).
     kReseed,
     /// Low-variance (systematic) resampling over all particles
     /// (Probabilistic Robotics, table 4.4); copies after the first get the
