@@ -8,5 +8,6 @@ incline_add_module(core
   src/correction.cpp
   src/resampling.cpp
   src/estimate.cpp
-  src/localizer.cpp)
+  src/localizer.cpp
+  src/mesh.cpp)
 target_link_libraries(incline_core PUBLIC Eigen3::Eigen)

@@ -7,8 +7,10 @@ incline_add_module(mapping
   src/map_compare.cpp
   src/point_source.cpp
   src/render.cpp
+  src/canvas.cpp
   src/pcd_source.cpp
-  src/localizer_config.cpp)
+  src/localizer_config.cpp
+  src/world.cpp)
 target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp assimp::assimp PNG::PNG ${PCL_LIBRARIES})
 # PCL's headers stay inside pcd_source.cpp. Its include list holds
 # /usr/include itself, which must not become a -I (it breaks #include_next).

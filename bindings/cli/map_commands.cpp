@@ -14,6 +14,7 @@
 #include "incline/mapping/map_compare.hpp"
 #include "incline/mapping/point_source.hpp"
 #include "incline/mapping/render.hpp"
+#include "incline/mapping/world.hpp"
 #include "json_report.hpp"
 
 namespace incline::cli {
@@ -94,7 +95,10 @@ int run_build(const MapOptions& o) {
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   std::cerr << "[1/4] reading " << o.input << " ...\n";
-  const auto points = mapping::load_points(o.input, o.resolution_m);
+  const auto points = o.input == "builtin"
+                          ? mapping::sample_triangles(mapping::make_builtin_world(),
+                                                      o.resolution_m / 3.0)
+                          : mapping::load_points(o.input, o.resolution_m);
   std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
   std::cerr << "[2/4] voxelising at " << o.resolution_m << " m ...\n";
   mapping::Map map;

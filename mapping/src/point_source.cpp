@@ -10,6 +10,7 @@
 #include <assimp/Importer.hpp>
 
 #include "incline/mapping/octree_io.hpp"
+#include "incline/mapping/world.hpp"
 
 namespace incline::mapping {
 namespace detail {
@@ -73,6 +74,32 @@ std::vector<Eigen::Vector3f> sample_mesh(const fs::path& path, double spacing_m)
   }
   if (points.empty()) throw MapError(path, "the file holds no geometry");
   return points;
+}
+
+TriangleMesh load_mesh(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw MapError(path, "file not found");
+  Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene =
+      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
+                                           aiProcess_SortByPType);
+  if (scene == nullptr)
+    throw MapError(path, std::string("cannot read the mesh: ") + importer.GetErrorString());
+  TriangleMesh out;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const auto base = static_cast<std::uint32_t>(out.vertices.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) out.vertices.push_back(to_eigen(mesh->mVertices[v]));
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      out.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1],
+                                 base + face.mIndices[2]);
+    }
+  }
+  if (out.triangles.empty()) throw MapError(path, "the file holds no triangles");
+  return out;
 }
 
 std::vector<Eigen::Vector3f> load_points(const fs::path& path, double resolution_m) {

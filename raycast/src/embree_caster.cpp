@@ -14,50 +14,17 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
-
 #include "face_mesher.hpp"
 #include "octree_leaves.hpp"
 #include "beam_blocks.hpp"
+#include "embree_util.hpp"
 #include "ray_math.hpp"
 
 namespace incline::raycast {
 namespace {
 
-/// Sets flush-to-zero and denormals-are-zero for the current thread while in
-/// scope, as Embree asks of every tracing thread, and restores the old mode.
-class ScopedFlushDenormals {
- public:
-#if defined(__SSE__)
-  ScopedFlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040U); }
-  ~ScopedFlushDenormals() { _mm_setcsr(saved_); }
-
- private:
-  unsigned int saved_;
-#endif
-};
-
-std::string embree_error_text(RTCError e) {
-  switch (e) {
-    case RTC_ERROR_NONE:
-      return "none";
-    case RTC_ERROR_UNKNOWN:
-      return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT:
-      return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION:
-      return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY:
-      return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU:
-      return "unsupported CPU";
-    case RTC_ERROR_CANCELLED:
-      return "cancelled";
-  }
-  return "error " + std::to_string(static_cast<int>(e));
-}
+using detail::embree_error_text;
+using detail::ScopedFlushDenormals;
 
 // Embree's packet types share one layout; these pick the entry point by width.
 inline void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RTCRayHit4* rh) {

@@ -1,0 +1,139 @@
+#include "incline/raycast/mesh_caster.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "beam_blocks.hpp"
+#include "embree_util.hpp"
+
+namespace incline::raycast {
+
+struct MeshCaster::Impl {
+  RTCDevice device{nullptr};
+  RTCScene scene{nullptr};
+  mutable tbb::task_arena arena;
+
+  explicit Impl(int threads) : arena(threads > 0 ? threads : tbb::task_arena::automatic) {}
+  ~Impl() {
+    if (scene != nullptr) rtcReleaseScene(scene);
+    if (device != nullptr) rtcReleaseDevice(device);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  void trace(std::span<const Ray> rays, std::span<RayResult> results) const {
+    const detail::ScopedFlushDenormals ftz;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const Ray& ray = rays[i];
+      RayResult& out = results[i];
+      const float n2 = ray.direction.squaredNorm();
+      if (!ray.origin.allFinite() || !(n2 > 0.0F) || !std::isfinite(n2) ||
+          !(ray.max_range_m > 0.0F)) {
+        out = {RayStatus::kInvalidRay, kNaN, Eigen::Vector3f::Constant(kNaN)};
+        continue;
+      }
+      const Eigen::Vector3f dir = ray.direction / std::sqrt(n2);
+      RTCRayHit rh{};
+      rh.ray.org_x = ray.origin.x();
+      rh.ray.org_y = ray.origin.y();
+      rh.ray.org_z = ray.origin.z();
+      rh.ray.dir_x = dir.x();
+      rh.ray.dir_y = dir.y();
+      rh.ray.dir_z = dir.z();
+      rh.ray.tnear = 0.0F;
+      rh.ray.tfar = ray.max_range_m;
+      rh.ray.mask = 0xFFFFFFFFU;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        out = {RayStatus::kNoHit, ray.max_range_m, Eigen::Vector3f::Constant(kNaN)};
+      } else {
+        out = {RayStatus::kHit, rh.ray.tfar, ray.origin + rh.ray.tfar * dir};
+      }
+    }
+  }
+};
+
+MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
+    : impl_(std::make_unique<Impl>(threads)) {
+  if (mesh.triangles.empty()) throw std::invalid_argument("mesh caster: the mesh has no triangles");
+  for (const auto& t : mesh.triangles) {
+    if (t.maxCoeff() >= mesh.vertices.size()) {
+      throw std::invalid_argument("mesh caster: a triangle indexes past the vertices");
+    }
+  }
+  Impl& impl = *impl_;
+  impl.device = rtcNewDevice(nullptr);
+  if (impl.device == nullptr) {
+    throw std::runtime_error("embree: cannot create a device: " +
+                             detail::embree_error_text(rtcGetDeviceError(nullptr)));
+  }
+  impl.scene = rtcNewScene(impl.device);
+  rtcSetSceneFlags(impl.scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geom = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                        mesh.vertices.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  if (v == nullptr || idx == nullptr) {
+    rtcReleaseGeometry(geom);
+    throw std::runtime_error("embree: cannot allocate the triangle buffers");
+  }
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    for (int a = 0; a < 3; ++a) v[3 * i + static_cast<std::size_t>(a)] = mesh.vertices[i][a];
+  }
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int a = 0; a < 3; ++a) idx[3 * i + static_cast<std::size_t>(a)] = mesh.triangles[i][a];
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(impl.scene, geom);
+  rtcReleaseGeometry(geom);
+  impl.arena.execute([&] { rtcCommitScene(impl.scene); });
+  if (const RTCError e = rtcGetDeviceError(impl.device); e != RTC_ERROR_NONE) {
+    throw std::runtime_error("embree: scene build failed: " + detail::embree_error_text(e));
+  }
+}
+
+MeshCaster::~MeshCaster() = default;
+
+void MeshCaster::cast(std::span<const Ray> rays, std::span<RayResult> results) const {
+  if (rays.size() != results.size()) {
+    throw std::invalid_argument("cast: rays and results differ in length");
+  }
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
+  const Impl& impl = *impl_;
+  impl.arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        const std::size_t begin = r.begin() * kChunk;
+                        const std::size_t end = std::min(rays.size(), r.end() * kChunk);
+                        impl.trace(rays.subspan(begin, end - begin),
+                                   results.subspan(begin, end - begin));
+                      });
+  });
+}
+
+void MeshCaster::cast_beams(std::span<const SensorFrame> frames,
+                            std::span<const Eigen::Vector3f> directions, float max_range_m,
+                            const BeamSink& sink) const {
+  const Impl& impl = *impl_;
+  detail::cast_beams_blocked(impl.arena, frames, directions, max_range_m, sink,
+                             [&](std::span<const Ray> rays, std::span<RayResult> results) {
+                               impl.trace(rays, results);
+                             });
+}
+
+}  // namespace incline::raycast
