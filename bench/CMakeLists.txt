@@ -1,3 +1,18 @@
+# The evaluation harness: runs, the simulator, replay, metrics, plots.
+incline_add_module(eval
+  src/run.cpp
+  src/simulator.cpp
+  src/replay.cpp
+  src/plots.cpp)
+target_link_libraries(incline_eval PUBLIC incline::core incline::raycast incline::mapping
+                      PRIVATE yaml-cpp)
+if(INCLINE_WITH_EMBREE)
+  target_compile_definitions(incline_eval PRIVATE INCLINE_HAVE_EMBREE)
+endif()
+
+if(NOT INCLINE_BUILD_BENCHMARKS)
+  return()
+endif()
 find_package(benchmark REQUIRED)
 get_filename_component(INCLINE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 

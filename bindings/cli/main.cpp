@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_commands.hpp"
+#include "eval_commands.hpp"
 #include "map_commands.hpp"
 #include "raycast_commands.hpp"
 
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   incline::cli::add_map_commands(app, map, exit_code);
   incline::cli::BenchCorrectionOptions bench;
   incline::cli::add_bench_commands(app, bench, exit_code);
+  incline::cli::EvalOptions eval;
+  incline::cli::add_eval_commands(app, eval, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

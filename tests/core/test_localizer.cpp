@@ -37,6 +37,7 @@ LocalizerParams base_params(int laser_step = 1) {
   SourceParams lidar;
   lidar.name = "lidar";
   lidar.type = SourceParams::Type::kPointCloud;
+  lidar.max_perception_distance = 10.0;  // the simulated clouds' range
   p.sources = {laser, lidar};
   return p;
 }
@@ -50,7 +51,7 @@ Scan2D laser_scan(const raycast::OctreeRayCaster& caster, const Pose3& base, dou
   scan.angle_min_rad = -0.75 * std::numbers::pi;
   scan.angle_increment_rad = 1.5 * std::numbers::pi / 1080.0;
   scan.range_min_m = 0.1F;
-  scan.range_max_m = 30.0F;
+  scan.range_max_m = 10.0F;  // what simulate_ranges casts to
   scan.ranges_m =
       testing::simulate_ranges(caster, base * kLaserMount, pattern.directions, 10.0F, sigma, rng);
   return scan;

@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// Replaying a run through the localizer, as fast as the CPU allows, and
+/// scoring the estimates against the ground truth.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "incline/core/elevation_map.hpp"
+#include "incline/core/localizer.hpp"
+#include "incline/core/ray_caster.hpp"
+#include "incline/eval/run.hpp"
+
+namespace incline::eval {
+
+/// The filter's state after one correction.
+struct Step {
+  double stamp_s{0.0};  ///< the odometry time the particles are at
+  Pose3 pose;
+  double quality{0.0};
+  double covariance_trace{0.0};  ///< of the 6x6 covariance (m^2 and rad^2 mixed, as upstream)
+  std::size_t particles{0};
+  std::size_t rays{0};
+  double correct_ms{0.0};
+  std::string sensor;
+};
+
+/// What a replay produced.
+struct Replay {
+  std::vector<Step> steps;
+  PhaseTimes timings;
+  std::vector<double> correct_ms;  ///< every correction, in order
+  std::vector<double> predict_ms;
+  std::vector<double> reseed_ms;
+  double wall_s{0.0};      ///< replay time, excluding loading the scans' files
+  double duration_s{0.0};  ///< the run's span of odometry time
+  std::size_t rejected{0};
+  std::vector<std::string> rejections;  ///< the first few reasons
+  std::vector<std::string> ignored_sensors;  ///< run sensors with no configured source
+};
+
+/// Feeds odometry, IMU and scans to a localizer in time order (odometry
+/// before the others at equal stamps). `progress(fraction)` is called now and
+/// then. Scans of sensors the configuration does not name are ignored (and
+/// listed). Throws what the localizer throws for a sensor of the wrong type.
+Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
+              const ElevationMap& ground, const LocalizerParams& params,
+              const std::function<void(double)>& progress = {});
+
+/// Error statistics of one quantity.
+struct ErrorStats {
+  double mean{0.0}, rmse{0.0}, p95{0.0}, max{0.0};
+};
+
+/// One estimate against the truth at its stamp.
+struct StepError {
+  double stamp_s;
+  double translation_2d_m, translation_3d_m, yaw_rad, roll_rad, pitch_rad;
+};
+
+/// The paper's metrics, done right (reference/mh_amcl_upstream.md, section 10):
+/// ground truth interpolated at each estimate's stamp, 2D and 3D translation,
+/// wrapped yaw, roll and pitch; no offset absorbed, no rows dropped.
+struct Metrics {
+  std::size_t samples{0};
+  ErrorStats translation_2d, translation_3d, yaw, roll, pitch;
+  double quality_mean{0.0};
+  double covariance_trace_mean{0.0};
+  ErrorStats correct_ms, predict_ms, reseed_ms;
+  double realtime_factor{0.0};  ///< run duration / replay wall time
+  std::vector<StepError> errors;
+};
+
+/// Scores `replay` against `truth`: estimates outside its span, and those in
+/// the first `settle_s` seconds of the run (the filter converging from its
+/// initial offset), are left out of the statistics.
+Metrics score(const Replay& replay, const std::vector<StampedPose>& truth, double settle_s = 0.0);
+
+/// Statistics of `values` (all zero when empty).
+ErrorStats stats(std::vector<double> values);
+
+}  // namespace incline::eval

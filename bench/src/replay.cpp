@@ -1,0 +1,135 @@
+#include "incline/eval/replay.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace incline::eval {
+
+Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
+              const ElevationMap& ground, const LocalizerParams& params,
+              const std::function<void(double)>& progress) {
+  using Clock = std::chrono::steady_clock;
+  Replay out;
+  out.duration_s = run.duration_s();
+  std::vector<bool> used(run.sensors.size(), false);
+  for (std::size_t s = 0; s < run.sensors.size(); ++s) {
+    used[s] = params.source(run.sensors[s].name) != nullptr;
+    if (!used[s]) out.ignored_sensors.push_back(run.sensors[s].name);
+  }
+  Localizer loc(params, caster, ground);
+  std::size_t io = 0, ii = 0, is = 0;
+  const std::size_t total = run.odometry.size() + run.imu.size() + run.scans.size();
+  std::size_t done = 0;
+  double load_s = 0.0;
+  PhaseTime last_predict, last_reseed;
+  const auto t0 = Clock::now();
+  const auto note = [&](const InputResult& r) {
+    if (!r.accepted) {
+      ++out.rejected;
+      if (out.rejections.size() < 10) out.rejections.push_back(r.reason);
+    }
+  };
+  while (io < run.odometry.size() || ii < run.imu.size() || is < run.scans.size()) {
+    const double to = io < run.odometry.size() ? run.odometry[io].stamp_s : INFINITY;
+    const double ti = ii < run.imu.size() ? run.imu[ii].stamp_s : INFINITY;
+    const double ts = is < run.scans.size() ? run.scans[is].stamp_s : INFINITY;
+    InputResult r;
+    if (to <= ti && to <= ts) {
+      r = loc.add_odometry(run.odometry[io++]);
+    } else if (ti <= ts) {
+      r = loc.add_inclination(run.imu[ii++]);
+    } else {
+      const ScanRecord& rec = run.scans[is];
+      const SensorSpec& spec = run.sensors.at(rec.sensor);
+      const std::size_t index = is++;
+      ++done;
+      if (!used[rec.sensor]) continue;
+      const auto l0 = Clock::now();
+      if (spec.type == SourceParams::Type::kLaser) {
+        const Scan2D scan = scans.laser(index);
+        load_s += std::chrono::duration<double>(Clock::now() - l0).count();
+        r = loc.add_scan(scan, spec.base_to_sensor);
+      } else {
+        const PointCloud cloud = scans.cloud(index);
+        load_s += std::chrono::duration<double>(Clock::now() - l0).count();
+        r = loc.add_cloud(cloud, spec.base_to_sensor);
+      }
+      if (r.corrected) {
+        const PoseEstimate e = loc.estimate();
+        out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
+                             loc.particles().size(), loc.last_correction_rays(),
+                             1e3 * loc.timings().correct.last_s, spec.name});
+        out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
+      }
+      if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
+      note(r);
+      if (progress && done % 50 == 0) progress(static_cast<double>(io + ii + is) / static_cast<double>(total));
+      continue;
+    }
+    if (r.predicted) out.predict_ms.push_back(1e3 * loc.timings().predict.last_s);
+    note(r);
+  }
+  out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count() - load_s;
+  out.timings = loc.timings();
+  if (progress) progress(1.0);
+  return out;
+}
+
+ErrorStats stats(std::vector<double> v) {
+  ErrorStats s;
+  if (v.empty()) return s;
+  double sum = 0.0, sq = 0.0;
+  for (const double x : v) {
+    sum += x;
+    sq += x * x;
+  }
+  const auto n = static_cast<double>(v.size());
+  s.mean = sum / n;
+  s.rmse = std::sqrt(sq / n);
+  std::sort(v.begin(), v.end());
+  s.max = v.back();
+  s.p95 = v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * n)) - 1)];
+  return s;
+}
+
+Metrics score(const Replay& replay, const std::vector<StampedPose>& truth, double settle_s) {
+  Metrics m;
+  std::vector<double> t2, t3, yaw, roll, pitch, quality, cov;
+  const double start = truth.empty() ? 0.0 : truth.front().stamp_s;
+  for (const Step& s : replay.steps) {
+    const std::optional<Pose3> gt = interpolate(truth, s.stamp_s);
+    if (!gt || s.stamp_s < start + settle_s) continue;
+    const Rpy e = s.pose.rpy();
+    const Rpy g = gt->rpy();
+    StepError err{s.stamp_s,
+                  (s.pose.translation() - gt->translation()).head<2>().norm(),
+                  (s.pose.translation() - gt->translation()).norm(),
+                  std::abs(wrap_angle(e.yaw_rad - g.yaw_rad)),
+                  std::abs(wrap_angle(e.roll_rad - g.roll_rad)),
+                  std::abs(wrap_angle(e.pitch_rad - g.pitch_rad))};
+    m.errors.push_back(err);
+    t2.push_back(err.translation_2d_m);
+    t3.push_back(err.translation_3d_m);
+    yaw.push_back(err.yaw_rad);
+    roll.push_back(err.roll_rad);
+    pitch.push_back(err.pitch_rad);
+    quality.push_back(s.quality);
+    cov.push_back(s.covariance_trace);
+  }
+  m.samples = m.errors.size();
+  m.translation_2d = stats(t2);
+  m.translation_3d = stats(t3);
+  m.yaw = stats(yaw);
+  m.roll = stats(roll);
+  m.pitch = stats(pitch);
+  m.quality_mean = stats(quality).mean;
+  m.covariance_trace_mean = stats(cov).mean;
+  m.correct_ms = stats(replay.correct_ms);
+  m.predict_ms = stats(replay.predict_ms);
+  m.reseed_ms = stats(replay.reseed_ms);
+  m.realtime_factor = replay.wall_s > 0.0 ? replay.duration_s / replay.wall_s : 0.0;
+  return m;
+}
+
+}  // namespace incline::eval

@@ -1,0 +1,33 @@
+#pragma once
+// `incline simulate`, `incline localize`, `incline evaluate`, `incline demo`.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace incline::cli {
+
+struct EvalOptions {
+  std::string world{"builtin"};  ///< builtin or a mesh file
+  std::string route{"builtin"};  ///< builtin or a CSV of x,y
+  std::string map{"auto"};       ///< auto (built from the world) or a map YAML
+  std::string sensors{"2d,3d"};
+  std::string backend{"embree"};
+  std::vector<double> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
+  std::string config;  ///< localizer YAML; default: built-in defaults
+  std::string run;     ///< localize: run folder
+  std::uint64_t seed{1};
+  double speed_mps{1.0};
+  double settle_s{5.0};  ///< estimates before this are left out of the error statistics
+  std::string out;    ///< simulate / localize: output folder
+  std::string json_out;
+  std::string plots;  ///< evaluate: folder for PNGs, CSV and TUM
+  bool quiet{false};
+};
+
+/// Adds the evaluation commands to `app`.
+void add_eval_commands(CLI::App& app, EvalOptions& options, int& exit_code);
+
+}  // namespace incline::cli
