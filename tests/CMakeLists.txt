@@ -7,7 +7,7 @@ get_filename_component(INCLINE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/
 
 function(incline_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE incline::raycast incline::mapping GTest::gtest_main
+  target_link_libraries(${name} PRIVATE incline::raycast incline::mapping incline::eval GTest::gtest_main
                         $<BUILD_INTERFACE:incline_warnings>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -29,6 +29,9 @@ incline_add_test(test_raycast
 incline_add_test(test_mapping mapping/test_octree_io.cpp mapping/test_map.cpp
   mapping/test_elevation_builder.cpp mapping/test_localizer_config.cpp)
 incline_add_test(test_shared_maps raycast/test_shared_maps.cpp)
+if(INCLINE_WITH_EMBREE)  # the simulator casts with Embree
+  incline_add_test(test_eval eval/test_run.cpp eval/test_simulator.cpp eval/test_evaluate.cpp)
+endif()
 
 add_subdirectory(cli)
 # find_package(incline) from an installed tree, in a separate CMake project.

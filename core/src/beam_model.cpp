@@ -52,6 +52,7 @@ Readings select_readings(const PointCloud& cloud, const SourceParams& source, fl
 
 BeamLikelihood::BeamLikelihood(const BeamModelParams& params)
     : hit_sigmas_(static_cast<float>(params.hit_threshold_sigmas)),
+      surface_offset_(static_cast<float>(params.surface_offset_m)),
       floor_(params.likelihood_floor) {
   log_floor_ = static_cast<float>(std::log(floor_));
   for (std::size_t i = 0; i < table_.size(); ++i) {

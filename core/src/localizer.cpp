@@ -67,6 +67,8 @@ void LocalizerParams::validate() const {
           "slope_half_baseline", "must be > 0");
   require(beam_model.likelihood_floor > 0.0 && beam_model.likelihood_floor < 1.0,
           "likelihood_floor", "must be in (0, 1)");
+  require(std::isfinite(beam_model.surface_offset_m) && std::abs(beam_model.surface_offset_m) < 1.0,
+          "surface_offset", "must be a finite number of metres, |x| < 1");
   require(beam_model.hit_threshold_sigmas > 0.0 && std::isfinite(beam_model.hit_threshold_sigmas),
           "hit_threshold_sigmas", "must be > 0");
   require(reseed.percentage_losers >= 0.0 && reseed.percentage_losers <= 1.0,

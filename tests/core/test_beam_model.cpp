@@ -93,6 +93,7 @@ TEST(SelectReadings, CloudDirectionsAndSkips) {
   SourceParams source;
   source.type = SourceParams::Type::kPointCloud;
   source.min_perception_distance = 0.1;
+  source.max_perception_distance = 10.0;
   float max_range = 0;
   const Readings r = select_readings(cloud, source, max_range);
   ASSERT_EQ(r.ranges_m.size(), 2U);

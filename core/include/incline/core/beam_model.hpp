@@ -50,6 +50,12 @@ struct BeamModelParams {
   /// A reading is a hit (Algorithm 1) when its error is below this many
   /// sigma; both "no return" is a hit too.
   double hit_threshold_sigmas{2.0};
+  /// Added to every expected range (m). The cast's range is where the ray
+  /// enters the first occupied voxel; the surface that made it occupied lies
+  /// inside it, on average half a voxel deeper. 0.05 (half of 0.1 m voxels)
+  /// cut the small-world evaluation's mean error by only 7 %
+  /// (tests/eval/test_evaluate.cpp), so the default leaves ranges as cast.
+  double surface_offset_m{0.0};
 };
 
 /// The usable readings of a scan under `source`: NaN and too-near ranges
@@ -77,7 +83,7 @@ class BeamLikelihood {
   /// particle. `inv_sigma` = 1 / distance_perception_error. A particle whose
   /// sensor is outside the map, or an invalid cast, scores the floor.
   [[nodiscard]] Score score(float measured_m, const RayResult& result, float inv_sigma) const {
-    float expected = result.range_m;
+    float expected = result.range_m + surface_offset_;
     switch (result.status) {
       case RayStatus::kHit:
       case RayStatus::kOriginOccupied:
@@ -111,6 +117,7 @@ class BeamLikelihood {
   std::array<float, kSteps * kSigmas + 1> table_{};
   float log_floor_;
   float hit_sigmas_;
+  float surface_offset_{0.0F};
   double floor_;
 };
 

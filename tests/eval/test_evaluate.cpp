@@ -1,0 +1,70 @@
+// End to end on a small world: simulate, build the map from the mesh,
+// localize with each backend, score.
+
+#include <gtest/gtest.h>
+
+#include "incline/eval/replay.hpp"
+#include "incline/eval/simulator.hpp"
+#include "incline/mapping/world.hpp"
+#include "incline/raycast/caster.hpp"
+#include "test_eval_world.hpp"
+
+namespace incline::eval {
+namespace {
+
+class EvaluateBackend : public ::testing::TestWithParam<std::string> {};
+
+// From 0.3 m / 0.1 rad off, 2D laser (every 4th beam), 35 s around the
+// yard, up the ramp onto the platform and back: mean error after 5 s under
+// 10 cm, max under 30 cm (seed 1: 7.6 cm and 12.5 cm with either backend).
+TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
+  static const TriangleMesh world = testing::small_world();
+  static const mapping::Map map = mapping::build_map_from_mesh(world, 0.1, -6.0, -5.0);
+  SimulationParams sp;
+  sp.lidar = false;
+  const Simulation sim(world, {{-6.0, 0.0}, {-1.0, 0.0}, {5.5, 0.0}, {-1.0, 0.0}, {-1.0, -6.0}},
+                       {-6.0, -5.0, 1.57}, sp);
+  LocalizerParams params;
+  SourceParams laser;
+  laser.name = "laser";
+  laser.point_step = 4;
+  params.sources = {laser};
+  const Pose3& start = sim.run().ground_truth.front().pose;
+  params.init_pose =
+      Pose3::from_xyz_rpy(start.x() + 0.21, start.y() + 0.21, 0, 0, 0, start.yaw() + 0.1);
+  params.init_error_x = params.init_error_y = 0.3;
+  params.init_error_yaw = 0.1;
+  const auto caster = raycast::make_caster(GetParam(), *map.octree);
+  const Replay r = replay(sim.run(), sim, *caster, map.grid, params);
+  const Metrics m = score(r, sim.run().ground_truth, 5.0);
+  ASSERT_GT(m.samples, 150U);
+  EXPECT_LT(m.translation_3d.mean, 0.10);
+  EXPECT_LT(m.translation_3d.max, 0.30);
+  EXPECT_LT(m.yaw.mean, 0.03);
+  EXPECT_EQ(r.rejected, 0U);
+  EXPECT_GT(m.realtime_factor, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend,
+                         ::testing::ValuesIn(raycast::caster_backends()),
+                         [](const auto& param_info) { return param_info.param; });
+
+TEST(Metrics, StatsAndWrappedYaw) {
+  const ErrorStats s = stats({0.1, 0.2, 0.3, 0.4});
+  EXPECT_NEAR(s.mean, 0.25, 1e-12);
+  EXPECT_NEAR(s.rmse, std::sqrt(0.075), 1e-12);
+  EXPECT_NEAR(s.max, 0.4, 1e-12);
+  EXPECT_NEAR(s.p95, 0.4, 1e-12);
+  Replay r;
+  r.steps.push_back({1.0, Pose3::from_xyz_rpy(1, 0, 0, 0, 0, 3.1), 0.5, 0.0, 10, 0, 1.0, "l"});
+  const std::vector<StampedPose> truth{{0.0, Pose3::from_xyz_rpy(0, 0, 0, 0, 0, -3.1)},
+                                       {2.0, Pose3::from_xyz_rpy(0, 0, 0, 0, 0, -3.1)}};
+  const Metrics m = score(r, truth);
+  ASSERT_EQ(m.samples, 1U);
+  EXPECT_NEAR(m.translation_2d.mean, 1.0, 1e-12);
+  EXPECT_NEAR(m.yaw.mean, 2 * M_PI - 6.2, 1e-9);  // wrapped, not 6.2
+  EXPECT_EQ(score(r, truth, 1.5).samples, 0U);      // inside the settling time
+}
+
+}  // namespace
+}  // namespace incline::eval

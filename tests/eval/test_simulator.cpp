@@ -1,0 +1,117 @@
+// The simulator: exact ranges, poses on the surface, drift statistics.
+
+#include "incline/eval/simulator.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test_eval_world.hpp"
+
+namespace incline::eval {
+namespace {
+
+SimulationParams noiseless() {
+  SimulationParams p;
+  p.laser_noise_m = p.lidar_noise_m = 0.0;
+  p.dropout = 0.0;
+  p.imu_noise_rad = 0.0;
+  p.odometry_distance_error = p.odometry_rotation_error = 0.0;
+  p.odometry_heading_drift_rad_per_m = 0.0;
+  return p;
+}
+
+// A wall at x = 5 seen by the laser 0.2 m ahead of the base, from the
+// standing start: the straight-ahead beam reads exactly 4.8 m.
+TEST(Simulator, LaserReadsTheExactRangeToAPlane) {
+  TriangleMesh world;
+  world.add_box({-10, -10, -0.5F}, {10, 10, 0});
+  world.add_box({5, -10, 0}, {6, 10, 3});
+  const Simulation sim(world, {{0.5, 0.0}}, {0.0, 0.0, 0.0}, noiseless());
+  const eval::Run& run = sim.run();
+  std::size_t laser = 0;
+  while (run.sensors[run.scans[laser].sensor].type != SourceParams::Type::kLaser) ++laser;
+  const Scan2D scan = sim.laser(laser);
+  ASSERT_EQ(scan.ranges_m.size(), 1081U);
+  const std::size_t ahead = 540;  // -135 deg + 540 * 0.25 deg = 0
+  EXPECT_NEAR(scan.angle_min_rad + ahead * scan.angle_increment_rad, 0.0, 1e-12);
+  const Pose3& base = run.ground_truth[static_cast<std::size_t>(std::lround(scan.stamp_s / 0.01))].pose;
+  EXPECT_NEAR(scan.ranges_m[ahead], 5.0 - base.x() - 0.2, 1e-4);
+  // 30 deg off axis the range is 1 / cos(30 deg) longer.
+  const std::size_t off = ahead + 120;
+  EXPECT_NEAR(scan.ranges_m[off], (5.0 - base.x() - 0.2) / std::cos(M_PI / 6), 1e-3);
+  // The lidar's points lie on the floor or the wall.
+  std::size_t lidar = 0;
+  while (run.sensors[run.scans[lidar].sensor].type != SourceParams::Type::kPointCloud) ++lidar;
+  const PointCloud cloud = sim.cloud(lidar);
+  ASSERT_GT(cloud.points.size(), 5000U);
+  const Pose3& b2 = run.ground_truth[static_cast<std::size_t>(std::lround(cloud.stamp_s / 0.01))].pose;
+  const Pose3 sensor = b2 * run.sensors[run.scans[lidar].sensor].base_to_sensor;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    const Eigen::Vector3d w = sensor * p.cast<double>();
+    const bool on_floor = std::abs(w.z()) < 1e-3;
+    const bool on_wall = std::abs(w.x() - 5.0) < 1e-3;
+    const bool on_edge = std::abs(std::abs(w.y()) - 10.0) < 1e-3 || std::abs(w.x() + 10.0) < 1e-3;
+    ASSERT_TRUE(on_floor || on_wall || on_edge) << w.transpose();
+  }
+}
+
+TEST(Simulator, TruthSitsOnTheRamp) {
+  const TriangleMesh world = testing::small_world();
+  const Simulation sim(world, {{6.0, 0.0}}, {-2.0, 0.0, 0.0}, noiseless());
+  int checked = 0;
+  for (const StampedPose& s : sim.run().ground_truth) {
+    const double x = s.pose.x();
+    if (x > 0.6 && x < 3.4) {  // all four wheels on the slope
+      EXPECT_NEAR(s.pose.z(), 0.125 * x, 1e-3);
+      EXPECT_NEAR(s.pose.rpy().pitch_rad, -std::atan(0.125), 1e-3);
+      EXPECT_NEAR(s.pose.rpy().roll_rad, 0.0, 1e-3);
+      ++checked;
+    }
+    if (x > 4.5) {
+      EXPECT_NEAR(s.pose.z(), 0.5, 1e-3);  // on the platform
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+// Drift drawn once per run: over 300 seeds the relative distance error has
+// std distance_error (5 %) and the heading drift std 0.5 deg/m, within 15 %.
+TEST(Simulator, OdometryDriftMatchesItsParameters) {
+  TriangleMesh world;
+  world.add_box({-5, -5, -0.5F}, {25, 5, 0});
+  std::vector<double> scale, drift;
+  SimulationParams p = noiseless();
+  p.laser = false;
+  p.lidar = true;
+  p.odometry_distance_error = 0.05;
+  p.odometry_heading_drift_rad_per_m = 0.5 * M_PI / 180.0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    p.seed = seed;
+    const Simulation sim(world, {{10.0, 0.0}}, {0.0, 0.0, 0.0}, p);
+    const Pose3& odom = sim.run().odometry.back().odom_to_base;
+    const double true_dist = sim.run().ground_truth.back().pose.x();
+    // Straight ahead: the odometry's distance and heading give the drift.
+    scale.push_back(odom.translation().norm() / true_dist - 1.0);
+    drift.push_back(odom.yaw() / true_dist);
+  }
+  const auto sd = [](const std::vector<double>& v) {
+    double m = 0, s = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / static_cast<double>(v.size() - 1));
+  };
+  EXPECT_NEAR(sd(scale), 0.05, 0.05 * 0.15);
+  EXPECT_NEAR(sd(drift), 0.5 * M_PI / 180.0, 0.5 * M_PI / 180.0 * 0.15);
+}
+
+TEST(Simulator, RouteOffTheWorldIsAnError) {
+  const TriangleMesh world = testing::small_world();
+  EXPECT_THROW(Simulation(world, {{30.0, 0.0}}, {0.0, 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(Simulation(world, {}, {0.0, 0.0, 0.0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incline::eval
