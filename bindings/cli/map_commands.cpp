@@ -1,6 +1,7 @@
 #include "map_commands.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -116,6 +117,10 @@ int run_build(const MapOptions& o) {
   map.grid = mapping::build_elevation(*map.octree, params, &surface);
   std::cerr << "      " << elapsed() << " s\n";
   std::cerr << "[4/4] writing " << o.out << " ...\n";
+  if (const auto parent = std::filesystem::path(o.out).parent_path(); !parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);  // save_map names the file if this failed
+  }
   mapping::save_map(map, o.out);
   std::printf("built %s in %.1f s\n", o.out.c_str(), elapsed());
   return 0;

@@ -88,3 +88,50 @@ incline_cli_error(correction_unknown_backend "--backends: optix not in"
                   bench correction --map builtin --backends optix)
 incline_cli_error(correction_missing_map "missing\\.yaml: file not found"
                   bench correction --map ${out}/missing.yaml)
+
+# The evaluation commands on a small world written here: a floor and three walls.
+file(WRITE ${out}/yard.obj "v -10 -10 0\nv 10 -10 0\nv 10 10 0\nv -10 10 0\n"
+  "v 5 -10 0\nv 5 10 0\nv 5 10 2\nv 5 -10 2\n"
+  "v -10 4 0\nv 10 4 0\nv 10 4 2\nv -10 4 2\n"
+  "v -6 -10 0\nv -6 10 0\nv -6 10 2\nv -6 -10 2\n"
+  "v 0 -10 0\nv 1 -10 0\nv 1 -10 2\nv 0 -10 2\n"
+  "f 1 2 3 4\nf 5 6 7 8\nf 9 10 11 12\nf 13 14 15 16\nf 17 18 19 20\n")
+file(WRITE ${out}/yard_route.csv "x,y\n-3,-3\n2,-3\n2,1\n-3,1\n")
+file(WRITE ${out}/bad_route.csv "x,y\n-3,-3\n2;1\n")
+add_test(NAME cli.simulate_yard
+  COMMAND ${cli} simulate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+          --out ${out}/yard_run)
+add_test(NAME cli.map_build_yard
+  COMMAND ${cli} map build --input ${out}/yard.obj --resolution 0.1 --seed -3,-3
+          --out ${out}/yard_map/yard.yaml)
+add_test(NAME cli.localize_yard
+  COMMAND ${cli} localize --map ${out}/yard_map/yard.yaml --run ${out}/yard_run
+          --out ${out}/yard_loc --json ${out}/localize.json --quiet)
+set_tests_properties(cli.localize_yard PROPERTIES DEPENDS "cli.simulate_yard;cli.map_build_yard")
+add_test(NAME cli.evaluate_yard
+  COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+          --backend embree --seed 3 --json ${out}/evaluate.json --plots ${out}/yard_eval --quiet)
+if(Python3_FOUND)
+  add_test(NAME cli.localize_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/localize.json
+            replay.corrections replay.realtime_factor metrics.translation_mean_m metrics.yaw_mean_rad)
+  set_tests_properties(cli.localize_json_keys PROPERTIES DEPENDS cli.localize_yard)
+  add_test(NAME cli.evaluate_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/evaluate.json
+            translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
+            realtime_factor)
+  set_tests_properties(cli.evaluate_json_keys PROPERTIES DEPENDS cli.evaluate_yard)
+endif()
+incline_cli_error(localize_missing_run "no_run/run\\.yaml: file not found"
+                  localize --map ${out}/yard_map/yard.yaml --run ${out}/no_run)
+incline_cli_error(evaluate_bad_sensor "--sensors: unknown sensor 'sonar'"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors sonar)
+incline_cli_error(evaluate_bad_route "bad_route\\.csv:3: expected 'x,y'"
+                  evaluate --world ${out}/yard.obj --route ${out}/bad_route.csv)
+incline_cli_error(evaluate_missing_world "missing\\.obj: file not found"
+                  evaluate --world ${out}/missing.obj)
+incline_cli_error(evaluate_bad_offset "init-offset"
+                  evaluate --world ${out}/yard.obj --init-offset 1,2)
+incline_cli_error(simulate_route_off_world "the route leaves the world"
+                  simulate --world ${out}/yard.obj --route ${out}/far_route.csv --out ${out}/far)
+file(WRITE ${out}/far_route.csv "x,y\n-3,-3\n40,-3\n")
