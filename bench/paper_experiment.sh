@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The paper's simulation experiment on its own world: the map built from
+# simple_uneven_house.dae, five routes (bench/routes/house_*.csv) up and down
+# the house's ramps, through its rooms and over the hills, with the 2D lidar,
+# the 3D lidar and both, from a 0.3 m / 0.1 rad offset; the 2D runs also with
+# the OctoMap backend and with the planar baseline. Results in OUT (default
+# out/paper): one JSON and a plot folder per run; summarise with
+# bench/paper_table.py OUT.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${INCLINE_BUILD_DIR:-build}
+out=${1:-out/paper}
+world=${INCLINE_SHARED_DATA:-../shared/data}/worlds/simple_uneven_house.dae
+if [[ ! -f "$world" ]]; then
+  echo "paper_experiment: $world is absent (../shared/data); nothing to do" >&2
+  exit 0
+fi
+cmake --build "$build" --parallel "$(nproc)" --target incline
+incline="$build/bindings/incline"
+mkdir -p "$out"
+[[ -f "$out/map/house.yaml" ]] ||
+  "$incline" map build --input "$world" --resolution 0.1 --seed 0,0 --out "$out/map/house.yaml"
+cat > "$out/planar.yaml" <<'YAML'
+init_error_x: 0.3
+init_error_y: 0.3
+init_error_yaw: 0.1
+planar: true
+correction_sources:
+  laser: {type: laser}
+YAML
+run() {  # name, then evaluate's arguments
+  local name=$1
+  shift
+  [[ -f "$out/$name.json" ]] && return 0
+  echo "== $name" >&2
+  "$incline" evaluate --world "$world" --map "$out/map/house.yaml" --seed 1 --quiet \
+    --json "$out/$name.json" --plots "$out/$name" "$@"
+}
+for route in bench/routes/house_*.csv; do
+  r=$(basename "$route" .csv)
+  for s in 2d 3d 2d,3d; do
+    run "${r}_${s/,/+}_embree" --route "$route" --sensors "$s" --backend embree
+  done
+  run "${r}_2d_planar" --route "$route" --sensors 2d --backend embree --config "$out/planar.yaml"
+done
+for route in bench/routes/house_*.csv; do
+  r=$(basename "$route" .csv)
+  run "${r}_2d_octomap" --route "$route" --sensors 2d --backend octomap
+done
