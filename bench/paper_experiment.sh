@@ -5,7 +5,8 @@
 # the 3D lidar and both, from a 0.3 m / 0.1 rad offset; the 2D runs also with
 # the OctoMap backend and with the planar baseline. Results in OUT (default
 # out/paper): one JSON and a plot folder per run; summarise with
-# bench/paper_table.py OUT.
+# bench/paper_table.py OUT. Environment: RES (map resolution, default 0.1),
+# SETS=lidar to run only the 3D and 2D + 3D Embree runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${INCLINE_BUILD_DIR:-build}
@@ -18,8 +19,10 @@ fi
 cmake --build "$build" --parallel "$(nproc)" --target incline
 incline="$build/bindings/incline"
 mkdir -p "$out"
+res=${RES:-0.1}
+sets=${SETS:-all}
 [[ -f "$out/map/house.yaml" ]] ||
-  "$incline" map build --input "$world" --resolution 0.1 --seed 0,0 --out "$out/map/house.yaml"
+  "$incline" map build --input "$world" --resolution "$res" --seed 0,0 --out "$out/map/house.yaml"
 cat > "$out/planar.yaml" <<'YAML'
 init_error_x: 0.3
 init_error_y: 0.3
@@ -39,10 +42,13 @@ run() {  # name, then evaluate's arguments
 for route in bench/routes/house_*.csv; do
   r=$(basename "$route" .csv)
   for s in 2d 3d 2d,3d; do
+    [[ $sets == lidar && $s == 2d ]] && continue
     run "${r}_${s/,/+}_embree" --route "$route" --sensors "$s" --backend embree
   done
+  [[ $sets == lidar ]] && continue
   run "${r}_2d_planar" --route "$route" --sensors 2d --backend embree --config "$out/planar.yaml"
 done
+[[ $sets == lidar ]] && exit 0
 for route in bench/routes/house_*.csv; do
   r=$(basename "$route" .csv)
   run "${r}_2d_octomap" --route "$route" --sensors 2d --backend octomap

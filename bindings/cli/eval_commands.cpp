@@ -290,8 +290,12 @@ json run_evaluate_json(const EvalOptions& o, Outcome* kept = nullptr) {
   sim.run().world = o.world;
   mapping::Map map;
   if (o.map == "auto") {
-    std::cerr << "building the map from the world (0.1 m) ...\n";
-    map = mapping::build_map_from_mesh(world, 0.1, route.start.x(), route.start.y());
+    if (!(o.map_resolution_m >= 0.01 && o.map_resolution_m <= 1.0)) {
+      throw std::invalid_argument("--map-resolution must be in [0.01, 1] m");
+    }
+    std::cerr << "building the map from the world (" << o.map_resolution_m << " m) ...\n";
+    map = mapping::build_map_from_mesh(world, o.map_resolution_m, route.start.x(),
+                                       route.start.y());
   } else {
     map = mapping::load_map(o.map);
   }
@@ -376,7 +380,9 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
 
 void add_eval_options(CLI::App* cmd, EvalOptions& o) {
   add_world_options(cmd, o);
-  cmd->add_option("--map", o.map, "auto (built from the world at 0.1 m) or a map YAML")
+  cmd->add_option("--map", o.map, "auto (built from the world) or a map YAML")
+      ->capture_default_str();
+  cmd->add_option("--map-resolution", o.map_resolution_m, "voxel size of the auto map, m")
       ->capture_default_str();
   cmd->add_option("--backend", o.backend, "embree or octomap")
       ->check(CLI::IsMember(raycast::caster_backends()))
