@@ -76,9 +76,9 @@ void correction(benchmark::State& state, const std::string& backend) {
     state.ResumeTiming();
     benchmark::DoNotOptimize(corrector.correct(p, {&w.batch, 1}, c));
   }
-  state.SetItemsProcessed(state.iterations() *
-                          static_cast<std::int64_t>(w.particles.size() *
-                                                    w.batch.readings.ranges_m.size()));
+  state.SetItemsProcessed(
+      state.iterations() *
+      static_cast<std::int64_t>(w.particles.size() * w.batch.readings.ranges_m.size()));
 }
 
 void sweep(benchmark::internal::Benchmark* b) {
@@ -89,7 +89,9 @@ void sweep(benchmark::internal::Benchmark* b) {
 }
 
 #ifdef INCLINE_HAVE_EMBREE
-BENCHMARK_CAPTURE(correction, Embree, std::string("embree"))->Apply(sweep)->Name("BM_Correction_Embree");
+BENCHMARK_CAPTURE(correction, Embree, std::string("embree"))
+    ->Apply(sweep)
+    ->Name("BM_Correction_Embree");
 #endif
 BENCHMARK_CAPTURE(correction, Octomap, std::string("octomap"))
     ->Apply(sweep)

@@ -45,8 +45,9 @@ inline RampWorld make_ramp_world(double res = 0.1) {
   }
   mapping::add_box(t, {RampWorld::kX0 - 0.2, RampWorld::kY0, -0.3},
                    {RampWorld::kX0, RampWorld::kY1, 2.5});
-  mapping::add_box(t, {RampWorld::kX1, RampWorld::kY0, 1.7}, {RampWorld::kX1 + 0.2, RampWorld::kY1, 4.5});
-  const double pillars[][2] = {{-6.0, 3.0}, {-3.0, -4.0}, {2.0, 4.5}, {5.0, -3.5},
+  mapping::add_box(t, {RampWorld::kX1, RampWorld::kY0, 1.7},
+                   {RampWorld::kX1 + 0.2, RampWorld::kY1, 4.5});
+  const double pillars[][2] = {{-6.0, 3.0}, {-3.0, -4.0}, {2.0, 4.5},  {5.0, -3.5},
                                {9.0, 2.5},  {12.0, -5.0}, {15.0, 4.0}, {17.0, -1.0}};
   for (const auto& p : pillars) {
     const double top = RampWorld::floor_top(p[0], res);

@@ -35,7 +35,9 @@ void panel(Canvas& c, int x0, int y0, int w, int h, const std::vector<double>& t
   vmax = vmax > 0.0 ? vmax * 1.05 : 1.0;
   c.text(x0 - 70, y0 - 4, fmt(vmax, vmax < 0.1 ? "%.3f" : "%.2f"));
   c.text(x0 - 22, y0 + h - 10, "0");
-  const auto px = [&](double t) { return x0 + static_cast<int>(std::lround((t - t0) / (t1 - t0) * w)); };
+  const auto px = [&](double t) {
+    return x0 + static_cast<int>(std::lround((t - t0) / (t1 - t0) * w));
+  };
   const auto py = [&](double v) { return y0 + h - static_cast<int>(std::lround(v / vmax * h)); };
   for (std::size_t i = 1; i < times.size(); ++i) {
     c.line(px(times[i - 1]), py(values[i - 1]), px(times[i]), py(values[i]), colour, 2);
@@ -96,21 +98,27 @@ void plot_trajectories(const mapping::ElevationGrid& grid, const std::vector<Sta
       have = true;
     }
   };
-  draw([&](std::size_t i, Eigen::Vector3d& p) {
-    if (i >= truth.size()) return false;
-    p = truth[i].pose.translation();
-    return true;
-  }, {255, 255, 255}, 4);
-  draw([&](std::size_t i, Eigen::Vector3d& p) {
-    if (i >= truth.size()) return false;
-    p = truth[i].pose.translation();
-    return true;
-  }, mapping::kBlack, 1);
-  draw([&](std::size_t i, Eigen::Vector3d& p) {
-    if (i >= replay.steps.size()) return false;
-    p = replay.steps[i].pose.translation();
-    return true;
-  }, {220, 30, 30}, 2);
+  draw(
+      [&](std::size_t i, Eigen::Vector3d& p) {
+        if (i >= truth.size()) return false;
+        p = truth[i].pose.translation();
+        return true;
+      },
+      {255, 255, 255}, 4);
+  draw(
+      [&](std::size_t i, Eigen::Vector3d& p) {
+        if (i >= truth.size()) return false;
+        p = truth[i].pose.translation();
+        return true;
+      },
+      mapping::kBlack, 1);
+  draw(
+      [&](std::size_t i, Eigen::Vector3d& p) {
+        if (i >= replay.steps.size()) return false;
+        p = replay.steps[i].pose.translation();
+        return true;
+      },
+      {220, 30, 30}, 2);
   const int lx = margin + g.width * s + 20;
   c.fill(lx, margin + 20, lx + 24, margin + 26, mapping::kBlack);
   c.text(lx + 32, margin + 16, "truth");
@@ -147,8 +155,8 @@ void plot_errors(const Metrics& metrics, const Replay& replay, const std::filesy
   panel(c, x0, 40 + (h + 50), w, h, t, yaw, "yaw error, rad", {30, 90, 200});
   panel(c, x0, 40 + 2 * (h + 50), w, h, tq, quality, "quality", {30, 150, 60});
   if (!t.empty()) {
-    c.text(x0, 40 + 3 * (h + 50) - 30, "time " + fmt(t.front(), "%.0f") + " .. " +
-                                           fmt(t.back(), "%.0f") + " s");
+    c.text(x0, 40 + 3 * (h + 50) - 30,
+           "time " + fmt(t.front(), "%.0f") + " .. " + fmt(t.back(), "%.0f") + " s");
   }
   c.save(png);
 }

@@ -64,7 +64,8 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
       note(r);
-      if (progress && done % 50 == 0) progress(static_cast<double>(io + ii + is) / static_cast<double>(total));
+      if (progress && done % 50 == 0)
+        progress(static_cast<double>(io + ii + is) / static_cast<double>(total));
       continue;
     }
     if (r.predicted) out.predict_ms.push_back(1e3 * loc.timings().predict.last_s);

@@ -72,8 +72,9 @@ void read_rows(const fs::path& path, char sep, std::size_t columns, const Row& r
       }
     }
     if (cells.size() != columns) {
-      throw RunError(path, n, "expected " + std::to_string(columns) + " columns, found " +
-                                  std::to_string(cells.size()));
+      throw RunError(path, n,
+                     "expected " + std::to_string(columns) + " columns, found " +
+                         std::to_string(cells.size()));
     }
     row(cells, n);
   }
@@ -212,8 +213,8 @@ Run read_run(const fs::path& dir) {
     throw RunError(yaml_path, std::string("invalid YAML: ") + e.what());
   }
   if (!root.IsMap()) throw RunError(yaml_path, "not a map of key: value");
-  static const std::vector<std::string> kKeys{"format", "world",        "units", "sensors",
-                                              "odometry", "imu", "ground_truth", "scans"};
+  static const std::vector<std::string> kKeys{"format",   "world", "units",        "sensors",
+                                              "odometry", "imu",   "ground_truth", "scans"};
   for (const auto& kv : root) {
     const auto k = kv.first.as<std::string>();
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
@@ -270,8 +271,8 @@ Run read_run(const fs::path& dir) {
     read_rows(imu, ',', 3, [&](const std::vector<std::string>& c, std::size_t line) {
       const double t = parse_number(c[0], imu, line, "time");
       check_increasing(t, last, imu, line);
-      run.imu.push_back({t, parse_number(c[1], imu, line, "roll"),
-                         parse_number(c[2], imu, line, "pitch")});
+      run.imu.push_back(
+          {t, parse_number(c[1], imu, line, "roll"), parse_number(c[2], imu, line, "pitch")});
     });
   }
   if (root["ground_truth"]) {
@@ -310,8 +311,8 @@ Scan2D DiskScans::laser(std::size_t index) const {
   scan.range_max_m = s.range_max_m;
   scan.ranges_m = read_floats(path);
   if (scan.ranges_m.size() != s.beams) {
-    throw RunError(path, "holds " + std::to_string(scan.ranges_m.size()) + " ranges, run.yaml says " +
-                             std::to_string(s.beams) + " beams");
+    throw RunError(path, "holds " + std::to_string(scan.ranges_m.size()) +
+                             " ranges, run.yaml says " + std::to_string(s.beams) + " beams");
   }
   return scan;
 }

@@ -35,9 +35,9 @@ struct Simulation::Impl {
   /// The ground height under (x, y), searched downward from `from_z`.
   [[nodiscard]] std::optional<double> ground(double x, double y, double from_z) const {
 #ifdef INCLINE_HAVE_EMBREE
-    const Ray ray{Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y),
-                                  static_cast<float>(from_z)),
-                  Eigen::Vector3f(0.0F, 0.0F, -1.0F), 200.0F};
+    const Ray ray{
+        Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(from_z)),
+        Eigen::Vector3f(0.0F, 0.0F, -1.0F), 200.0F};
     RayResult r;
     caster.cast({&ray, 1}, {&r, 1});
     if (r.status == RayStatus::kHit) return from_z - static_cast<double>(r.range_m);
@@ -199,8 +199,8 @@ Scan2D Simulation::laser(std::size_t index) const {
   scan.angle_increment_rad = s.angle_increment_rad;
   scan.range_min_m = s.range_min_m;
   scan.range_max_m = s.range_max_m;
-  scan.ranges_m = impl_->cast(truth * s.base_to_sensor, impl_->laser_pattern.directions,
-                              s.range_max_m);
+  scan.ranges_m =
+      impl_->cast(truth * s.base_to_sensor, impl_->laser_pattern.directions, s.range_max_m);
   Rng rng(p.seed, (0x5ULL << 56U) ^ index);
   for (float& range : scan.ranges_m) {
     const double noise = p.laser_noise_m * rng.normal();

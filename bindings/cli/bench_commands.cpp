@@ -7,8 +7,8 @@
 #include <memory>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
+#include <nlohmann/json.hpp>
 
 #include "incline/core/beam_pattern.hpp"
 #include "incline/core/correction.hpp"
@@ -68,17 +68,18 @@ int run_bench_correction(const BenchCorrectionOptions& o) {
     if (std::chrono::duration<double>(Clock::now() - started).count() > 120.0) break;
   }
 
-  nlohmann::json j{{"map", o.map},
-                   {"sensor", o.sensor},
-                   {"particles", o.particles},
-                   {"readings", readings},
-                   {"rays", rays},
-                   {"point_step", o.point_step},
-                   {"max_range_m", o.max_range_m},
-                   {"seed", o.seed},
-                   {"threads", o.threads > 0 ? o.threads
-                                             : static_cast<int>(std::thread::hardware_concurrency())},
-                   {"backends", nlohmann::json::object()}};
+  nlohmann::json j{
+      {"map", o.map},
+      {"sensor", o.sensor},
+      {"particles", o.particles},
+      {"readings", readings},
+      {"rays", rays},
+      {"point_step", o.point_step},
+      {"max_range_m", o.max_range_m},
+      {"seed", o.seed},
+      {"threads",
+       o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency())},
+      {"backends", nlohmann::json::object()}};
   for (std::size_t b = 0; b < casters.size(); ++b) {
     std::vector<double> t = times[b];
     std::sort(t.begin(), t.end());

@@ -10,8 +10,8 @@
 
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
+#include <nlohmann/json.hpp>
 
 #include "incline/eval/plots.hpp"
 #include "incline/eval/replay.hpp"
@@ -41,7 +41,8 @@ class Progress {
     if (pct == last_ || (!tty_ && pct / 10 == last_ / 10)) return;
     last_ = pct;
     const int filled = pct * 30 / 100;
-    std::cerr << (tty_ ? "\r" : "") << label_ << " [" << std::string(static_cast<std::size_t>(filled), '#')
+    std::cerr << (tty_ ? "\r" : "") << label_ << " ["
+              << std::string(static_cast<std::size_t>(filled), '#')
               << std::string(static_cast<std::size_t>(30 - filled), ' ') << "] " << pct << "%"
               << (pct == 100 || !tty_ ? "\n" : "") << std::flush;
   }
@@ -269,10 +270,12 @@ int run_localize(EvalOptions o) {
     write_json((fs::path(o.out) / "summary.json").string(), j);
   }
   write_json(o.json_out, j);
-  std::printf("%zu corrections over %.1f s of data in %.1f s (real-time factor %.1f), %.2f ms per correction\n",
-              r.replay.steps.size(), r.replay.duration_s, r.replay.wall_s,
-              r.replay.wall_s > 0 ? r.replay.duration_s / r.replay.wall_s : 0.0,
-              r.replay.timings.correct.mean_ms());
+  std::printf(
+      "%zu corrections over %.1f s of data in %.1f s (real-time factor %.1f), %.2f ms per "
+      "correction\n",
+      r.replay.steps.size(), r.replay.duration_s, r.replay.wall_s,
+      r.replay.wall_s > 0 ? r.replay.duration_s / r.replay.wall_s : 0.0,
+      r.replay.timings.correct.mean_ms());
   if (r.scored) {
     std::printf("translation error mean %.3f m, max %.3f m; yaw mean %.4f rad, max %.4f rad\n",
                 r.metrics.translation_3d.mean, r.metrics.translation_3d.max, r.metrics.yaw.mean,
@@ -294,8 +297,7 @@ json run_evaluate_json(const EvalOptions& o, Outcome* kept = nullptr) {
       throw std::invalid_argument("--map-resolution must be in [0.01, 1] m");
     }
     std::cerr << "building the map from the world (" << o.map_resolution_m << " m) ...\n";
-    map = mapping::build_map_from_mesh(world, o.map_resolution_m, route.start.x(),
-                                       route.start.y());
+    map = mapping::build_map_from_mesh(world, o.map_resolution_m, route.start.x(), route.start.y());
   } else {
     map = mapping::load_map(o.map);
   }
@@ -303,9 +305,9 @@ json run_evaluate_json(const EvalOptions& o, Outcome* kept = nullptr) {
   if (o.init_offset.size() != 3) throw std::invalid_argument("--init-offset must be DX,DY,DYAW");
   const Pose3& start = sim.run().ground_truth.front().pose;
   const Rpy r0 = start.rpy();
-  params.init_pose = Pose3::from_xyz_rpy(start.x() + o.init_offset[0], start.y() + o.init_offset[1],
-                                         start.z(), r0.roll_rad, r0.pitch_rad,
-                                         r0.yaw_rad + o.init_offset[2]);
+  params.init_pose =
+      Pose3::from_xyz_rpy(start.x() + o.init_offset[0], start.y() + o.init_offset[1], start.z(),
+                          r0.roll_rad, r0.pitch_rad, r0.yaw_rad + o.init_offset[2]);
   Outcome r = localize_and_score(o, sim.run(), sim, map, params);
   json j{{"world", o.world},
          {"route", o.route},
@@ -330,10 +332,12 @@ json run_evaluate_json(const EvalOptions& o, Outcome* kept = nullptr) {
 int run_evaluate(const EvalOptions& o) {
   const json j = run_evaluate_json(o);
   write_json(o.json_out, j);
-  std::printf("translation mean %.3f m, max %.3f m; yaw mean %.4f rad, max %.4f rad; %.1f ms per correction; real-time factor %.2f\n",
-              j["translation_mean_m"].get<double>(), j["translation_max_m"].get<double>(),
-              j["yaw_mean_rad"].get<double>(), j["yaw_max_rad"].get<double>(),
-              j["correct_ms_mean"].get<double>(), j["realtime_factor"].get<double>());
+  std::printf(
+      "translation mean %.3f m, max %.3f m; yaw mean %.4f rad, max %.4f rad; %.1f ms per "
+      "correction; real-time factor %.2f\n",
+      j["translation_mean_m"].get<double>(), j["translation_max_m"].get<double>(),
+      j["yaw_mean_rad"].get<double>(), j["yaw_max_rad"].get<double>(),
+      j["correct_ms_mean"].get<double>(), j["realtime_factor"].get<double>());
   return 0;
 }
 
@@ -352,8 +356,8 @@ int run_demo(EvalOptions o) {
   std::printf("  translation error     mean %.3f m   max %.3f m   (3D; 2D mean %.3f m)\n",
               j["translation_mean_m"].get<double>(), j["translation_max_m"].get<double>(),
               j["translation_2d"]["mean"].get<double>());
-  std::printf("  yaw error             mean %.4f rad max %.4f rad\n", j["yaw_mean_rad"].get<double>(),
-              j["yaw_max_rad"].get<double>());
+  std::printf("  yaw error             mean %.4f rad max %.4f rad\n",
+              j["yaw_mean_rad"].get<double>(), j["yaw_max_rad"].get<double>());
   std::printf("  roll / pitch error    mean %.4f / %.4f rad\n", j["roll"]["mean"].get<double>(),
               j["pitch"]["mean"].get<double>());
   std::printf("  correction            %.1f ms mean, %.1f ms p95 (%zu corrections)\n",
@@ -363,8 +367,9 @@ int run_demo(EvalOptions o) {
               j["realtime_factor"].get<double>(), j["replay"]["duration_s"].get<double>(),
               j["replay"]["wall_s"].get<double>());
   std::printf("  paper (sim, 2D + 3D)  mean 0.106 m, max 0.314 m, yaw mean 0.006 rad\n");
-  std::printf("plots: %s/trajectory.png %s/errors.png; data: %s (trajectory.tum, steps.csv, errors.csv)\n",
-              o.plots.c_str(), o.plots.c_str(), o.json_out.c_str());
+  std::printf(
+      "plots: %s/trajectory.png %s/errors.png; data: %s (trajectory.tum, steps.csv, errors.csv)\n",
+      o.plots.c_str(), o.plots.c_str(), o.json_out.c_str());
   return 0;
 }
 
@@ -392,8 +397,7 @@ void add_eval_options(CLI::App* cmd, EvalOptions& o) {
       ->expected(3)
       ->capture_default_str();
   cmd->add_option("--config", o.config, "localizer YAML (default: the built-in defaults)");
-  cmd->add_option("--settle", o.settle_s,
-                  "seconds of convergence left out of the error statistics")
+  cmd->add_option("--settle", o.settle_s, "seconds of convergence left out of the error statistics")
       ->capture_default_str();
   cmd->add_option("--json", o.json_out, "write the metrics as JSON to this file");
   cmd->add_flag("--quiet", o.quiet, "no progress bar");

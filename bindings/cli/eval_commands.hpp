@@ -21,8 +21,9 @@ struct EvalOptions {
   std::uint64_t seed{1};
   double speed_mps{1.0};
   double settle_s{5.0};
-  double map_resolution_m{0.1};  ///< of the map `--map auto` builds  ///< estimates before this are left out of the error statistics
-  std::string out;    ///< simulate / localize: output folder
+  double map_resolution_m{0.1};  ///< of the map `--map auto` builds  ///< estimates before this are
+                                 ///< left out of the error statistics
+  std::string out;               ///< simulate / localize: output folder
   std::string json_out;
   std::string plots;  ///< evaluate: folder for PNGs, CSV and TUM
   bool quiet{false};

@@ -1,9 +1,9 @@
 #include "map_commands.hpp"
 
 #include <chrono>
-#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -96,10 +96,10 @@ int run_build(const MapOptions& o) {
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   std::cerr << "[1/4] reading " << o.input << " ...\n";
-  const auto points = o.input == "builtin"
-                          ? mapping::sample_triangles(mapping::make_builtin_world(),
-                                                      o.resolution_m / 3.0)
-                          : mapping::load_points(o.input, o.resolution_m);
+  const auto points =
+      o.input == "builtin"
+          ? mapping::sample_triangles(mapping::make_builtin_world(), o.resolution_m / 3.0)
+          : mapping::load_points(o.input, o.resolution_m);
   std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
   std::cerr << "[2/4] voxelising at " << o.resolution_m << " m ...\n";
   mapping::Map map;

@@ -53,14 +53,14 @@ InputResult rejected(std::string reason) {
 
 void LocalizerParams::validate() const {
   require(init_pose.all_finite(), "init_pose", "must be finite");
-  for (const auto& [key, v] : {std::pair{"init_error_x", init_error_x},
-                               std::pair{"init_error_y", init_error_y},
-                               std::pair{"init_error_yaw", init_error_yaw},
-                               std::pair{"translation_noise", motion.translation_noise},
-                               std::pair{"rotation_noise", motion.rotation_noise},
-                               std::pair{"heading_noise_per_m", motion.heading_noise_per_m},
-                               std::pair{"reseed_noise_xy", reseed.noise_xy_m},
-                               std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad}}) {
+  for (const auto& [key, v] :
+       {std::pair{"init_error_x", init_error_x}, std::pair{"init_error_y", init_error_y},
+        std::pair{"init_error_yaw", init_error_yaw},
+        std::pair{"translation_noise", motion.translation_noise},
+        std::pair{"rotation_noise", motion.rotation_noise},
+        std::pair{"heading_noise_per_m", motion.heading_noise_per_m},
+        std::pair{"reseed_noise_xy", reseed.noise_xy_m},
+        std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad}}) {
     require(std::isfinite(v) && v >= 0.0, key, "must be a finite number >= 0");
   }
   require(terrain.slope_half_baseline_m > 0.0 && std::isfinite(terrain.slope_half_baseline_m),
@@ -83,10 +83,9 @@ void LocalizerParams::validate() const {
   require(reseed.max_particles <= 1000000, "max_particles", "must be <= 1000000");
   require(reseed.low_quality_threshold <= reseed.good_quality_threshold, "low_quality_threshold",
           "must be <= good_quality_threshold");
-  for (const auto& [key, v] : {std::pair{"predict_rate", predict_rate_hz},
-                               std::pair{"correct_rate", correct_rate_hz},
-                               std::pair{"reseed_rate", reseed_rate_hz},
-                               std::pair{"max_input_age", max_input_age_s}}) {
+  for (const auto& [key, v] :
+       {std::pair{"predict_rate", predict_rate_hz}, std::pair{"correct_rate", correct_rate_hz},
+        std::pair{"reseed_rate", reseed_rate_hz}, std::pair{"max_input_age", max_input_age_s}}) {
     require(std::isfinite(v) && v > 0.0, key, "must be a finite number > 0");
   }
   require(threads >= 0, "threads", "must be >= 0");
@@ -102,9 +101,9 @@ void LocalizerParams::validate() const {
             prefix + "distance_perception_error", "must be > 0");
     require(s.max_perception_distance > 0.0 && std::isfinite(s.max_perception_distance),
             prefix + "max_perception_distance", "must be > 0 and finite");
-    require(s.min_perception_distance >= 0.0 &&
-                s.min_perception_distance < s.max_perception_distance,
-            prefix + "min_perception_distance", "must be in [0, max_perception_distance)");
+    require(
+        s.min_perception_distance >= 0.0 && s.min_perception_distance < s.max_perception_distance,
+        prefix + "min_perception_distance", "must be in [0, max_perception_distance)");
     require(s.point_step >= 1, prefix + "point_step", "must be >= 1");
     require(s.effective_readings >= 0.0 && std::isfinite(s.effective_readings),
             prefix + "effective_readings", "must be >= 0");
@@ -131,10 +130,10 @@ void Localizer::reset(const Pose3& pose) {
   const Rpy rpy = pose.rpy();
   for (std::size_t i = 0; i < n; ++i) {
     Rng rng(params_.seed, (0x1ULL << 60U) ^ i);
-    Pose3 p = Pose3::from_xyz_rpy(pose.x() + params_.init_error_x * rng.normal(),
-                                  pose.y() + params_.init_error_y * rng.normal(), pose.z(),
-                                  rpy.roll_rad, rpy.pitch_rad,
-                                  rpy.yaw_rad + params_.init_error_yaw * rng.normal());
+    Pose3 p =
+        Pose3::from_xyz_rpy(pose.x() + params_.init_error_x * rng.normal(),
+                            pose.y() + params_.init_error_y * rng.normal(), pose.z(), rpy.roll_rad,
+                            rpy.pitch_rad, rpy.yaw_rad + params_.init_error_yaw * rng.normal());
     settle(p);
     particles_.poses[i] = p;
   }
@@ -170,7 +169,8 @@ InputResult Localizer::add_odometry(const Odometry& odometry) {
                     " is not after the previous " + format_s(odometry_.back().stamp_s));
   }
   odometry_.push_back(odometry);
-  while (odometry_.size() > 2 && odometry_.front().stamp_s < odometry.stamp_s - kOdometryHistory_s) {
+  while (odometry_.size() > 2 &&
+         odometry_.front().stamp_s < odometry.stamp_s - kOdometryHistory_s) {
     odometry_.pop_front();
   }
   InputResult result;
@@ -228,10 +228,10 @@ const SourceParams& Localizer::checked_source(const std::string& name,
                                 ")");
   }
   if (s->type != type) {
-    throw std::invalid_argument(
-        "sensor '" + name + "' is configured as a " +
-        (s->type == SourceParams::Type::kLaser ? "laser" : "pointcloud") + ", not a " +
-        (type == SourceParams::Type::kLaser ? "laser" : "pointcloud"));
+    throw std::invalid_argument("sensor '" + name + "' is configured as a " +
+                                (s->type == SourceParams::Type::kLaser ? "laser" : "pointcloud") +
+                                ", not a " +
+                                (type == SourceParams::Type::kLaser ? "laser" : "pointcloud"));
   }
   return *s;
 }

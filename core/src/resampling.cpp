@@ -32,8 +32,8 @@ std::vector<std::size_t> by_weight(const ParticleSet& p) {
   return order;
 }
 
-void reseed(const ParticleSet& in, ParticleSet& out, std::size_t count,
-            const ReseedParams& params, std::uint64_t seed, std::uint64_t event) {
+void reseed(const ParticleSet& in, ParticleSet& out, std::size_t count, const ReseedParams& params,
+            std::uint64_t seed, std::uint64_t event) {
   const std::vector<std::size_t> order = by_weight(in);
   const auto frac = [&](double f) {
     return static_cast<std::size_t>(std::floor(static_cast<double>(count) * f));
@@ -47,7 +47,8 @@ void reseed(const ParticleSet& in, ParticleSet& out, std::size_t count,
   for (std::size_t i = out.size(); i < count; ++i) {
     Rng rng(seed, stream(event, i));
     // Half-normal index over the winners (paper, section "Reseed").
-    const auto k = std::min(winners - 1, static_cast<std::size_t>(std::abs(rng.normal()) * index_std));
+    const auto k =
+        std::min(winners - 1, static_cast<std::size_t>(std::abs(rng.normal()) * index_std));
     out.poses.push_back(jittered(in.poses[order[k]], params, rng));
   }
 }

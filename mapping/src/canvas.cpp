@@ -64,7 +64,8 @@ Canvas::Canvas(int w, int h)
 
 void Canvas::set(int x, int y, Rgb c) {
   if (x >= 0 && y >= 0 && x < w_ && y < h_) {
-    px_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(x)] = c;
+    px_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(x)] =
+        c;
   }
 }
 

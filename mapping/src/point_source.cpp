@@ -90,7 +90,8 @@ TriangleMesh load_mesh(const fs::path& path) {
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) out.vertices.push_back(to_eigen(mesh->mVertices[v]));
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+      out.vertices.push_back(to_eigen(mesh->mVertices[v]));
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;

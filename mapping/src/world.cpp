@@ -28,7 +28,8 @@ double flatten(double x, double y, double x0, double x1, double y0, double y1, d
 double terrain_z(double x, double y) {
   const double waves = 0.8 * std::sin(x / 8.0) * std::cos(y / 10.0);
   const double hill = 1.6 * std::exp(-((x - 14.0) * (x - 14.0) + (y + 14.0) * (y + 14.0)) / 50.0);
-  const double hollow = -1.0 * std::exp(-((x + 16.0) * (x + 16.0) + (y - 15.0) * (y - 15.0)) / 40.0);
+  const double hollow =
+      -1.0 * std::exp(-((x + 16.0) * (x + 16.0) + (y - 15.0) * (y - 15.0)) / 40.0);
   return (waves + hill + hollow) * flatten(x, y, -10.0, 10.0, -8.0, 8.0, 6.0) *
          flatten(x, y, 11.0, 28.0, 4.0, 11.0, 4.0);
 }
@@ -36,9 +37,8 @@ double terrain_z(double x, double y) {
 /// A box standing on the terrain at (x, y): from 0.3 m below the lowest
 /// ground under its corners to `height` above the ground at its centre.
 void standing_box(TriangleMesh& m, double x0, double y0, double x1, double y1, double height) {
-  const double low = std::min({terrain_z(x0, y0), terrain_z(x1, y0), terrain_z(x0, y1),
-                               terrain_z(x1, y1)}) -
-                     0.3;
+  const double low =
+      std::min({terrain_z(x0, y0), terrain_z(x1, y0), terrain_z(x0, y1), terrain_z(x1, y1)}) - 0.3;
   const double top = terrain_z(0.5 * (x0 + x1), 0.5 * (y0 + y1)) + height;
   m.add_box(V(static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(low)),
             V(static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(top)));
@@ -48,10 +48,10 @@ void standing_box(TriangleMesh& m, double x0, double y0, double x1, double y1, d
 /// underneath down to `base`.
 void ramp_x(TriangleMesh& m, float x0, float x1, float y0, float y1, float z0, float z1,
             float base) {
-  m.add_quad(V(x0, y0, z0), V(x1, y0, z1), V(x1, y1, z1), V(x0, y1, z0));          // slope
-  m.add_quad(V(x0, y0, base), V(x1, y0, base), V(x1, y0, z1), V(x0, y0, z0));      // side y0
-  m.add_quad(V(x0, y1, base), V(x0, y1, z0), V(x1, y1, z1), V(x1, y1, base));      // side y1
-  m.add_quad(V(x1, y0, base), V(x1, y1, base), V(x1, y1, z1), V(x1, y0, z1));      // high end
+  m.add_quad(V(x0, y0, z0), V(x1, y0, z1), V(x1, y1, z1), V(x0, y1, z0));      // slope
+  m.add_quad(V(x0, y0, base), V(x1, y0, base), V(x1, y0, z1), V(x0, y0, z0));  // side y0
+  m.add_quad(V(x0, y1, base), V(x0, y1, z0), V(x1, y1, z1), V(x1, y1, base));  // side y1
+  m.add_quad(V(x1, y0, base), V(x1, y1, base), V(x1, y1, z1), V(x1, y0, z1));  // high end
 }
 
 }  // namespace
@@ -84,11 +84,11 @@ TriangleMesh make_builtin_world() {
   const float b = -0.3F;
   m.add_box(V(-8.0F, -6.0F, b), V(-4.6F, -5.8F, h));  // south wall, door at x -4.6..-3.4
   m.add_box(V(-3.4F, -6.0F, b), V(8.0F, -5.8F, h));
-  m.add_box(V(-8.0F, 5.8F, b), V(8.0F, 6.0F, h));     // north wall
-  m.add_box(V(-8.0F, -5.8F, b), V(-7.8F, 5.8F, h));   // west wall
-  m.add_box(V(7.8F, -5.8F, b), V(8.0F, -3.6F, h));    // east wall, door at y -3.6..-2.4
+  m.add_box(V(-8.0F, 5.8F, b), V(8.0F, 6.0F, h));    // north wall
+  m.add_box(V(-8.0F, -5.8F, b), V(-7.8F, 5.8F, h));  // west wall
+  m.add_box(V(7.8F, -5.8F, b), V(8.0F, -3.6F, h));   // east wall, door at y -3.6..-2.4
   m.add_box(V(7.8F, -2.4F, b), V(8.0F, 5.8F, h));
-  m.add_box(V(-0.1F, -5.8F, b), V(0.1F, -0.6F, h));   // inner wall, door at y -0.6..0.6
+  m.add_box(V(-0.1F, -5.8F, b), V(0.1F, -0.6F, h));  // inner wall, door at y -0.6..0.6
   m.add_box(V(-0.1F, 0.6F, b), V(0.1F, 5.8F, h));
   // Furniture-like blocks in the west room.
   m.add_box(V(-7.0F, 3.5F, b), V(-5.0F, 5.0F, 0.8F));
@@ -101,7 +101,8 @@ TriangleMesh make_builtin_world() {
   m.add_box(V(22.0F, 5.0F, -0.5F), V(26.0F, 10.0F, 1.2F));
   // Poles, 3 m, and trees: a trunk and a canopy.
   const double poles[][2] = {{-12, -4}, {-15, 6}, {11, -8}, {4, -12}, {-6, 12}, {18, 0}, {-20, -8}};
-  for (const auto& p : poles) standing_box(m, p[0] - 0.15, p[1] - 0.15, p[0] + 0.15, p[1] + 0.15, 3.0);
+  for (const auto& p : poles)
+    standing_box(m, p[0] - 0.15, p[1] - 0.15, p[0] + 0.15, p[1] + 0.15, 3.0);
   const double trees[][2] = {{-20, -18}, {20, 18}, {-22, 8}, {10, 20}, {2, -20}};
   for (const auto& t : trees) {
     standing_box(m, t[0] - 0.2, t[1] - 0.2, t[0] + 0.2, t[1] + 0.2, 2.0);
@@ -113,9 +114,9 @@ TriangleMesh make_builtin_world() {
 }
 
 std::vector<Eigen::Vector2d> builtin_route() {
-  return {{-4.0, -8.0}, {-4.0, -3.0}, {-1.5, 0.0}, {2.0, 0.0},  {0.8, 3.4},  {6.5, 3.4},
-          {0.8, 3.4},   {3.0, -3.0},  {10.0, -3.0}, {14.0, -9.0}, {19.0, -14.0}, {19.0, 0.0},
-          {11.5, 7.5},  {24.0, 7.5}};
+  return {{-4.0, -8.0},  {-4.0, -3.0}, {-1.5, 0.0}, {2.0, 0.0},   {0.8, 3.4},
+          {6.5, 3.4},    {0.8, 3.4},   {3.0, -3.0}, {10.0, -3.0}, {14.0, -9.0},
+          {19.0, -14.0}, {19.0, 0.0},  {11.5, 7.5}, {24.0, 7.5}};
 }
 
 Eigen::Vector3d builtin_route_start() { return {-4.0, -13.0, 1.5707963267948966}; }

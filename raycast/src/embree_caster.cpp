@@ -14,10 +14,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "face_mesher.hpp"
-#include "octree_leaves.hpp"
 #include "beam_blocks.hpp"
 #include "embree_util.hpp"
+#include "face_mesher.hpp"
+#include "octree_leaves.hpp"
 #include "ray_math.hpp"
 
 namespace incline::raycast {
@@ -535,10 +535,9 @@ void EmbreeCaster::cast_beams(std::span<const SensorFrame> frames,
                               std::span<const Eigen::Vector3f> directions, float max_range_m,
                               const BeamSink& sink) const {
   const Impl& impl = *impl_;
-  detail::cast_beams_blocked(impl.arena, frames, directions, max_range_m, sink,
-                             [&](std::span<const Ray> rays, std::span<RayResult> results) {
-                               impl.trace(rays, results);
-                             });
+  detail::cast_beams_blocked(
+      impl.arena, frames, directions, max_range_m, sink,
+      [&](std::span<const Ray> rays, std::span<RayResult> results) { impl.trace(rays, results); });
 }
 
 const BuildInfo& EmbreeCaster::build_info() const { return impl_->info; }

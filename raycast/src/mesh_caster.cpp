@@ -82,11 +82,11 @@ MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
   impl.scene = rtcNewScene(impl.device);
   rtcSetSceneFlags(impl.scene, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geom = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                        mesh.vertices.size()));
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             mesh.triangles.size()));
   if (v == nullptr || idx == nullptr) {
     rtcReleaseGeometry(geom);
     throw std::runtime_error("embree: cannot allocate the triangle buffers");
@@ -130,10 +130,9 @@ void MeshCaster::cast_beams(std::span<const SensorFrame> frames,
                             std::span<const Eigen::Vector3f> directions, float max_range_m,
                             const BeamSink& sink) const {
   const Impl& impl = *impl_;
-  detail::cast_beams_blocked(impl.arena, frames, directions, max_range_m, sink,
-                             [&](std::span<const Ray> rays, std::span<RayResult> results) {
-                               impl.trace(rays, results);
-                             });
+  detail::cast_beams_blocked(
+      impl.arena, frames, directions, max_range_m, sink,
+      [&](std::span<const Ray> rays, std::span<RayResult> results) { impl.trace(rays, results); });
 }
 
 }  // namespace incline::raycast

@@ -63,11 +63,9 @@ std::vector<Ray> make_rays(std::span<const Eigen::Isometry3f> poses, const BeamP
   return rays;
 }
 
-std::unique_ptr<CorrectionWorkload> make_correction_workload(const VoxelGrid& grid,
-                                                             const RayCaster& caster,
-                                                             const BeamPattern& pattern,
-                                                             std::size_t particles, int point_step,
-                                                             float max_range_m, std::uint64_t seed) {
+std::unique_ptr<CorrectionWorkload> make_correction_workload(
+    const VoxelGrid& grid, const RayCaster& caster, const BeamPattern& pattern,
+    std::size_t particles, int point_step, float max_range_m, std::uint64_t seed) {
   PoseSamplingParams sampling;
   sampling.count = 1;
   sampling.seed = seed;

@@ -42,8 +42,8 @@ LocalizerParams base_params(int laser_step = 1) {
   return p;
 }
 
-Scan2D laser_scan(const raycast::OctreeRayCaster& caster, const Pose3& base, double stamp,
-                  Rng& rng, double sigma = 0.02) {
+Scan2D laser_scan(const raycast::OctreeRayCaster& caster, const Pose3& base, double stamp, Rng& rng,
+                  double sigma = 0.02) {
   const BeamPattern pattern = beam_pattern("hokuyo-ut");
   Scan2D scan;
   scan.stamp_s = stamp;
@@ -85,8 +85,8 @@ TEST_P(LocalizerBackend, CorrectionRanksTheTruePoseFirst) {
   LocalizerParams params = base_params();
   params.reseed.min_particles = params.reseed.max_particles = 7;
   Localizer loc(params, *caster, world().grid);
-  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(4.0, 1.0, 0, 0, 0, 0.3),
-                                        world().grid, {}, std::nullopt);
+  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(4.0, 1.0, 0, 0, 0, 0.3), world().grid,
+                                        {}, std::nullopt);
   // Seven particles by hand: the truth and six offsets.
   ParticleSet set;
   const double offsets[7][3] = {{0, 0, 0},     {0.15, 0, 0}, {-0.15, 0, 0}, {0, 0.15, 0},
@@ -134,12 +134,11 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
                 const raycast::OctreeRayCaster& sim_caster, LocalizerParams params,
                 double duration_s, bool with_cloud, bool with_imu = false) {
   const ElevationMap& ground = world().grid;
-  const Pose3 start = settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), ground, {},
-                                        std::nullopt);
+  const Pose3 start =
+      settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), ground, {}, std::nullopt);
   // The filter starts 0.3 m and 0.1 rad off.
-  params.init_pose = Pose3::from_xyz_rpy(start.x() + 0.3 * std::cos(0.7),
-                                         start.y() + 0.3 * std::sin(0.7), 0, 0, 0,
-                                         start.yaw() + 0.1);
+  params.init_pose = Pose3::from_xyz_rpy(
+      start.x() + 0.3 * std::cos(0.7), start.y() + 0.3 * std::sin(0.7), 0, 0, 0, start.yaw() + 0.1);
   params.init_error_x = params.init_error_y = 0.3;
   params.init_error_yaw = 0.1;
   Localizer loc(params, filter_caster, ground);
@@ -156,14 +155,13 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
       const Pose3 step = Pose3::from_xyz_rpy(v * dt, 0, 0, 0, 0, w * dt);
       truth = settle_on_terrain(truth * step, ground, {}, std::nullopt);
       // 3 % scale error and 0.5 deg/m heading drift.
-      odom = odom * Pose3::from_xyz_rpy(1.03 * v * dt, 0, 0, 0, 0,
-                                        w * dt + 0.0087 * v * dt);
+      odom = odom * Pose3::from_xyz_rpy(1.03 * v * dt, 0, 0, 0, 0, w * dt + 0.0087 * v * dt);
     }
     EXPECT_TRUE(loc.add_odometry({t, odom}).accepted);
     if (with_imu) {
       const Rpy rpy = truth.rpy();
-      loc.add_inclination({t, rpy.roll_rad + 0.01 * noise.normal(),
-                           rpy.pitch_rad + 0.01 * noise.normal()});
+      loc.add_inclination(
+          {t, rpy.roll_rad + 0.01 * noise.normal(), rpy.pitch_rad + 0.01 * noise.normal()});
     }
     if (k % 10 == 5) {
       InputResult r = loc.add_scan(laser_scan(sim_caster, truth, t, noise), kLaserMount);

@@ -68,7 +68,8 @@ TEST(Resampling, ReseedKeepsTheBestAndCopiesWinners) {
 TEST(Resampling, LowVarianceFollowsTheWeights) {
   ParticleSet p;
   p.resize(4);
-  for (std::size_t i = 0; i < 4; ++i) p.poses[i] = Pose3::from_xyz_rpy(10.0 * static_cast<double>(i), 0, 0, 0, 0, 0);
+  for (std::size_t i = 0; i < 4; ++i)
+    p.poses[i] = Pose3::from_xyz_rpy(10.0 * static_cast<double>(i), 0, 0, 0, 0, 0);
   p.weights = {0.5, 0.25, 0.25, 0.0};
   ReseedParams params;
   params.method = ReseedParams::Method::kLowVariance;

@@ -38,8 +38,8 @@ TEST(Terrain, ZFromAGridWhoseOriginIsNotCentred) {
       steps.elevation_m[steps.index(col, row)] = static_cast<float>(0.01 * col + 1.0 * row);
     }
   }
-  const Pose3 p = Pose3::from_xyz_rpy(103.0 + 0.05 * 37 + 0.02, -57.0 + 0.05 * 12 + 0.03, 9.0,
-                                      0, 0, 0.4);
+  const Pose3 p =
+      Pose3::from_xyz_rpy(103.0 + 0.05 * 37 + 0.02, -57.0 + 0.05 * 12 + 0.03, 9.0, 0, 0, 0.4);
   const Pose3 s = settle_on_terrain(p, steps, TerrainParams{}, std::nullopt);
   EXPECT_NEAR(s.z(), 0.01 * 37 + 12.0, 1e-5);
   EXPECT_NEAR(s.x(), p.x(), 1e-12);
@@ -56,8 +56,8 @@ TEST(Terrain, RollPitchFromTheSlope) {
   EXPECT_NEAR(fwd.z(), 0.1 * x + 2.0, 0.01);
   EXPECT_NEAR(fwd.rpy().pitch_rad, -std::atan(0.1), 1e-4);
   EXPECT_NEAR(fwd.rpy().roll_rad, 0.0, 1e-4);
-  const Pose3 side = settle_on_terrain(Pose3::from_xyz_rpy(x, y, 0, 0, 0, std::numbers::pi / 2),
-                                       g, {}, std::nullopt);
+  const Pose3 side = settle_on_terrain(Pose3::from_xyz_rpy(x, y, 0, 0, 0, std::numbers::pi / 2), g,
+                                       {}, std::nullopt);
   EXPECT_NEAR(side.rpy().roll_rad, -std::asin(0.1 / std::sqrt(1.01)), 1e-4);
   EXPECT_NEAR(side.rpy().pitch_rad, 0.0, 1e-4);
   // The body z axis is the plane's normal whatever the heading.
@@ -71,8 +71,8 @@ TEST(Terrain, RollPitchFromTheSlope) {
 
 TEST(Terrain, InclinationInputWinsOverTheSlope) {
   const mapping::ElevationGrid g = plane(0.1, 0.0, 0.0);
-  const Pose3 p = settle_on_terrain(Pose3::from_xyz_rpy(106, -54, 0, 0, 0, 0), g, {},
-                                    Rpy{0.02, -0.03, 0.0});
+  const Pose3 p =
+      settle_on_terrain(Pose3::from_xyz_rpy(106, -54, 0, 0, 0, 0), g, {}, Rpy{0.02, -0.03, 0.0});
   EXPECT_NEAR(p.rpy().roll_rad, 0.02, 1e-9);
   EXPECT_NEAR(p.rpy().pitch_rad, -0.03, 1e-9);
 }

@@ -9,7 +9,7 @@ namespace incline::testing {
 inline TriangleMesh small_world() {
   TriangleMesh m;
   using V = Eigen::Vector3f;
-  m.add_box(V(-10, -8, -0.5F), V(10, 8, 0));     // floor, top at z = 0
+  m.add_box(V(-10, -8, -0.5F), V(10, 8, 0));      // floor, top at z = 0
   m.add_box(V(-10, -8.2F, -0.5F), V(10, -8, 2));  // walls
   m.add_box(V(-10, 8, -0.5F), V(10, 8.2F, 2));
   m.add_box(V(-10.2F, -8, -0.5F), V(-10, 8, 2));

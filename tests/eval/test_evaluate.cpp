@@ -45,8 +45,7 @@ TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
   EXPECT_GT(m.realtime_factor, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend,
-                         ::testing::ValuesIn(raycast::caster_backends()),
+INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(raycast::caster_backends()),
                          [](const auto& param_info) { return param_info.param; });
 
 TEST(Metrics, StatsAndWrappedYaw) {
@@ -63,7 +62,7 @@ TEST(Metrics, StatsAndWrappedYaw) {
   ASSERT_EQ(m.samples, 1U);
   EXPECT_NEAR(m.translation_2d.mean, 1.0, 1e-12);
   EXPECT_NEAR(m.yaw.mean, 2 * M_PI - 6.2, 1e-9);  // wrapped, not 6.2
-  EXPECT_EQ(score(r, truth, 1.5).samples, 0U);      // inside the settling time
+  EXPECT_EQ(score(r, truth, 1.5).samples, 0U);    // inside the settling time
 }
 
 }  // namespace

@@ -127,13 +127,16 @@ TEST(RunFormat, MalformedRunsNameTheFileAndLine) {
   expect("odometry.csv", "0,0,0,0,0,0,0,2\n", "odometry.csv:1: quaternion is not unit length");
   expect("odometry.csv", "t,x,y,z,qx,qy,qz,qw\n", "odometry.csv: no odometry rows");
   expect("imu.csv", "t,roll,pitch\n0,0.1\n", "imu.csv:2: expected 3 columns");
-  expect("scans.csv", "t,sensor,file\n0,sonar,scans/x.bin\n", "scans.csv:2: unknown sensor 'sonar'");
+  expect("scans.csv", "t,sensor,file\n0,sonar,scans/x.bin\n",
+         "scans.csv:2: unknown sensor 'sonar'");
   expect("scans.csv", "t,sensor,file\n0.05,laser,scans/laser/missing.bin\n",
          "missing.bin: file not found");
-  expect("scans.csv", "t,sensor,file\n0.2,laser,scans/laser/000001.bin\n0.1,lidar,scans/lidar/000000.bin\n",
+  expect("scans.csv",
+         "t,sensor,file\n0.2,laser,scans/laser/000001.bin\n0.1,lidar,scans/lidar/000000.bin\n",
          "scans.csv:3: scans are not in time order");
   expect("scans/laser/000001.bin", "abc", "000001.bin: size is not a whole number of float32");
-  expect("scans/laser/000001.bin", std::string(16, '\0'), "holds 4 ranges, run.yaml says 1081 beams");
+  expect("scans/laser/000001.bin", std::string(16, '\0'),
+         "holds 4 ranges, run.yaml says 1081 beams");
   expect("run.yaml", "format: incline-run/1\nsensors: []\n", "'sensors' must list at least one");
   expect("run.yaml", "format: other\n", "key 'format' must be 'incline-run/1'");
   expect("run.yaml", "format: incline-run/1\nspeed: 3\n", "unknown key 'speed'");

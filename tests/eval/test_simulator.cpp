@@ -36,7 +36,8 @@ TEST(Simulator, LaserReadsTheExactRangeToAPlane) {
   ASSERT_EQ(scan.ranges_m.size(), 1081U);
   const std::size_t ahead = 540;  // -135 deg + 540 * 0.25 deg = 0
   EXPECT_NEAR(scan.angle_min_rad + ahead * scan.angle_increment_rad, 0.0, 1e-12);
-  const Pose3& base = run.ground_truth[static_cast<std::size_t>(std::lround(scan.stamp_s / 0.01))].pose;
+  const Pose3& base =
+      run.ground_truth[static_cast<std::size_t>(std::lround(scan.stamp_s / 0.01))].pose;
   EXPECT_NEAR(scan.ranges_m[ahead], 5.0 - base.x() - 0.2, 1e-4);
   // 30 deg off axis the range is 1 / cos(30 deg) longer.
   const std::size_t off = ahead + 120;
@@ -46,7 +47,8 @@ TEST(Simulator, LaserReadsTheExactRangeToAPlane) {
   while (run.sensors[run.scans[lidar].sensor].type != SourceParams::Type::kPointCloud) ++lidar;
   const PointCloud cloud = sim.cloud(lidar);
   ASSERT_GT(cloud.points.size(), 5000U);
-  const Pose3& b2 = run.ground_truth[static_cast<std::size_t>(std::lround(cloud.stamp_s / 0.01))].pose;
+  const Pose3& b2 =
+      run.ground_truth[static_cast<std::size_t>(std::lround(cloud.stamp_s / 0.01))].pose;
   const Pose3 sensor = b2 * run.sensors[run.scans[lidar].sensor].base_to_sensor;
   for (const Eigen::Vector3f& p : cloud.points) {
     const Eigen::Vector3d w = sensor * p.cast<double>();

@@ -7,9 +7,9 @@
 #include <thread>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <Eigen/Geometry>
 
 #include "incline/raycast/caster.hpp"
 #include "test_maps.hpp"
@@ -515,11 +515,10 @@ TYPED_TEST(CastBeams, SameAnswersAsCastOnTheSameRays) {
   std::vector<SensorFrame> frames(37);
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const double yaw = 0.17 * static_cast<double>(f);
-    frames[f].rotation =
-        (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-         Eigen::AngleAxisd(0.05 * std::sin(yaw), Eigen::Vector3d::UnitY()))
-            .toRotationMatrix()
-            .cast<float>();
+    frames[f].rotation = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                          Eigen::AngleAxisd(0.05 * std::sin(yaw), Eigen::Vector3d::UnitY()))
+                             .toRotationMatrix()
+                             .cast<float>();
     frames[f].position = Eigen::Vector3f(0.1F * static_cast<float>(f % 7) - 0.3F,
                                          0.05F * static_cast<float>(f % 5), 0.5F);
   }
@@ -538,8 +537,8 @@ TYPED_TEST(CastBeams, SameAnswersAsCastOnTheSameRays) {
   }
   std::vector<RayResult> expected(rays.size());
   caster->cast(rays, expected);
-  for (const RayCaster* c : {static_cast<const RayCaster*>(caster.get()),
-                             static_cast<const RayCaster*>(&fallback)}) {
+  for (const RayCaster* c :
+       {static_cast<const RayCaster*>(caster.get()), static_cast<const RayCaster*>(&fallback)}) {
     std::vector<RayResult> got(rays.size());
     std::vector<int> seen(rays.size(), 0);
     c->cast_beams(frames, dirs, 5.0F,

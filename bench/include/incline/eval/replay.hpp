@@ -36,7 +36,7 @@ struct Replay {
   double wall_s{0.0};      ///< replay time, excluding loading the scans' files
   double duration_s{0.0};  ///< the run's span of odometry time
   std::size_t rejected{0};
-  std::vector<std::string> rejections;  ///< the first few reasons
+  std::vector<std::string> rejections;       ///< the first few reasons
   std::vector<std::string> ignored_sensors;  ///< run sensors with no configured source
 };
 

@@ -43,9 +43,9 @@ class RunError : public std::runtime_error {
 struct SensorSpec {
   std::string name;
   SourceParams::Type type{SourceParams::Type::kLaser};
-  std::string pattern;     ///< beam pattern name ("hokuyo-ut", "vlp16"), for reference
+  std::string pattern;  ///< beam pattern name ("hokuyo-ut", "vlp16"), for reference
   double rate_hz{10.0};
-  Pose3 base_to_sensor;    ///< extrinsic
+  Pose3 base_to_sensor;  ///< extrinsic
   // Lasers:
   double angle_min_rad{0.0};
   double angle_increment_rad{0.0};

@@ -19,16 +19,16 @@ namespace incline::eval {
 
 /// What is simulated. Defaults from the evaluation issue.
 struct SimulationParams {
-  double speed_mps{1.0};           ///< cruise speed over the ground
+  double speed_mps{1.0};  ///< cruise speed over the ground
   double max_turn_rate_rad_s{0.8};
   double waypoint_tolerance_m{0.2};
-  bool laser{true};                ///< hokuyo-ut (1,081 beams, 270 deg), mounted on the base
-  bool lidar{true};                ///< vlp16 (28,800 beams)
+  bool laser{true};  ///< hokuyo-ut (1,081 beams, 270 deg), mounted on the base
+  bool lidar{true};  ///< vlp16 (28,800 beams)
   double laser_rate_hz{10.0};
   double lidar_rate_hz{10.0};
-  double laser_noise_m{0.02};      ///< range std
+  double laser_noise_m{0.02};  ///< range std
   double lidar_noise_m{0.03};
-  double dropout{0.01};            ///< fraction of readings lost
+  double dropout{0.01};  ///< fraction of readings lost
   float laser_max_range_m{30.0F};
   float lidar_max_range_m{100.0F};
   Pose3 laser_mount{Pose3::from_xyz_rpy(0.2, 0.0, 0.35, 0, 0, 0)};
@@ -41,10 +41,10 @@ struct SimulationParams {
   double odometry_rotation_error{0.05};
   double odometry_heading_drift_rad_per_m{0.5 * 3.14159265358979 / 180.0};
   double imu_rate_hz{50.0};
-  double imu_noise_rad{0.01};      ///< roll and pitch std
+  double imu_noise_rad{0.01};        ///< roll and pitch std
   double wheel_half_length_m{0.25};  ///< footprint used to find roll and pitch
   double wheel_half_width_m{0.2};
-  double step_s{0.01};             ///< truth integration step
+  double step_s{0.01};  ///< truth integration step
   double max_duration_s{3600.0};
   std::uint64_t seed{1};
 };

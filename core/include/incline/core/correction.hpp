@@ -24,8 +24,8 @@ struct SourceBatch {
 
 /// What one correction did.
 struct CorrectionStats {
-  std::size_t rays{0};     ///< particles x readings over all sources
-  double quality{0.0};     ///< Eq. (9) for this correction
+  std::size_t rays{0};  ///< particles x readings over all sources
+  double quality{0.0};  ///< Eq. (9) for this correction
 };
 
 /// Runs corrections; keeps the per-reading scratch between calls so that a

@@ -28,16 +28,16 @@ namespace incline {
 /// AMCL where the concept is the same; `mapping::load_localizer_params`
 /// reads them from YAML.
 struct LocalizerParams {
-  Pose3 init_pose;             ///< `init_pose` {x, y, z, roll, pitch, yaw}
-  double init_error_x{0.1};    ///< std (m) of the initial x spread (upstream default)
-  double init_error_y{0.1};    ///< std (m) of the initial y spread
-  double init_error_yaw{0.05}; ///< std (rad) of the initial yaw spread
-  MotionParams motion;         ///< `translation_noise`, `rotation_noise`, `heading_noise_per_m`
-  TerrainParams terrain;       ///< `slope_half_baseline`, `planar`
-  BeamModelParams beam_model;  ///< `likelihood_floor`, `hit_threshold_sigmas`
+  Pose3 init_pose;              ///< `init_pose` {x, y, z, roll, pitch, yaw}
+  double init_error_x{0.1};     ///< std (m) of the initial x spread (upstream default)
+  double init_error_y{0.1};     ///< std (m) of the initial y spread
+  double init_error_yaw{0.05};  ///< std (rad) of the initial yaw spread
+  MotionParams motion;          ///< `translation_noise`, `rotation_noise`, `heading_noise_per_m`
+  TerrainParams terrain;        ///< `slope_half_baseline`, `planar`
+  BeamModelParams beam_model;   ///< `likelihood_floor`, `hit_threshold_sigmas`
   std::vector<SourceParams> sources;  ///< `correction_sources`
-  ReseedParams reseed;         ///< `reseed_*`, `min_particles`, `max_particles`, ...
-  double predict_rate_hz{100.0};  ///< paper: 100 Hz
+  ReseedParams reseed;                ///< `reseed_*`, `min_particles`, `max_particles`, ...
+  double predict_rate_hz{100.0};      ///< paper: 100 Hz
   /// Each source corrects at most this often (paper: 10 Hz); scans in
   /// between are accepted and skipped.
   double correct_rate_hz{10.0};
@@ -131,8 +131,8 @@ class Localizer {
   double quality_{0.0};
   std::size_t last_rays_{0};
 
-  std::deque<Odometry> odometry_;       // recent odometry, oldest first
-  std::optional<Pose3> predicted_odom_; // odometry pose the particles are at
+  std::deque<Odometry> odometry_;        // recent odometry, oldest first
+  std::optional<Pose3> predicted_odom_;  // odometry pose the particles are at
   double predicted_stamp_s_{0.0};
   double stamp_s_{0.0};
   std::optional<Inclination> inclination_;

@@ -15,9 +15,9 @@ namespace incline {
 /// and possible hits of the last correction (Algorithm 1).
 struct ParticleSet {
   std::vector<Pose3> poses;
-  std::vector<double> weights;      ///< normalised: they sum to 1
-  std::vector<float> hits;          ///< readings that matched, last correction
-  std::vector<float> possible_hits; ///< readings used, last correction
+  std::vector<double> weights;       ///< normalised: they sum to 1
+  std::vector<float> hits;           ///< readings that matched, last correction
+  std::vector<float> possible_hits;  ///< readings used, last correction
 
   [[nodiscard]] std::size_t size() const { return poses.size(); }
   /// Resizes every array; new particles get weight 0 and no hits.
