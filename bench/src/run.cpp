@@ -165,6 +165,17 @@ std::ofstream open_out(const fs::path& path) {
 
 }  // namespace
 
+Scan2D empty_scan(const SensorSpec& sensor, double stamp_s) {
+  Scan2D scan;
+  scan.stamp_s = stamp_s;
+  scan.sensor = sensor.name;
+  scan.angle_min_rad = sensor.angle_min_rad;
+  scan.angle_increment_rad = sensor.angle_increment_rad;
+  scan.range_min_m = sensor.range_min_m;
+  scan.range_max_m = sensor.range_max_m;
+  return scan;
+}
+
 double Run::duration_s() const {
   if (odometry.size() < 2) return 0.0;
   return odometry.back().stamp_s - odometry.front().stamp_s;
@@ -302,13 +313,7 @@ Scan2D DiskScans::laser(std::size_t index) const {
   const ScanRecord& r = run_.scans.at(index);
   const SensorSpec& s = run_.sensors.at(r.sensor);
   const fs::path path = dir_ / r.file;
-  Scan2D scan;
-  scan.stamp_s = r.stamp_s;
-  scan.sensor = s.name;
-  scan.angle_min_rad = s.angle_min_rad;
-  scan.angle_increment_rad = s.angle_increment_rad;
-  scan.range_min_m = s.range_min_m;
-  scan.range_max_m = s.range_max_m;
+  Scan2D scan = empty_scan(s, r.stamp_s);
   scan.ranges_m = read_floats(path);
   if (scan.ranges_m.size() != s.beams) {
     throw RunError(path, "holds " + std::to_string(scan.ranges_m.size()) +

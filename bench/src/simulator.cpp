@@ -186,19 +186,18 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
   }
 }
 
+const Pose3& Simulation::truth_at(double stamp_s) const {
+  // Scans are taken on the integration steps, so the truth is a sample.
+  const auto k = static_cast<std::size_t>(std::lround(stamp_s / impl_->params.step_s));
+  return run_.ground_truth.at(k).pose;
+}
+
 Scan2D Simulation::laser(std::size_t index) const {
   const ScanRecord& r = run_.scans.at(index);
   const SensorSpec& s = run_.sensors.at(r.sensor);
   const SimulationParams& p = impl_->params;
-  const auto k = static_cast<std::size_t>(std::lround(r.stamp_s / p.step_s));
-  const Pose3& truth = run_.ground_truth.at(k).pose;
-  Scan2D scan;
-  scan.stamp_s = r.stamp_s;
-  scan.sensor = s.name;
-  scan.angle_min_rad = s.angle_min_rad;
-  scan.angle_increment_rad = s.angle_increment_rad;
-  scan.range_min_m = s.range_min_m;
-  scan.range_max_m = s.range_max_m;
+  const Pose3& truth = truth_at(r.stamp_s);
+  Scan2D scan = empty_scan(s, r.stamp_s);
   scan.ranges_m =
       impl_->cast(truth * s.base_to_sensor, impl_->laser_pattern.directions, s.range_max_m);
   Rng rng(p.seed, (0x5ULL << 56U) ^ index);
@@ -217,8 +216,7 @@ PointCloud Simulation::cloud(std::size_t index) const {
   const ScanRecord& r = run_.scans.at(index);
   const SensorSpec& s = run_.sensors.at(r.sensor);
   const SimulationParams& p = impl_->params;
-  const auto k = static_cast<std::size_t>(std::lround(r.stamp_s / p.step_s));
-  const Pose3& truth = run_.ground_truth.at(k).pose;
+  const Pose3& truth = truth_at(r.stamp_s);
   const std::vector<Eigen::Vector3f>& dirs = impl_->lidar_pattern.directions;
   const std::vector<float> ranges =
       impl_->cast(truth * s.base_to_sensor, dirs, p.lidar_max_range_m);

@@ -36,13 +36,9 @@ void sample_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const E
   }
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3f> sample_mesh(const fs::path& path, double spacing_m) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw MapError(path, "file not found");
-  if (!(spacing_m > 0.0)) throw MapError(path, "sampling spacing must be > 0");
-  Assimp::Importer importer;
+/// Reads `path` with node transforms applied and faces triangulated; throws
+/// MapError naming the file when Assimp cannot.
+const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
   // Keep COLLADA's Z-up coordinates instead of Assimp's Y-up convention.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene =
@@ -50,6 +46,17 @@ std::vector<Eigen::Vector3f> sample_mesh(const fs::path& path, double spacing_m)
                                            aiProcess_SortByPType);
   if (scene == nullptr)
     throw MapError(path, std::string("cannot read the mesh: ") + importer.GetErrorString());
+  return scene;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> sample_mesh(const fs::path& path, double spacing_m) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw MapError(path, "file not found");
+  if (!(spacing_m > 0.0)) throw MapError(path, "sampling spacing must be > 0");
+  Assimp::Importer importer;
+  const aiScene* scene = import_scene(importer, path);
   std::vector<Eigen::Vector3f> points;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
@@ -80,12 +87,7 @@ TriangleMesh load_mesh(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw MapError(path, "file not found");
   Assimp::Importer importer;
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                           aiProcess_SortByPType);
-  if (scene == nullptr)
-    throw MapError(path, std::string("cannot read the mesh: ") + importer.GetErrorString());
+  const aiScene* scene = import_scene(importer, path);
   TriangleMesh out;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];

@@ -54,6 +54,10 @@ struct SensorSpec {
   float range_max_m{30.0F};
 };
 
+/// A laser scan of `sensor` at `stamp_s` with the sensor's geometry and no
+/// ranges yet.
+Scan2D empty_scan(const SensorSpec& sensor, double stamp_s);
+
 /// A pose at a time (ground truth, estimates).
 struct StampedPose {
   double stamp_s{0.0};

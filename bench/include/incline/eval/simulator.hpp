@@ -69,6 +69,8 @@ class Simulation final : public ScanSource {
   [[nodiscard]] const Eigen::Vector3d& drift() const { return drift_; }
 
  private:
+  [[nodiscard]] const Pose3& truth_at(double stamp_s) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Run run_;
