@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <stdexcept>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -46,6 +47,28 @@ void cast_beams_blocked(tbb::task_arena& arena, std::span<const SensorFrame> fra
                           trace(std::span<const Ray>(rays.data(), n), out);
                           sink(f, first, out);
                         }
+                      });
+  });
+}
+
+/// The backends' RayCaster::cast: `rays` in chunks of 1024 (a multiple of
+/// Embree's packet width, so a packet holds consecutive rays: one particle's
+/// beams when the caller orders them so), each traced by `trace` on one thread.
+template <class Trace>
+void cast_chunked(tbb::task_arena& arena, std::span<const Ray> rays, std::span<RayResult> results,
+                  const Trace& trace) {
+  if (rays.size() != results.size()) {
+    throw std::invalid_argument("cast: rays and results differ in length");
+  }
+  constexpr std::size_t kChunk = 1024;
+  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        const std::size_t begin = r.begin() * kChunk;
+                        const std::size_t end = std::min(rays.size(), r.end() * kChunk);
+                        trace(rays.subspan(begin, end - begin),
+                              results.subspan(begin, end - begin));
                       });
   });
 }

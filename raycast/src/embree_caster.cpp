@@ -512,23 +512,10 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
 EmbreeCaster::~EmbreeCaster() = default;
 
 void EmbreeCaster::cast(std::span<const Ray> rays, std::span<RayResult> results) const {
-  if (rays.size() != results.size()) {
-    throw std::invalid_argument("cast: rays and results differ in length");
-  }
   const Impl& impl = *impl_;
-  // Chunks are whole multiples of the packet width so that a packet holds
-  // consecutive rays (one particle's beams when the caller orders them so).
-  constexpr std::size_t kChunk = 1024;
-  const std::size_t chunks = (rays.size() + kChunk - 1) / kChunk;
-  impl.arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        const std::size_t begin = r.begin() * kChunk;
-                        const std::size_t end = std::min(rays.size(), r.end() * kChunk);
-                        impl.trace(rays.subspan(begin, end - begin),
-                                   results.subspan(begin, end - begin));
-                      });
-  });
+  detail::cast_chunked(
+      impl.arena, rays, results,
+      [&](std::span<const Ray> r, std::span<RayResult> out) { impl.trace(r, out); });
 }
 
 void EmbreeCaster::cast_beams(std::span<const SensorFrame> frames,
