@@ -3,9 +3,11 @@ incline_add_module(eval
   src/run.cpp
   src/simulator.cpp
   src/replay.cpp
-  src/plots.cpp)
+  src/plots.cpp
+  src/evaluate.cpp)
+find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(incline_eval PUBLIC incline::core incline::raycast incline::mapping
-                      PRIVATE yaml-cpp)
+                      nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 if(INCLINE_WITH_EMBREE)
   target_compile_definitions(incline_eval PRIVATE INCLINE_HAVE_EMBREE)
 endif()

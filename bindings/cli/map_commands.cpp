@@ -25,60 +25,38 @@ using nlohmann::json;
 
 int run_info(const MapOptions& o) {
   const mapping::Map m = mapping::load_map(o.map);
-  const mapping::GridGeometry& g = m.grid.geometry;
-  std::size_t traversable = 0;
-  std::size_t occupied = 0;
-  std::size_t unknown = 0;
-  float zmin = INFINITY;
-  float zmax = -INFINITY;
-  for (std::size_t i = 0; i < g.cells(); ++i) {
-    traversable += m.grid.traversable(i) ? 1 : 0;
-    occupied += m.grid.occupancy[i] >= 50 ? 1 : 0;
-    unknown += m.grid.occupancy[i] == mapping::kUnknown ? 1 : 0;
-    if (std::isfinite(m.grid.elevation_m[i])) {
-      zmin = std::min(zmin, m.grid.elevation_m[i]);
-      zmax = std::max(zmax, m.grid.elevation_m[i]);
-    }
-  }
-  const double cell_area = g.resolution_m * g.resolution_m;
+  const mapping::MapInfo info = mapping::map_info(m);
+  const mapping::GridGeometry& g = info.geometry;
   json j{{"map", o.map},
          {"width", g.width},
          {"height", g.height},
          {"resolution_m", g.resolution_m},
          {"origin", {g.origin_x_m, g.origin_y_m, g.origin_yaw_rad}},
          {"extent_m", {g.width * g.resolution_m, g.height * g.resolution_m}},
-         {"elevation_min_m", zmin},
-         {"elevation_max_m", zmax},
-         {"traversable_area_m2", static_cast<double>(traversable) * cell_area},
-         {"occupied_cells", occupied},
-         {"unknown_cells", unknown},
-         {"grid_memory_mb",
-          static_cast<double>(g.cells() * (sizeof(float) + sizeof(std::int8_t))) / 1e6}};
-  if (m.octree) {
-    std::size_t leaves = 0;
-    std::size_t occupied_leaves = 0;
-    for (auto it = m.octree->begin_leafs(); it != m.octree->end_leafs(); ++it) {
-      ++leaves;
-      occupied_leaves += m.octree->isNodeOccupied(*it) ? 1 : 0;
-    }
-    j["octomap"] = {{"resolution_m", m.octree->getResolution()},
-                    {"nodes", m.octree->size()},
-                    {"leaves", leaves},
-                    {"occupied_leaves", occupied_leaves},
-                    {"memory_mb", static_cast<double>(m.octree->memoryUsage()) / 1e6}};
+         {"elevation_min_m", info.elevation_min_m},
+         {"elevation_max_m", info.elevation_max_m},
+         {"traversable_area_m2", info.traversable_area_m2},
+         {"occupied_cells", info.occupied_cells},
+         {"unknown_cells", info.unknown_cells},
+         {"grid_memory_mb", static_cast<double>(info.grid_memory_bytes) / 1e6}};
+  if (info.has_octomap) {
+    j["octomap"] = {{"resolution_m", info.octomap_resolution_m},
+                    {"nodes", info.octomap_nodes},
+                    {"leaves", info.octomap_leaves},
+                    {"occupied_leaves", info.octomap_occupied_leaves},
+                    {"memory_mb", static_cast<double>(info.octomap_memory_bytes) / 1e6}};
   }
   std::printf("%s\n  grid      %d x %d cells at %.3f m, origin (%.3f, %.3f, %.3f), %.1f x %.1f m\n",
               o.map.c_str(), g.width, g.height, g.resolution_m, g.origin_x_m, g.origin_y_m,
               g.origin_yaw_rad, g.width * g.resolution_m, g.height * g.resolution_m);
   std::printf(
       "  elevation %.3f .. %.3f m\n  traversable %.1f m2, %zu occupied cells, %zu unknown\n",
-      static_cast<double>(zmin), static_cast<double>(zmax),
-      static_cast<double>(traversable) * cell_area, occupied, unknown);
-  if (m.octree) {
+      static_cast<double>(info.elevation_min_m), static_cast<double>(info.elevation_max_m),
+      info.traversable_area_m2, info.occupied_cells, info.unknown_cells);
+  if (info.has_octomap) {
     std::printf("  octomap   %.3f m, %zu nodes, %zu occupied leaves, %.1f MB\n",
-                m.octree->getResolution(), m.octree->size(),
-                j["octomap"]["occupied_leaves"].get<std::size_t>(),
-                j["octomap"]["memory_mb"].get<double>());
+                info.octomap_resolution_m, info.octomap_nodes, info.octomap_occupied_leaves,
+                static_cast<double>(info.octomap_memory_bytes) / 1e6);
   }
   write_json(o.json_out, j);
   return 0;
@@ -95,17 +73,14 @@ int run_build(const MapOptions& o) {
   }
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  std::cerr << "[1/4] reading " << o.input << " ...\n";
+  std::cerr << "[1/3] reading " << o.input << " ...\n";
   const auto points =
       o.input == "builtin"
           ? mapping::sample_triangles(mapping::make_builtin_world(), o.resolution_m / 3.0)
           : mapping::load_points(o.input, o.resolution_m);
   std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
-  std::cerr << "[2/4] voxelising at " << o.resolution_m << " m ...\n";
-  mapping::Map map;
-  map.octree = mapping::octree_from_points(points, o.resolution_m);
-  std::cerr << "      " << map.octree->size() << " octree nodes (" << elapsed() << " s)\n";
-  std::cerr << "[3/4] flood-filling the elevation from the seed ...\n";
+  std::cerr << "[2/3] voxelising at " << o.resolution_m
+            << " m and flood-filling the elevation from the seed ...\n";
   mapping::ElevationBuildParams params;
   params.seed_x_m = o.seed[0];
   params.seed_y_m = o.seed[1];
@@ -113,10 +88,10 @@ int run_build(const MapOptions& o) {
   params.step_m = o.step_m;
   params.clearance_m = o.clearance_m;
   params.robot_height_m = o.robot_height_m;
-  const mapping::SurfaceHeights surface(points, *map.octree);
-  map.grid = mapping::build_elevation(*map.octree, params, &surface);
-  std::cerr << "      " << elapsed() << " s\n";
-  std::cerr << "[4/4] writing " << o.out << " ...\n";
+  const mapping::Map map = mapping::build_map(points, o.resolution_m, params);
+  std::cerr << "      " << map.octree->size() << " octree nodes, " << map.grid.geometry.width
+            << " x " << map.grid.geometry.height << " cells (" << elapsed() << " s)\n";
+  std::cerr << "[3/3] writing " << o.out << " ...\n";
   if (const auto parent = std::filesystem::path(o.out).parent_path(); !parent.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);  // save_map names the file if this failed

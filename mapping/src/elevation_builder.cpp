@@ -256,4 +256,15 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
   return grid;
 }
 
+Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
+              const ElevationBuildParams& params) {
+  Map map;
+  std::unique_ptr<octomap::OcTree> tree = octree_from_points(points, resolution_m);
+  const SurfaceHeights surface(points, *tree);
+  map.grid = build_elevation(*tree, params, &surface);
+  map.source.has_elevation = true;
+  map.octree = std::move(tree);
+  return map;
+}
+
 }  // namespace incline::mapping

@@ -278,4 +278,37 @@ void save_map(const Map& map, const fs::path& yaml_path) {
   if (!out) throw MapError(yaml_path, "write failed");
 }
 
+MapInfo map_info(const Map& map) {
+  MapInfo info;
+  const ElevationGrid& grid = map.grid;
+  info.geometry = grid.geometry;
+  float zmin = std::numeric_limits<float>::infinity();
+  float zmax = -std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < grid.geometry.cells(); ++i) {
+    info.traversable_cells += grid.traversable(i) ? 1 : 0;
+    info.occupied_cells += grid.occupancy[i] >= 50 ? 1 : 0;
+    info.unknown_cells += grid.occupancy[i] == kUnknown ? 1 : 0;
+    if (std::isfinite(grid.elevation_m[i])) {
+      zmin = std::min(zmin, grid.elevation_m[i]);
+      zmax = std::max(zmax, grid.elevation_m[i]);
+    }
+  }
+  info.elevation_min_m = zmin <= zmax ? zmin : kNaN;
+  info.elevation_max_m = zmin <= zmax ? zmax : kNaN;
+  const double cell = grid.geometry.resolution_m;
+  info.traversable_area_m2 = static_cast<double>(info.traversable_cells) * cell * cell;
+  info.grid_memory_bytes = grid.geometry.cells() * (sizeof(float) + sizeof(std::int8_t));
+  if (map.octree) {
+    info.has_octomap = true;
+    info.octomap_resolution_m = map.octree->getResolution();
+    info.octomap_nodes = map.octree->size();
+    for (auto it = map.octree->begin_leafs(); it != map.octree->end_leafs(); ++it) {
+      ++info.octomap_leaves;
+      info.octomap_occupied_leaves += map.octree->isNodeOccupied(*it) ? 1 : 0;
+    }
+    info.octomap_memory_bytes = map.octree->memoryUsage();
+  }
+  return info;
+}
+
 }  // namespace incline::mapping

@@ -142,17 +142,10 @@ std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double s
 
 Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double seed_x_m,
                         double seed_y_m) {
-  const std::vector<Eigen::Vector3f> points = sample_triangles(mesh, resolution_m / 3.0);
-  Map map;
-  auto tree = octree_from_points(points, resolution_m);
   ElevationBuildParams params;
   params.seed_x_m = seed_x_m;
   params.seed_y_m = seed_y_m;
-  const SurfaceHeights surface(points, *tree);
-  map.grid = build_elevation(*tree, params, &surface);
-  map.source.has_elevation = true;
-  map.octree = std::move(tree);
-  return map;
+  return build_map(sample_triangles(mesh, resolution_m / 3.0), resolution_m, params);
 }
 
 }  // namespace incline::mapping

@@ -124,7 +124,7 @@ if(Python3_FOUND)
 endif()
 incline_cli_error(localize_missing_run "no_run/run\\.yaml: file not found"
                   localize --map ${out}/yard_map/yard.yaml --run ${out}/no_run)
-incline_cli_error(evaluate_bad_sensor "--sensors: unknown sensor 'sonar'"
+incline_cli_error(evaluate_bad_sensor "sensors: unknown sensor 'sonar'"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors sonar)
 incline_cli_error(evaluate_bad_route "bad_route\\.csv:3: expected 'x,y'"
                   evaluate --world ${out}/yard.obj --route ${out}/bad_route.csv)

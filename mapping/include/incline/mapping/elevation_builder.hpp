@@ -78,4 +78,11 @@ class SurfaceHeights {
 ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params,
                               const SurfaceHeights* surface = nullptr);
 
+/// A whole map from a point set, as `incline map build` makes it: the points
+/// voxelised at `resolution_m`, then the elevation flood-filled with
+/// `params`, each ground voxel at the highest point in it. Throws what
+/// `octree_from_points` and `build_elevation` throw.
+Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
+              const ElevationBuildParams& params);
+
 }  // namespace incline::mapping

@@ -108,4 +108,25 @@ Map load_map(const std::filesystem::path& yaml_path, const MapLoadOptions& optio
 /// written.
 void save_map(const Map& map, const std::filesystem::path& yaml_path);
 
+/// The facts `incline map info` reports.
+struct MapInfo {
+  GridGeometry geometry;
+  float elevation_min_m{0.0F};  ///< over known cells; NaN when none is known
+  float elevation_max_m{0.0F};
+  std::size_t traversable_cells{0};
+  double traversable_area_m2{0.0};
+  std::size_t occupied_cells{0};  ///< occupancy >= 50
+  std::size_t unknown_cells{0};
+  std::size_t grid_memory_bytes{0};
+  bool has_octomap{false};
+  double octomap_resolution_m{0.0};
+  std::size_t octomap_nodes{0};
+  std::size_t octomap_leaves{0};
+  std::size_t octomap_occupied_leaves{0};
+  std::size_t octomap_memory_bytes{0};
+};
+
+/// Counts the facts of `map` (one pass over the grid and the octree's leaves).
+MapInfo map_info(const Map& map);
+
 }  // namespace incline::mapping

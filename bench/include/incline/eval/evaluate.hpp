@@ -1,0 +1,132 @@
+#pragma once
+/// \file
+/// The evaluation pipeline behind `incline localize`, `incline evaluate` and
+/// `incline demo` (and their Python twins): worlds and routes by name,
+/// replay + score, the files a run's results are written to, and the JSON
+/// summaries. The CLI adds argument parsing, a progress bar and printing.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "incline/core/localizer.hpp"
+#include "incline/core/mesh.hpp"
+#include "incline/eval/replay.hpp"
+#include "incline/eval/run.hpp"
+#include "incline/eval/simulator.hpp"
+#include "incline/mapping/map.hpp"
+
+namespace incline::eval {
+
+/// "builtin" (the procedural world) or a mesh file read with Assimp.
+TriangleMesh load_world(const std::string& world);
+
+/// Waypoints and the robot's start (x, y, yaw).
+struct Route {
+  std::vector<Eigen::Vector2d> waypoints;
+  Eigen::Vector3d start{Eigen::Vector3d::Zero()};
+};
+
+/// "builtin", or a CSV of x,y waypoints whose first row is the start (facing
+/// the second). Throws RunError / std::invalid_argument naming the file.
+Route load_route(const std::string& route);
+
+/// Simulation parameters for `sensors` ("2d", "3d" or "2d,3d"), `speed_mps`
+/// in (0, 5] and `seed`; the rest at their defaults. Throws
+/// std::invalid_argument naming `sensors` or `speed`.
+SimulationParams simulation_params(const std::string& sensors, double speed_mps,
+                                   std::uint64_t seed);
+
+/// The localizer's configuration for `run`: the YAML file `config` when not
+/// empty, else the defaults with one source per sensor of the run and init
+/// errors (0.3 m, 0.1 rad) that cover the evaluation's initial offset.
+/// `seed`, when given, replaces the file's or the default seed.
+LocalizerParams localizer_params_for(const Run& run, const std::string& config,
+                                     std::optional<std::uint64_t> seed);
+
+/// A replay and, when the run has ground truth, its score.
+struct Outcome {
+  Replay replay;
+  Metrics metrics;
+  bool scored{false};
+};
+
+/// Replays `run` on `map` with the backend `backend` (empty: the params'),
+/// then scores it, leaving out the first `settle_s` seconds. Throws
+/// std::invalid_argument when the map has no OctoMap.
+Outcome localize_and_score(const Run& run, const ScanSource& scans, const mapping::Map& map,
+                           const LocalizerParams& params, const std::string& backend,
+                           double settle_s, const std::function<void(double)>& progress = {});
+
+/// Writes into `dir` (created): trajectory.tum, steps.csv, and when scored
+/// errors.csv and ground_truth.tum; with `plots`, trajectory.png and
+/// errors.png too. Throws std::runtime_error naming a file it cannot write.
+void write_outputs(const Outcome& outcome, const Run& run, const mapping::Map& map,
+                   const std::filesystem::path& dir, bool plots);
+
+/// The estimates of a replay as a trajectory.
+std::vector<StampedPose> trajectory(const Replay& replay);
+
+/// JSON summaries, as the CLI writes them.
+nlohmann::json replay_json(const Replay& replay);
+nlohmann::json metrics_json(const Metrics& metrics);
+
+/// What `incline evaluate` is asked.
+struct EvaluateOptions {
+  std::string world{"builtin"};
+  std::string route{"builtin"};
+  std::string map{"auto"};  ///< auto: built from the world; else a map YAML
+  double map_resolution_m{0.1};
+  std::string sensors{"2d,3d"};
+  std::string backend{"embree"};
+  /// DX, DY (m), DYAW (rad) of the initial estimate from the true start:
+  /// 0.3 m diagonally and 0.1 rad, the paper's offset.
+  std::array<double, 3> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
+  std::string config;  ///< localizer YAML; empty: `localizer_params_for` defaults
+  std::uint64_t seed{1};
+  double speed_mps{1.0};
+  double settle_s{5.0};
+  std::string plots;  ///< folder for the outputs and summary.json; empty: none
+};
+
+/// Progress reports of a long evaluation.
+struct EvaluateCallbacks {
+  std::function<void(std::string_view)> stage;  ///< "simulating ...", "building the map ..."
+  std::function<void(double)> progress;         ///< replay fraction in [0, 1]
+};
+
+/// Simulates, localizes and scores as `incline evaluate`; returns its JSON
+/// (the options, "replay", "total_s" and the metrics at the top level).
+/// `kept`, when given, receives the replay and metrics.
+nlohmann::json evaluate(const EvaluateOptions& options, const EvaluateCallbacks& callbacks = {},
+                        Outcome* kept = nullptr);
+
+/// What `incline localize` is asked.
+struct LocalizeOptions {
+  std::string map;     ///< map YAML
+  std::string run;     ///< run folder
+  std::string config;  ///< localizer YAML; empty: defaults, starting at the truth if any
+  std::string backend;  ///< empty: the config's
+  std::string out;      ///< folder for the outputs and summary.json; empty: none
+  double settle_s{5.0};
+};
+
+/// Replays a run folder through the localizer as `incline localize`.
+/// Returns the summary JSON ("run", "map", "backend", "replay", and
+/// "metrics" when the run has ground truth).
+nlohmann::json localize(const LocalizeOptions& options,
+                        const std::function<void(double)>& progress = {},
+                        Outcome* kept = nullptr);
+
+/// Writes `report` to `path`, indented. Throws std::runtime_error naming it.
+void write_json(const std::filesystem::path& path, const nlohmann::json& report);
+
+}  // namespace incline::eval

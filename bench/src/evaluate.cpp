@@ -1,0 +1,282 @@
+#include "incline/eval/evaluate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include <octomap/OcTree.h>
+
+#include "incline/eval/plots.hpp"
+#include "incline/mapping/localizer_config.hpp"
+#include "incline/mapping/world.hpp"
+#include "incline/raycast/caster.hpp"
+
+namespace incline::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+void write_steps_csv(const Replay& r, const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor\n";
+  out.precision(6);
+  out << std::fixed;
+  for (const Step& s : r.steps) {
+    const Rpy a = s.pose.rpy();
+    out << s.stamp_s << ',' << s.pose.x() << ',' << s.pose.y() << ',' << s.pose.z() << ','
+        << a.roll_rad << ',' << a.pitch_rad << ',' << a.yaw_rad << ',' << s.quality << ','
+        << s.covariance_trace << ',' << s.particles << ',' << s.rays << ',' << s.correct_ms << ','
+        << s.sensor << '\n';
+  }
+}
+
+void write_errors_csv(const Metrics& m, const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  out << "t,translation_2d_m,translation_3d_m,yaw_rad,roll_rad,pitch_rad\n";
+  out.precision(6);
+  out << std::fixed;
+  for (const StepError& e : m.errors) {
+    out << e.stamp_s << ',' << e.translation_2d_m << ',' << e.translation_3d_m << ',' << e.yaw_rad
+        << ',' << e.roll_rad << ',' << e.pitch_rad << '\n';
+  }
+}
+
+json stats_json(const ErrorStats& s) {
+  return {{"mean", s.mean}, {"rmse", s.rmse}, {"p95", s.p95}, {"max", s.max}};
+}
+
+void report(const EvaluateCallbacks& callbacks, std::string_view stage) {
+  if (callbacks.stage) callbacks.stage(stage);
+}
+
+}  // namespace
+
+TriangleMesh load_world(const std::string& world) {
+  return world == "builtin" ? mapping::make_builtin_world() : mapping::load_mesh(world);
+}
+
+Route load_route(const std::string& route) {
+  if (route == "builtin") return {mapping::builtin_route(), mapping::builtin_route_start()};
+  Route r;
+  r.waypoints = read_route(route);
+  if (r.waypoints.size() < 2) {
+    throw std::invalid_argument(route + ": a route needs at least two waypoints");
+  }
+  const Eigen::Vector2d d = r.waypoints[1] - r.waypoints[0];
+  r.start = {r.waypoints[0].x(), r.waypoints[0].y(), std::atan2(d.y(), d.x())};
+  r.waypoints.erase(r.waypoints.begin());
+  return r;
+}
+
+SimulationParams simulation_params(const std::string& sensors, double speed_mps,
+                                   std::uint64_t seed) {
+  SimulationParams p;
+  p.seed = seed;
+  p.speed_mps = speed_mps;
+  if (!(speed_mps > 0.0) || speed_mps > 5.0) {
+    throw std::invalid_argument("speed must be in (0, 5] m/s");
+  }
+  p.laser = p.lidar = false;
+  std::string rest = sensors;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string s = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    if (s == "2d") {
+      p.laser = true;
+    } else if (s == "3d") {
+      p.lidar = true;
+    } else {
+      throw std::invalid_argument("sensors: unknown sensor '" + s + "' (2d, 3d)");
+    }
+  }
+  if (!p.laser && !p.lidar) throw std::invalid_argument("sensors: name 2d, 3d or both");
+  return p;
+}
+
+LocalizerParams localizer_params_for(const Run& run, const std::string& config,
+                                     std::optional<std::uint64_t> seed) {
+  LocalizerParams p;
+  if (!config.empty()) {
+    p = mapping::load_localizer_params(config);
+  } else {
+    p.init_error_x = p.init_error_y = 0.3;
+    p.init_error_yaw = 0.1;
+    for (const SensorSpec& s : run.sensors) {
+      SourceParams src;
+      src.name = s.name;
+      src.type = s.type;
+      p.sources.push_back(src);
+    }
+  }
+  if (seed) p.seed = *seed;
+  return p;
+}
+
+Outcome localize_and_score(const Run& run, const ScanSource& scans, const mapping::Map& map,
+                           const LocalizerParams& params, const std::string& backend,
+                           double settle_s, const std::function<void(double)>& progress) {
+  if (!map.octree) {
+    throw std::invalid_argument(map.source.yaml.string() + ": the map has no octomap_file");
+  }
+  raycast::CasterParams cp;
+  cp.threads = params.threads;
+  const auto caster = raycast::make_caster(backend.empty() ? params.backend : backend,
+                                           *map.octree, cp);
+  Outcome out;
+  out.replay = replay(run, scans, *caster, map.grid, params, progress);
+  if (!run.ground_truth.empty()) {
+    out.metrics = score(out.replay, run.ground_truth, settle_s);
+    out.scored = true;
+  }
+  return out;
+}
+
+std::vector<StampedPose> trajectory(const Replay& replay) {
+  std::vector<StampedPose> out;
+  out.reserve(replay.steps.size());
+  for (const Step& s : replay.steps) out.push_back({s.stamp_s, s.pose});
+  return out;
+}
+
+void write_outputs(const Outcome& outcome, const Run& run, const mapping::Map& map,
+                   const fs::path& dir, bool plots) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
+  write_tum(trajectory(outcome.replay), dir / "trajectory.tum");
+  write_steps_csv(outcome.replay, dir / "steps.csv");
+  if (outcome.scored) {
+    write_errors_csv(outcome.metrics, dir / "errors.csv");
+    write_tum(run.ground_truth, dir / "ground_truth.tum");
+  }
+  if (plots) {
+    plot_trajectories(map.grid, run.ground_truth, outcome.replay, dir / "trajectory.png");
+    if (outcome.scored) plot_errors(outcome.metrics, outcome.replay, dir / "errors.png");
+  }
+}
+
+json replay_json(const Replay& r) {
+  return {{"corrections", r.steps.size()},
+          {"duration_s", r.duration_s},
+          {"wall_s", r.wall_s},
+          {"realtime_factor", r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0},
+          {"correct_ms_mean", r.timings.correct.mean_ms()},
+          {"predict_ms_mean", r.timings.predict.mean_ms()},
+          {"reseed_ms_mean", r.timings.reseed.mean_ms()},
+          {"rejected_inputs", r.rejected},
+          {"rejections", r.rejections},
+          {"ignored_sensors", r.ignored_sensors}};
+}
+
+json metrics_json(const Metrics& m) {
+  return {{"samples", m.samples},
+          {"translation_mean_m", m.translation_3d.mean},
+          {"translation_max_m", m.translation_3d.max},
+          {"translation_rmse_m", m.translation_3d.rmse},
+          {"translation_p95_m", m.translation_3d.p95},
+          {"translation_2d", stats_json(m.translation_2d)},
+          {"translation_3d", stats_json(m.translation_3d)},
+          {"yaw_mean_rad", m.yaw.mean},
+          {"yaw_max_rad", m.yaw.max},
+          {"yaw", stats_json(m.yaw)},
+          {"roll", stats_json(m.roll)},
+          {"pitch", stats_json(m.pitch)},
+          {"quality_mean", m.quality_mean},
+          {"covariance_trace_mean", m.covariance_trace_mean},
+          {"correct_ms_mean", m.correct_ms.mean},
+          {"correct_ms_p95", m.correct_ms.p95},
+          {"predict_ms_mean", m.predict_ms.mean},
+          {"predict_ms_p95", m.predict_ms.p95},
+          {"reseed_ms_mean", m.reseed_ms.mean},
+          {"reseed_ms_p95", m.reseed_ms.p95},
+          {"realtime_factor", m.realtime_factor}};
+}
+
+json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outcome* kept) {
+  const auto t0 = Clock::now();
+  const TriangleMesh world = load_world(o.world);
+  const Route route = load_route(o.route);
+  report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
+  Simulation sim(world, route.waypoints, route.start,
+                 simulation_params(o.sensors, o.speed_mps, o.seed));
+  sim.run().world = o.world;
+  mapping::Map map;
+  if (o.map == "auto") {
+    if (!(o.map_resolution_m >= 0.01 && o.map_resolution_m <= 1.0)) {
+      throw std::invalid_argument("map resolution must be in [0.01, 1] m");
+    }
+    report(callbacks,
+           "building the map from the world (" + std::to_string(o.map_resolution_m) + " m) ...");
+    map = mapping::build_map_from_mesh(world, o.map_resolution_m, route.start.x(), route.start.y());
+  } else {
+    map = mapping::load_map(o.map);
+  }
+  LocalizerParams params = localizer_params_for(sim.run(), o.config, o.seed);
+  for (double v : o.init_offset) {
+    if (!std::isfinite(v)) throw std::invalid_argument("init offset must be finite");
+  }
+  const Pose3& start = sim.run().ground_truth.front().pose;
+  const Rpy r0 = start.rpy();
+  params.init_pose =
+      Pose3::from_xyz_rpy(start.x() + o.init_offset[0], start.y() + o.init_offset[1], start.z(),
+                          r0.roll_rad, r0.pitch_rad, r0.yaw_rad + o.init_offset[2]);
+  Outcome r =
+      localize_and_score(sim.run(), sim, map, params, o.backend, o.settle_s, callbacks.progress);
+  json j{{"world", o.world},
+         {"route", o.route},
+         {"map", o.map},
+         {"sensors", o.sensors},
+         {"backend", o.backend},
+         {"seed", o.seed},
+         {"init_offset", o.init_offset},
+         {"settle_s", o.settle_s},
+         {"replay", replay_json(r.replay)},
+         {"total_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  const json m = metrics_json(r.metrics);
+  for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
+  if (!o.plots.empty()) {
+    write_outputs(r, sim.run(), map, o.plots, true);
+    write_json(fs::path(o.plots) / "summary.json", j);
+  }
+  if (kept != nullptr) *kept = std::move(r);
+  return j;
+}
+
+json localize(const LocalizeOptions& o, const std::function<void(double)>& progress,
+              Outcome* kept) {
+  if (o.run.empty()) throw std::invalid_argument("run: name the run folder");
+  if (o.map.empty() || o.map == "auto") throw std::invalid_argument("map: name a map YAML");
+  const Run run = read_run(o.run);
+  const DiskScans scans(run, o.run);
+  const mapping::Map map = mapping::load_map(o.map);
+  LocalizerParams params = localizer_params_for(run, o.config, std::nullopt);
+  if (o.config.empty() && !run.ground_truth.empty()) {
+    params.init_pose = run.ground_truth.front().pose;  // no config: start at the truth
+  }
+  const std::string backend = o.backend.empty() ? params.backend : o.backend;
+  Outcome r = localize_and_score(run, scans, map, params, backend, o.settle_s, progress);
+  json j{{"run", o.run}, {"map", o.map}, {"backend", backend}, {"replay", replay_json(r.replay)}};
+  if (r.scored) j["metrics"] = metrics_json(r.metrics);
+  if (!o.out.empty()) {
+    write_outputs(r, run, map, o.out, true);
+    write_json(fs::path(o.out) / "summary.json", j);
+  }
+  if (kept != nullptr) *kept = std::move(r);
+  return j;
+}
+
+void write_json(const fs::path& path, const json& report) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  out << report.dump(2) << "\n";
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+}  // namespace incline::eval
