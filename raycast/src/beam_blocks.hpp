@@ -73,4 +73,31 @@ void cast_chunked(tbb::task_arena& arena, std::span<const Ray> rays, std::span<R
   });
 }
 
+/// The backends' RayCaster::cast_columns: each block of 1024 rays is
+/// gathered from the columns, traced and scattered back on one thread.
+template <class Trace>
+void cast_columns_blocked(tbb::task_arena& arena, const RayColumns& rays,
+                          const ResultColumns& results, const Trace& trace) {
+  check_columns(rays, results);
+  constexpr std::size_t kBlock = 1024;
+  const std::size_t blocks = (rays.size() + kBlock - 1) / kBlock;
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        std::array<Ray, kBlock> block_rays;
+                        std::array<RayResult, kBlock> block_results;
+                        for (std::size_t block = range.begin(); block != range.end(); ++block) {
+                          const std::size_t first = block * kBlock;
+                          const std::size_t n = std::min(kBlock, rays.size() - first);
+                          for (std::size_t i = 0; i < n; ++i) block_rays[i] = rays.ray(first + i);
+                          trace(std::span<const Ray>(block_rays.data(), n),
+                                std::span<RayResult>(block_results.data(), n));
+                          for (std::size_t i = 0; i < n; ++i) {
+                            results.set(first + i, block_results[i]);
+                          }
+                        }
+                      });
+  });
+}
+
 }  // namespace incline::raycast::detail

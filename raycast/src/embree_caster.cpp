@@ -531,4 +531,11 @@ const BuildInfo& EmbreeCaster::build_info() const { return impl_->info; }
 
 double EmbreeCaster::resolution() const { return impl_->frame.resolution; }
 
+void EmbreeCaster::cast_columns(const RayColumns& rays, const ResultColumns& results) const {
+  const Impl& impl = *impl_;
+  detail::cast_columns_blocked(
+      impl.arena, rays, results,
+      [&](std::span<const Ray> r, std::span<RayResult> out) { impl.trace(r, out); });
+}
+
 }  // namespace incline::raycast

@@ -124,4 +124,11 @@ void MeshCaster::cast_beams(std::span<const SensorFrame> frames,
       [&](std::span<const Ray> rays, std::span<RayResult> results) { impl.trace(rays, results); });
 }
 
+void MeshCaster::cast_columns(const RayColumns& rays, const ResultColumns& results) const {
+  const Impl& impl = *impl_;
+  detail::cast_columns_blocked(
+      impl.arena, rays, results,
+      [&](std::span<const Ray> r, std::span<RayResult> out) { impl.trace(r, out); });
+}
+
 }  // namespace incline::raycast

@@ -124,6 +124,16 @@ void OctomapCaster::cast_beams(std::span<const SensorFrame> frames,
                              });
 }
 
+void OctomapCaster::cast_columns(const RayColumns& rays, const ResultColumns& results) const {
+  const Impl& impl = *impl_;
+  detail::cast_columns_blocked(impl.arena, rays, results,
+                               [&](std::span<const Ray> r, std::span<RayResult> out) {
+                                 for (std::size_t i = 0; i < r.size(); ++i) {
+                                   impl.cast_one(r[i], out[i]);
+                                 }
+                               });
+}
+
 const BuildInfo& OctomapCaster::build_info() const { return impl_->info; }
 
 double OctomapCaster::resolution() const { return impl_->frame.resolution; }

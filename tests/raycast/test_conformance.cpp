@@ -570,5 +570,99 @@ TYPED_TEST(CastBeams, SameAnswersAsCastOnTheSameRays) {
   });
 }
 
+template <class Backend>
+class CastColumns : public CasterConformance<Backend> {};
+TYPED_TEST_SUITE(CastColumns, Backends);
+
+// Rays given as columns (per-ray or broadcast origins and max ranges) give
+// what cast gives, through the backend's override and the default.
+TYPED_TEST(CastColumns, SameAnswersAsCastOnTheSameRays) {
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {-6, -6, -0.2}, {6, 6, 0});
+    add_box(t, {2.0, -3.0, 0.0}, {2.3, 3.0, 2.0});
+  });
+  const auto caster = this->make(*tree, 2);
+  const CastOnly fallback(*caster);
+  constexpr std::size_t kRays = 3001;  // several 1024-ray blocks and a partial one
+  std::vector<Eigen::Vector3f> origins(kRays);
+  std::vector<Eigen::Vector3f> dirs(kRays);
+  std::vector<float> ranges(kRays);
+  for (std::size_t i = 0; i < kRays; ++i) {
+    const double az = static_cast<double>(i) * 0.0047;
+    const double el = -0.4 + static_cast<double>(i % 29) / 40.0;
+    dirs[i] =
+        Eigen::Vector3d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), std::sin(el))
+            .cast<float>();
+    origins[i] = {0.01F * static_cast<float>(i % 13), -0.02F * static_cast<float>(i % 7), 0.6F};
+    ranges[i] = 1.0F + static_cast<float>(i % 9);
+  }
+  dirs[5] = {0.0F, 0.0F, 0.0F};     // invalid
+  origins[7] = {kNaN, 0.0F, 0.0F};  // invalid
+  const std::vector<float> one_range{4.0F};
+  for (const bool broadcast : {false, true}) {
+    const RayColumns columns{
+        broadcast ? std::span<const Eigen::Vector3f>(origins.data(), 1)
+                  : std::span<const Eigen::Vector3f>(origins),
+        dirs, broadcast ? std::span<const float>(one_range) : std::span<const float>(ranges)};
+    std::vector<Ray> rays(kRays);
+    for (std::size_t i = 0; i < kRays; ++i) rays[i] = columns.ray(i);
+    std::vector<RayResult> expected(kRays);
+    caster->cast(rays, expected);
+    for (const RayCaster* c :
+         {static_cast<const RayCaster*>(caster.get()), static_cast<const RayCaster*>(&fallback)}) {
+      std::vector<RayStatus> statuses(kRays, RayStatus::kInvalidRay);
+      std::vector<float> got_ranges(kRays, -1.0F);
+      std::vector<Eigen::Vector3f> centres(kRays, Eigen::Vector3f::Constant(-7.0F));
+      c->cast_columns(columns, {statuses, got_ranges, centres});
+      std::size_t hits = 0;
+      for (std::size_t i = 0; i < kRays; ++i) {
+        ASSERT_EQ(statuses[i], expected[i].status) << c->name() << " ray " << i;
+        if (expected[i].status == RayStatus::kHit) {
+          ++hits;
+          ASSERT_EQ(got_ranges[i], expected[i].range_m) << i;
+          ASSERT_EQ(centres[i], expected[i].voxel_centre) << i;
+        }
+      }
+      EXPECT_GT(hits, kRays / 4) << c->name();
+      EXPECT_EQ(statuses[5], RayStatus::kInvalidRay);
+      if (!broadcast) {
+        EXPECT_EQ(statuses[7], RayStatus::kInvalidRay);
+      }
+      // Without voxel centres the rest is still written.
+      std::vector<float> only_ranges(kRays, -1.0F);
+      c->cast_columns(columns, {statuses, only_ranges, {}});
+      for (std::size_t i = 0; i < kRays; ++i) {
+        ASSERT_TRUE(only_ranges[i] == got_ranges[i] ||
+                    (std::isnan(only_ranges[i]) && std::isnan(got_ranges[i])))
+            << c->name() << " ray " << i;
+      }
+    }
+  }
+}
+
+TYPED_TEST(CastColumns, MismatchedColumnsAreRejectedNamingTheColumn) {
+  const auto tree = CasterConformance<TypeParam>::wall();
+  const auto caster = this->make(*tree);
+  const std::vector<Eigen::Vector3f> three(3, Eigen::Vector3f::UnitX());
+  const std::vector<Eigen::Vector3f> two(2, Eigen::Vector3f::Zero());
+  const std::vector<float> range{5.0F};
+  std::vector<RayStatus> statuses(3);
+  std::vector<float> ranges(3);
+  auto message = [&](const RayColumns& rays, const ResultColumns& results) -> std::string {
+    try {
+      caster->cast_columns(rays, results);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no exception";
+  };
+  EXPECT_EQ(message({two, three, range}, {statuses, ranges, {}}).rfind("origins:", 0), 0U);
+  EXPECT_EQ(message({three, three, {}}, {statuses, ranges, {}}).rfind("max_ranges:", 0), 0U);
+  std::vector<float> short_ranges(2);
+  EXPECT_EQ(message({three, three, range}, {statuses, short_ranges, {}}).rfind("ranges:", 0), 0U);
+  EXPECT_EQ(message({three, three, range}, {statuses, ranges, {}}), "no exception");
+  EXPECT_EQ(message({{}, {}, {}}, {{}, {}, {}}), "no exception");  // an empty batch
+}
+
 }  // namespace
 }  // namespace incline::raycast

@@ -52,6 +52,38 @@ struct SensorFrame {
   Eigen::Vector3f position{0.0F, 0.0F, 0.0F};
 };
 
+/// A batch of rays as parallel arrays, as numpy and other column stores hold
+/// them. The batch has `directions.size()` rays; `origins` and
+/// `max_ranges_m` hold one element per ray, or one for all.
+struct RayColumns {
+  std::span<const Eigen::Vector3f> origins;
+  std::span<const Eigen::Vector3f> directions;
+  std::span<const float> max_ranges_m;
+  [[nodiscard]] std::size_t size() const { return directions.size(); }
+  /// Ray `i`, its origin and max range broadcast when given once.
+  [[nodiscard]] Ray ray(std::size_t i) const {
+    return {origins[origins.size() == 1 ? 0 : i], directions[i],
+            max_ranges_m[max_ranges_m.size() == 1 ? 0 : i]};
+  }
+};
+
+/// Where a column cast writes, one element per ray; `voxel_centres` may be
+/// empty (not wanted).
+struct ResultColumns {
+  std::span<RayStatus> statuses;
+  std::span<float> ranges_m;
+  std::span<Eigen::Vector3f> voxel_centres;
+  /// Stores `result` as ray `i`'s answer.
+  void set(std::size_t i, const RayResult& result) const {
+    statuses[i] = result.status;
+    ranges_m[i] = result.range_m;
+    if (!voxel_centres.empty()) voxel_centres[i] = result.voxel_centre;
+  }
+};
+
+/// Throws std::invalid_argument naming the column whose length does not fit.
+void check_columns(const RayColumns& rays, const ResultColumns& results);
+
 /// Receives the results of beams `first_beam ..` of sensor frame `frame`.
 using BeamSink =
     std::function<void(std::size_t frame, std::size_t first_beam, std::span<const RayResult>)>;
@@ -83,6 +115,14 @@ class RayCaster {
   virtual void cast_beams(std::span<const SensorFrame> frames,
                           std::span<const Eigen::Vector3f> directions, float max_range_m,
                           const BeamSink& sink) const;
+
+  /// Casts the rays of `rays` into `results`: the same answers as `cast`,
+  /// without an array of `Ray` ever built for the batch (the rays are built
+  /// block by block on the caster's threads), so a caller holding columns,
+  /// as the Python module does, passes them as they are. Throws
+  /// std::invalid_argument (`check_columns`) when the lengths disagree. The
+  /// default casts block by block through `cast`; backends override it.
+  virtual void cast_columns(const RayColumns& rays, const ResultColumns& results) const;
 
   /// The backend's name as the factory knows it ("embree", "octomap").
   [[nodiscard]] virtual std::string_view name() const = 0;

@@ -25,6 +25,7 @@ class OctomapCaster final : public OctreeRayCaster {
   void cast(std::span<const Ray> rays, std::span<RayResult> results) const override;
   void cast_beams(std::span<const SensorFrame> frames, std::span<const Eigen::Vector3f> directions,
                   float max_range_m, const BeamSink& sink) const override;
+  void cast_columns(const RayColumns& rays, const ResultColumns& results) const override;
   [[nodiscard]] std::string_view name() const override { return "octomap"; }
   [[nodiscard]] const BuildInfo& build_info() const override;
   [[nodiscard]] double resolution() const override;
