@@ -1,13 +1,18 @@
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
+# The two faces of the library: the `incline` CLI and the Python module.
+if(INCLINE_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+  add_executable(incline
+    cli/main.cpp
+    cli/raycast_commands.cpp
+    cli/map_commands.cpp
+    cli/bench_commands.cpp
+    cli/eval_commands.cpp)
+  target_link_libraries(incline PRIVATE
+    incline::raycast incline::mapping incline::eval CLI11::CLI11 incline_warnings)
+  target_compile_definitions(incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}")
+  install(TARGETS incline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
-add_executable(incline
-  cli/main.cpp
-  cli/raycast_commands.cpp
-  cli/map_commands.cpp
-  cli/bench_commands.cpp
-  cli/eval_commands.cpp)
-target_link_libraries(incline PRIVATE
-  incline::raycast incline::mapping incline::eval CLI11::CLI11 nlohmann_json::nlohmann_json incline_warnings)
-target_compile_definitions(incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}")
-install(TARGETS incline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(INCLINE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -199,6 +199,29 @@ json metrics_json(const Metrics& m) {
           {"realtime_factor", m.realtime_factor}};
 }
 
+json map_info_json(const mapping::MapInfo& info) {
+  const mapping::GridGeometry& g = info.geometry;
+  json j{{"width", g.width},
+         {"height", g.height},
+         {"resolution_m", g.resolution_m},
+         {"origin", {g.origin_x_m, g.origin_y_m, g.origin_yaw_rad}},
+         {"extent_m", {g.width * g.resolution_m, g.height * g.resolution_m}},
+         {"elevation_min_m", info.elevation_min_m},
+         {"elevation_max_m", info.elevation_max_m},
+         {"traversable_area_m2", info.traversable_area_m2},
+         {"occupied_cells", info.occupied_cells},
+         {"unknown_cells", info.unknown_cells},
+         {"grid_memory_mb", static_cast<double>(info.grid_memory_bytes) / 1e6}};
+  if (info.has_octomap) {
+    j["octomap"] = {{"resolution_m", info.octomap_resolution_m},
+                    {"nodes", info.octomap_nodes},
+                    {"leaves", info.octomap_leaves},
+                    {"occupied_leaves", info.octomap_occupied_leaves},
+                    {"memory_mb", static_cast<double>(info.octomap_memory_bytes) / 1e6}};
+  }
+  return j;
+}
+
 json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outcome* kept) {
   const auto t0 = Clock::now();
   const TriangleMesh world = load_world(o.world);
@@ -256,6 +279,12 @@ json localize(const LocalizeOptions& o, const std::function<void(double)>& progr
   const Run run = read_run(o.run);
   const DiskScans scans(run, o.run);
   const mapping::Map map = mapping::load_map(o.map);
+  return localize(map, run, scans, o, progress, kept);
+}
+
+json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
+              const LocalizeOptions& o, const std::function<void(double)>& progress,
+              Outcome* kept) {
   LocalizerParams params = localizer_params_for(run, o.config, std::nullopt);
   if (o.config.empty() && !run.ground_truth.empty()) {
     params.init_pose = run.ground_truth.front().pose;  // no config: start at the truth

@@ -10,6 +10,7 @@
 #include <octomap/OcTree.h>
 #include <nlohmann/json.hpp>
 
+#include "incline/eval/evaluate.hpp"
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/map.hpp"
 #include "incline/mapping/map_compare.hpp"
@@ -27,25 +28,8 @@ int run_info(const MapOptions& o) {
   const mapping::Map m = mapping::load_map(o.map);
   const mapping::MapInfo info = mapping::map_info(m);
   const mapping::GridGeometry& g = info.geometry;
-  json j{{"map", o.map},
-         {"width", g.width},
-         {"height", g.height},
-         {"resolution_m", g.resolution_m},
-         {"origin", {g.origin_x_m, g.origin_y_m, g.origin_yaw_rad}},
-         {"extent_m", {g.width * g.resolution_m, g.height * g.resolution_m}},
-         {"elevation_min_m", info.elevation_min_m},
-         {"elevation_max_m", info.elevation_max_m},
-         {"traversable_area_m2", info.traversable_area_m2},
-         {"occupied_cells", info.occupied_cells},
-         {"unknown_cells", info.unknown_cells},
-         {"grid_memory_mb", static_cast<double>(info.grid_memory_bytes) / 1e6}};
-  if (info.has_octomap) {
-    j["octomap"] = {{"resolution_m", info.octomap_resolution_m},
-                    {"nodes", info.octomap_nodes},
-                    {"leaves", info.octomap_leaves},
-                    {"occupied_leaves", info.octomap_occupied_leaves},
-                    {"memory_mb", static_cast<double>(info.octomap_memory_bytes) / 1e6}};
-  }
+  json j{{"map", o.map}};
+  j.update(eval::map_info_json(info));
   std::printf("%s\n  grid      %d x %d cells at %.3f m, origin (%.3f, %.3f, %.3f), %.1f x %.1f m\n",
               o.map.c_str(), g.width, g.height, g.resolution_m, g.origin_x_m, g.origin_y_m,
               g.origin_yaw_rad, g.width * g.resolution_m, g.height * g.resolution_m);

@@ -78,6 +78,8 @@ std::vector<StampedPose> trajectory(const Replay& replay);
 /// JSON summaries, as the CLI writes them.
 nlohmann::json replay_json(const Replay& replay);
 nlohmann::json metrics_json(const Metrics& metrics);
+/// `incline map info --json` without the "map" key.
+nlohmann::json map_info_json(const mapping::MapInfo& info);
 
 /// What `incline evaluate` is asked.
 struct EvaluateOptions {
@@ -123,6 +125,12 @@ struct LocalizeOptions {
 /// Returns the summary JSON ("run", "map", "backend", "replay", and
 /// "metrics" when the run has ground truth).
 nlohmann::json localize(const LocalizeOptions& options,
+                        const std::function<void(double)>& progress = {},
+                        Outcome* kept = nullptr);
+/// The same on a map and a run already in memory; `options.map` and
+/// `options.run` only label the summary.
+nlohmann::json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
+                        const LocalizeOptions& options,
                         const std::function<void(double)>& progress = {},
                         Outcome* kept = nullptr);
 
