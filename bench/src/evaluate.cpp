@@ -63,10 +63,17 @@ TriangleMesh load_world(const std::string& world) {
 
 Route load_route(const std::string& route) {
   if (route == "builtin") return {mapping::builtin_route(), mapping::builtin_route_start()};
+  return route_from_points(read_route(route), route);
+}
+
+Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& name) {
   Route r;
-  r.waypoints = read_route(route);
+  r.waypoints = std::move(points);
   if (r.waypoints.size() < 2) {
-    throw std::invalid_argument(route + ": a route needs at least two waypoints");
+    throw std::invalid_argument(name + ": a route needs at least two waypoints");
+  }
+  for (const Eigen::Vector2d& p : r.waypoints) {
+    if (!p.allFinite()) throw std::invalid_argument(name + ": a waypoint is not finite");
   }
   const Eigen::Vector2d d = r.waypoints[1] - r.waypoints[0];
   r.start = {r.waypoints[0].x(), r.waypoints[0].y(), std::atan2(d.y(), d.x())};
@@ -225,7 +232,8 @@ json map_info_json(const mapping::MapInfo& info) {
 json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outcome* kept) {
   const auto t0 = Clock::now();
   const TriangleMesh world = load_world(o.world);
-  const Route route = load_route(o.route);
+  const Route route = o.waypoints.empty() ? load_route(o.route)
+                                          : route_from_points(o.waypoints, o.route);
   report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
   Simulation sim(world, route.waypoints, route.start,
                  simulation_params(o.sensors, o.speed_mps, o.seed));

@@ -173,13 +173,16 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
              config=None, seed=1, speed=1.0, settle=5.0, plots=None, progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
+    ``world`` is "builtin" or a mesh file; ``route`` "builtin", a CSV of x,y,
+    or an (N, 2) array of waypoints (the first is the start); ``map`` "auto"
+    (built from the world at ``map_resolution``) or a map YAML.
+
     Returns the CLI's JSON as a dict: translation_mean_m, translation_max_m,
     yaw_mean_rad, yaw_max_rad, correct_ms_mean, realtime_factor, ... With
     ``plots``, writes the PNGs, CSVs, TUM files and summary.json there.
     """
     o = _incline._EvaluateOptions()
     o.world = _os.fspath(world)
-    o.route = _os.fspath(route)
     o.map = _os.fspath(map)
     o.map_resolution_m = float(map_resolution)
     o.sensors = sensors
@@ -193,4 +196,4 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     o.speed_mps = float(speed)
     o.settle_s = float(settle)
     o.plots = _fspath_or_empty(plots)
-    return _incline._evaluate(o, progress)
+    return _incline._evaluate(o, route, progress)

@@ -166,7 +166,11 @@ bottom row of the map's images); cell (row, col) spans
             return out;
           },
           "Known free ground, bool (height, width) (a copy).")
-      .def("height_at", [](const MapHandle& h, const py::object& xy) { return ground(h, xy)[0]; },
+      .def("height_at",
+           [](const MapHandle& h, const py::object& xy) {
+             const py::tuple both = ground(h, xy);
+             return py::object(both[0]);
+           },
            py::arg("xy"),
            "Ground height at (x, y), or a float32 array for (N, 2) points; NaN off the map.")
       .def("ground_at", &ground, py::arg("xy"),

@@ -201,14 +201,34 @@ py::object scan(const RunHandle& h, std::size_t i) {
   return out;
 }
 
-RunPtr simulate(const std::string& world, const std::string& route, const std::string& sensors,
+/// Route points from an (N, 2) array.
+std::vector<Eigen::Vector2d> waypoints_of(const py::object& route) {
+  const auto a = real_rows(route, "route", 2);
+  std::vector<Eigen::Vector2d> out;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out.emplace_back(a.at(i, 0), a.at(i, 1));
+  if (out.size() < 2) bad_argument("route", "needs at least two waypoints");
+  return out;
+}
+
+RunPtr simulate(const py::object& world_path, const py::object& route, const std::string& sensors,
                 std::uint64_t seed, double speed, const py::object& out) {
   const eval::SimulationParams params = eval::simulation_params(sensors, speed, seed);
+  const std::string world = path_string(world_path);
+  if (world != "builtin") existing_path(world, "world");
+  std::string route_file;
+  std::vector<Eigen::Vector2d> points;
+  if (py::isinstance<py::str>(route) || py::hasattr(route, "__fspath__")) {
+    route_file = path_string(route);
+    if (route_file != "builtin") existing_path(route_file, "route");
+  } else {
+    points = waypoints_of(route);
+  }
   auto h = std::make_shared<RunHandle>();
   {
     py::gil_scoped_release release;
     const TriangleMesh mesh = eval::load_world(world);
-    const eval::Route r = eval::load_route(route);
+    const eval::Route r = points.empty() ? eval::load_route(route_file)
+                                         : eval::route_from_points(points, "route");
     auto sim = std::make_shared<eval::Simulation>(mesh, r.waypoints, r.start, params);
     sim->run().world = world;
     h->run = sim->run();
@@ -263,9 +283,15 @@ py::object localize(const py::object& map, const py::object& run, const std::str
   return to_python(j);
 }
 
-py::object evaluate(const eval::EvaluateOptions& o, const py::object& progress) {
+py::object evaluate(eval::EvaluateOptions o, const py::object& route, const py::object& progress) {
+  if (py::isinstance<py::str>(route) || py::hasattr(route, "__fspath__")) {
+    o.route = path_string(route);
+    if (o.route != "builtin") existing_path(o.route, "route");
+  } else {
+    o.waypoints = waypoints_of(route);
+    o.route = "<array>";
+  }
   if (o.world != "builtin") existing_path(o.world, "world");
-  if (o.route != "builtin") existing_path(o.route, "route");
   if (o.map != "auto") existing_path(o.map, "map");
   if (!o.config.empty()) existing_path(o.config, "config");
   eval::EvaluateCallbacks callbacks;
@@ -396,13 +422,13 @@ Pose tables are (N, 8) float64 arrays of t, x, y, z, qx, qy, qz, qw.
   m.def("simulate", &simulate, py::arg("world") = "builtin", py::arg("route") = "builtin",
         py::arg("sensors") = "2d,3d", py::arg("seed") = 1, py::arg("speed") = 1.0,
         py::arg("out") = py::none(),
-        "Simulates a run as `incline simulate` (scans made on demand; written to `out` "
-        "when given).");
+        "Simulates a run as `incline simulate`: world 'builtin' or a mesh file, route "
+        "'builtin', a CSV of x,y or an (N, 2) array (the first point is the start). "
+        "Scans are made on demand; the run is written to `out` when given.");
 
   py::class_<eval::EvaluateOptions>(m, "_EvaluateOptions")
       .def(py::init<>())
       .def_readwrite("world", &eval::EvaluateOptions::world)
-      .def_readwrite("route", &eval::EvaluateOptions::route)
       .def_readwrite("map", &eval::EvaluateOptions::map)
       .def_readwrite("map_resolution_m", &eval::EvaluateOptions::map_resolution_m)
       .def_readwrite("sensors", &eval::EvaluateOptions::sensors)
@@ -413,7 +439,7 @@ Pose tables are (N, 8) float64 arrays of t, x, y, z, qx, qy, qz, qw.
       .def_readwrite("speed_mps", &eval::EvaluateOptions::speed_mps)
       .def_readwrite("settle_s", &eval::EvaluateOptions::settle_s)
       .def_readwrite("plots", &eval::EvaluateOptions::plots);
-  m.def("_evaluate", &evaluate, py::arg("options"), py::arg("progress"));
+  m.def("_evaluate", &evaluate, py::arg("options"), py::arg("route"), py::arg("progress"));
   m.def("_localize", &localize, py::arg("map"), py::arg("run"), py::arg("config"),
         py::arg("backend"), py::arg("out"), py::arg("settle"), py::arg("progress"));
 

@@ -38,6 +38,9 @@ struct Route {
 /// "builtin", or a CSV of x,y waypoints whose first row is the start (facing
 /// the second). Throws RunError / std::invalid_argument naming the file.
 Route load_route(const std::string& route);
+/// A route from its points (the first is the start, facing the second).
+/// Throws std::invalid_argument for fewer than two points.
+Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& name);
 
 /// Simulation parameters for `sensors` ("2d", "3d" or "2d,3d"), `speed_mps`
 /// in (0, 5] and `seed`; the rest at their defaults. Throws
@@ -84,7 +87,10 @@ nlohmann::json map_info_json(const mapping::MapInfo& info);
 /// What `incline evaluate` is asked.
 struct EvaluateOptions {
   std::string world{"builtin"};
-  std::string route{"builtin"};
+  std::string route{"builtin"};  ///< builtin or a CSV of x,y (ignored with `waypoints`)
+  /// When not empty, the route itself (the first point is the start, facing
+  /// the second); `route` then only labels the summary.
+  std::vector<Eigen::Vector2d> waypoints;
   std::string map{"auto"};  ///< auto: built from the world; else a map YAML
   double map_resolution_m{0.1};
   std::string sensors{"2d,3d"};

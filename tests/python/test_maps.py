@@ -1,0 +1,150 @@
+"""incline.Map: build, layers, lookups, save/load, info, errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+import incline
+from conftest import cli_json, room_points, shared_map, write_yard_obj
+
+
+def test_built_room_has_its_floor_walls_and_boxes(room):
+    assert room.has_octomap
+    assert room.resolution == pytest.approx(0.1)
+    # Floor points at z = -0.075 and -0.025: the ground is the highest point in its voxel.
+    z, status = room.ground_at((0.3, -0.4))
+    assert status == 0 and z == pytest.approx(-0.025, abs=1e-4)
+    # A box rising into the robot's height is an obstacle, at the floor's elevation.
+    z, status = room.ground_at((1.3, 1.2))
+    assert status == 1
+    occ = room.occupancy
+    traversable = room.traversable
+    assert occ.dtype == np.int8 and occ.shape == room.shape
+    assert traversable.sum() > 0.8 * (5.8 / 0.1) ** 2 - 200  # most of the inside
+    # Off the map.
+    z, status = room.ground_at((50.0, 0.0))
+    assert status == 2 and math.isnan(z)
+
+
+def test_height_at_many_points_matches_single_lookups(room):
+    xy = np.array([[0.3, -0.4], [2.0, 2.0], [-1.0, 0.5], [100.0, 100.0]])
+    z = room.height_at(xy)
+    assert z.dtype == np.float32 and z.shape == (4,)
+    for i in range(4):
+        single = room.height_at(xy[i])
+        assert (math.isnan(single) and math.isnan(z[i])) or single == z[i]
+
+
+def test_layers_are_views_of_the_map(room):
+    m = incline.Map.build(room_points(), resolution=0.1, seed=(0.0, 0.0))
+    ele = m.elevation
+    assert ele.dtype == np.float32 and ele.shape == m.shape
+    assert not ele.flags.owndata
+    # Row 0 is the lowest y: the cell under (x, y) is (row, col) from the origin.
+    ox, oy, _ = m.origin
+    col = int((0.3 - ox) / m.resolution)
+    row = int((-0.4 - oy) / m.resolution)
+    assert ele[row, col] == pytest.approx(m.height_at((0.3, -0.4)))
+    ele[row, col] = 0.25  # writes go to the map
+    assert m.height_at((0.3, -0.4)) == pytest.approx(0.25)
+    del m  # the view keeps the map alive
+    assert ele[row, col] == pytest.approx(0.25)
+
+
+def test_save_and_load_round_trip(room, tmp_path):
+    room.save(tmp_path / "room.yaml")
+    for name in ("room.yaml", "room.pgm", "room_ele.pgm", "room_octo.ot"):
+        assert (tmp_path / name).exists(), name
+    back = incline.Map.load(tmp_path / "room.yaml")
+    assert back.shape == room.shape and back.origin == pytest.approx(room.origin)
+    a, b = room.elevation, back.elevation
+    known = ~np.isnan(a)  # the format stores no NaN: unknown lives in the occupancy layer
+    assert np.array_equal(room.occupancy == -1, back.occupancy == -1)
+    # 8-bit elevation: one quantisation step of the finite range at most.
+    step = (np.nanmax(a) - np.nanmin(a)) / 255 if np.nanmax(a) > np.nanmin(a) else 1e-6
+    assert np.max(np.abs(a[known] - b[known])) <= step + 1e-6
+    assert np.array_equal(room.occupancy == 100, back.occupancy == 100)
+    info_a, info_b = room.info(), back.info()
+    assert info_a["octomap"]["occupied_leaves"] == info_b["octomap"]["occupied_leaves"]
+    no_octo = incline.Map.load(tmp_path / "room.yaml", octomap=False)
+    assert not no_octo.has_octomap and "octomap" not in no_octo.info()
+
+
+def test_info_matches_the_cli(room, tmp_path):
+    room.save(tmp_path / "room.yaml")
+    from_cli = cli_json(tmp_path, "map", "info", tmp_path / "room.yaml")
+    from_python = incline.Map.load(tmp_path / "room.yaml").info()
+    assert from_cli.pop("map") == str(tmp_path / "room.yaml")
+    assert from_python == from_cli
+
+
+def test_info_of_a_shared_map_matches_the_cli(tmp_path):
+    path = shared_map("home")
+    assert incline.Map.load(path).info() == {
+        k: v for k, v in cli_json(tmp_path, "map", "info", path).items() if k != "map"}
+
+
+def test_build_from_a_mesh_file_as_the_cli(tmp_path):
+    obj = write_yard_obj(tmp_path / "yard.obj")
+    m = incline.Map.build(obj, resolution=0.2, seed=(0.0, -5.0))
+    assert m.has_octomap
+    # The ramp climbs from 0 at x = 2 to 0.8 m at x = 6.
+    assert m.height_at((4.0, 0.0)) == pytest.approx(0.4, abs=0.15)
+    assert m.height_at((-8.0, -8.0)) == pytest.approx(0.0, abs=0.1)
+    done = __import__("conftest").run_cli("map", "build", "--input", obj, "--resolution", 0.2,
+                                          "--seed", "0,-5", "--out", tmp_path / "cli.yaml")
+    assert done.returncode == 0, done.stderr
+    cli = incline.Map.load(tmp_path / "cli.yaml")
+    assert cli.shape == m.shape
+    assert np.array_equal(cli.traversable, m.traversable)
+
+
+def test_build_from_builtin_world():
+    m = incline.Map.build("builtin", resolution=0.5, seed=(-4.0, -13.0))
+    assert m.info()["traversable_area_m2"] > 1000
+
+
+def test_missing_files_raise_file_not_found(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nothere.yaml"):
+        incline.Map.load(tmp_path / "nothere.yaml")
+    with pytest.raises(FileNotFoundError, match="cloud.pcd"):
+        incline.Map.build(tmp_path / "cloud.pcd")
+
+
+def test_bad_yaml_raises_map_error_naming_file_and_key(room, tmp_path):
+    room.save(tmp_path / "room.yaml")
+    text = (tmp_path / "room.yaml").read_text()
+    (tmp_path / "bad.yaml").write_text(text + "colour: blue\n")
+    with pytest.raises(incline.MapError, match=r"bad\.yaml.*colour"):
+        incline.Map.load(tmp_path / "bad.yaml")
+    (tmp_path / "room_octo.ot").write_bytes(b"# Octomap OcTree file\nid OcTree\nsize 99\n")
+    with pytest.raises(incline.MapError, match="room_octo.ot"):
+        incline.Map.load(tmp_path / "room.yaml")
+
+
+def test_bad_build_arguments_raise_value_errors_naming_them():
+    pts = room_points()
+    with pytest.raises(ValueError, match="points_or_path"):
+        incline.Map.build(pts[:, :2])
+    with pytest.raises(ValueError, match="points_or_path"):
+        incline.Map.build(pts.astype(np.complex64))
+    with pytest.raises(ValueError, match="resolution"):
+        incline.Map.build(pts, resolution=0.0)
+    with pytest.raises(ValueError, match="seed"):
+        incline.Map.build(pts, seed=(0.0,))
+    with pytest.raises(ValueError, match="seed"):
+        incline.Map.build(pts, seed=(float("nan"), 0.0))
+    with pytest.raises(ValueError, match="seed"):  # off the map, named by the builder
+        incline.Map.build(pts, seed=(40.0, 0.0))
+    with pytest.raises(ValueError):
+        incline.Map.build(np.full((10, 3), np.nan))
+    with pytest.raises(ValueError, match="xy"):
+        incline.Map.build(pts).height_at((1.0, 2.0, 3.0))
+
+
+def test_render_writes_a_png(room, tmp_path):
+    room.render(tmp_path / "room.png")
+    assert (tmp_path / "room.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(ValueError, match="pixels_per_cell"):
+        room.render(tmp_path / "x.png", pixels_per_cell=0)
