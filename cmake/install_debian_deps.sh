@@ -16,6 +16,8 @@ packages=(
   libcli11-dev         # bindings: the incline CLI
   nlohmann-json3-dev   # bindings: JSON reports
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
+  python3-dev pybind11-dev python3-numpy       # bindings: the Python module
+  python3-pytest                               # its tests
   clang-format         # lint target
 )
 

@@ -134,8 +134,8 @@ Outcome localize_and_score(const Run& run, const ScanSource& scans, const mappin
   }
   raycast::CasterParams cp;
   cp.threads = params.threads;
-  const auto caster = raycast::make_caster(backend.empty() ? params.backend : backend,
-                                           *map.octree, cp);
+  const auto caster =
+      raycast::make_caster(backend.empty() ? params.backend : backend, *map.octree, cp);
   Outcome out;
   out.replay = replay(run, scans, *caster, map.grid, params, progress);
   if (!run.ground_truth.empty()) {
@@ -232,8 +232,8 @@ json map_info_json(const mapping::MapInfo& info) {
 json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outcome* kept) {
   const auto t0 = Clock::now();
   const TriangleMesh world = load_world(o.world);
-  const Route route = o.waypoints.empty() ? load_route(o.route)
-                                          : route_from_points(o.waypoints, o.route);
+  const Route route =
+      o.waypoints.empty() ? load_route(o.route) : route_from_points(o.waypoints, o.route);
   report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
   Simulation sim(world, route.waypoints, route.start,
                  simulation_params(o.sensors, o.speed_mps, o.seed));

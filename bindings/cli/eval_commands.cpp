@@ -104,9 +104,8 @@ int run_localize(const EvalOptions& o) {
   std::printf(
       "%zu corrections over %.1f s of data in %.1f s (real-time factor %.1f), %.2f ms per "
       "correction\n",
-      r["corrections"].get<std::size_t>(), r["duration_s"].get<double>(),
-      r["wall_s"].get<double>(), r["realtime_factor"].get<double>(),
-      r["correct_ms_mean"].get<double>());
+      r["corrections"].get<std::size_t>(), r["duration_s"].get<double>(), r["wall_s"].get<double>(),
+      r["realtime_factor"].get<double>(), r["correct_ms_mean"].get<double>());
   if (j.contains("metrics")) {
     const json& m = j["metrics"];
     std::printf("translation error mean %.3f m, max %.3f m; yaw mean %.4f rad, max %.4f rad\n",

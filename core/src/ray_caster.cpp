@@ -57,8 +57,8 @@ void check_columns(const RayColumns& rays, const ResultColumns& results) {
   const std::size_t n = rays.size();
   auto check = [n](std::size_t size, bool broadcast, const char* name) {
     if (size == n || (broadcast && size == 1)) return;
-    throw std::invalid_argument(std::string(name) + ": " + std::to_string(size) +
-                                " elements for " + std::to_string(n) + " rays (expected " +
+    throw std::invalid_argument(std::string(name) + ": " + std::to_string(size) + " elements for " +
+                                std::to_string(n) + " rays (expected " +
                                 (broadcast ? "1 or " : "") + std::to_string(n) + ")");
   };
   if (n > 0) {

@@ -79,8 +79,7 @@ inline std::span<const Eigen::Vector3f> vec3_view(const py::handle& obj, const c
 
 /// Any real-valued array-like as a C-contiguous float64 array (a copy when
 /// needed). Refuses complex, object, string and boolean data.
-inline py::array_t<double, py::array::c_style> real_array(const py::handle& obj,
-                                                           const char* name) {
+inline py::array_t<double, py::array::c_style> real_array(const py::handle& obj, const char* name) {
   if (py::isinstance<py::array>(obj)) {
     const char kind = py::reinterpret_borrow<py::array>(obj).dtype().kind();
     if (kind != 'f' && kind != 'i' && kind != 'u') {
@@ -95,12 +94,12 @@ inline py::array_t<double, py::array::c_style> real_array(const py::handle& obj,
 
 /// Like `real_array`, with the shape checked: `cols` columns (0: 1-D).
 inline py::array_t<double, py::array::c_style> real_rows(const py::handle& obj, const char* name,
-                                                          py::ssize_t cols) {
+                                                         py::ssize_t cols) {
   auto a = real_array(obj, name);
   if (cols == 0 && a.ndim() != 1) bad_argument(name, "expected a 1-D array");
   if (cols > 0 && (a.ndim() != 2 || a.shape(1) != cols)) {
-    if (a.ndim() == 1 && a.shape(0) == 0) return py::array_t<double, py::array::c_style>(
-        std::vector<py::ssize_t>{0, cols});
+    if (a.ndim() == 1 && a.shape(0) == 0)
+      return py::array_t<double, py::array::c_style>(std::vector<py::ssize_t>{0, cols});
     bad_argument(name, "expected shape (N, " + std::to_string(cols) + ")");
   }
   return a;
@@ -189,9 +188,8 @@ inline py::object to_python(const nlohmann::json& j) {
 /// Raises FileNotFoundError for a path that does not exist.
 inline std::filesystem::path existing_path(const std::string& path, const char* name) {
   if (!std::filesystem::exists(path)) {
-    PyErr_SetString(PyExc_FileNotFoundError, (std::string(name) + ": " + path +
-                                              ": no such file or directory")
-                                                 .c_str());
+    PyErr_SetString(PyExc_FileNotFoundError,
+                    (std::string(name) + ": " + path + ": no such file or directory").c_str());
     throw py::error_already_set();
   }
   return path;

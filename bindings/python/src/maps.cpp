@@ -63,10 +63,10 @@ MapPtr build(const py::object& source, double resolution, const py::object& seed
 template <class T>
 py::array layer_view(const py::object& self, std::vector<T>& layer,
                      const mapping::GridGeometry& g) {
-  return py::array_t<T>({static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)},
-                        {static_cast<py::ssize_t>(g.width * sizeof(T)),
-                         static_cast<py::ssize_t>(sizeof(T))},
-                        layer.data(), self);
+  return py::array_t<T>(
+      {static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)},
+      {static_cast<py::ssize_t>(g.width * sizeof(T)), static_cast<py::ssize_t>(sizeof(T))},
+      layer.data(), self);
 }
 
 /// Ground heights and statuses at the rows of `xy` ((2,) or (N, 2)).
@@ -121,11 +121,12 @@ bottom row of the map's images); cell (row, col) spans
             py::gil_scoped_release release;
             mapping::save_map(h.map, p);
           },
-          py::arg("path"),
-          "Writes PATH.yaml, PATH.pgm, PATH_ele.pgm and PATH_octo.ot (or .bt).")
+          py::arg("path"), "Writes PATH.yaml, PATH.pgm, PATH_ele.pgm and PATH_octo.ot (or .bt).")
       .def(
           "info",
-          [](const MapHandle& h) { return to_python(eval::map_info_json(mapping::map_info(h.map))); },
+          [](const MapHandle& h) {
+            return to_python(eval::map_info_json(mapping::map_info(h.map)));
+          },
           "The facts of `incline map info --json` (less its \"map\" key), as a dict.")
       .def(
           "render",
@@ -159,20 +160,21 @@ bottom row of the map's images); cell (row, col) spans
           "traversable",
           [](const MapHandle& h) {
             const mapping::GridGeometry& g = h.map.grid.geometry;
-            py::array_t<bool> out({static_cast<py::ssize_t>(g.height),
-                                   static_cast<py::ssize_t>(g.width)});
+            py::array_t<bool> out(
+                {static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)});
             bool* d = out.mutable_data();
             for (std::size_t i = 0; i < g.cells(); ++i) d[i] = h.map.grid.traversable(i);
             return out;
           },
           "Known free ground, bool (height, width) (a copy).")
-      .def("height_at",
-           [](const MapHandle& h, const py::object& xy) {
-             const py::tuple both = ground(h, xy);
-             return py::object(both[0]);
-           },
-           py::arg("xy"),
-           "Ground height at (x, y), or a float32 array for (N, 2) points; NaN off the map.")
+      .def(
+          "height_at",
+          [](const MapHandle& h, const py::object& xy) {
+            const py::tuple both = ground(h, xy);
+            return py::object(both[0]);
+          },
+          py::arg("xy"),
+          "Ground height at (x, y), or a float32 array for (N, 2) points; NaN off the map.")
       .def("ground_at", &ground, py::arg("xy"),
            "(height, status) at (x, y) or for (N, 2) points; status 0 traversable, "
            "1 not traversable, 2 off the map.")

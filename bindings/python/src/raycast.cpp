@@ -54,7 +54,8 @@ RayColumns columns(const py::handle& origins, const py::handle& directions,
                                 std::to_string(rays.directions.size()) +
                                 " directions (expected 1 or as many)");
   }
-  if (py::isinstance<py::array>(max_range) && py::reinterpret_borrow<py::array>(max_range).ndim() > 0) {
+  if (py::isinstance<py::array>(max_range) &&
+      py::reinterpret_borrow<py::array>(max_range).ndim() > 0) {
     auto a = py::reinterpret_borrow<py::array>(max_range);
     if (!a.dtype().is(py::dtype::of<float>()) || (a.flags() & py::array::c_style) == 0 ||
         a.ndim() != 1) {
@@ -115,8 +116,7 @@ std::vector<double> native_cast_seconds(const CasterHandle& h, const py::handle&
   for (int k = 0; k < repeats; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     h.caster->cast(batch, results);
-    seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return seconds;
 }

@@ -15,9 +15,9 @@ namespace {
 /// or scans added from Python (kept in memory).
 struct RunHandle {
   eval::Run run;
-  std::filesystem::path dir;                       ///< the folder it was read from
-  std::shared_ptr<const eval::Simulation> sim;     ///< a simulated run's scans
-  std::map<std::size_t, Scan2D> lasers;            ///< scans added from Python
+  std::filesystem::path dir;                    ///< the folder it was read from
+  std::shared_ptr<const eval::Simulation> sim;  ///< a simulated run's scans
+  std::map<std::size_t, Scan2D> lasers;         ///< scans added from Python
   std::map<std::size_t, PointCloud> clouds;
 };
 using RunPtr = std::shared_ptr<RunHandle>;
@@ -74,8 +74,8 @@ std::size_t sensor_index(const eval::Run& run, const std::string& name) {
   }
   std::string known;
   for (const eval::SensorSpec& s : run.sensors) known += (known.empty() ? "" : ", ") + s.name;
-  bad_argument("sensor", "unknown sensor '" + name + "' (the run has: " +
-                             (known.empty() ? "none" : known) + ")");
+  bad_argument("sensor", "unknown sensor '" + name +
+                             "' (the run has: " + (known.empty() ? "none" : known) + ")");
 }
 
 /// Rows t, x, y, z, qx, qy, qz, qw in time order, as poses.
@@ -139,7 +139,8 @@ void add_sensor(RunHandle& h, const std::string& name, const std::string& type,
   s.pattern = pattern;
   if (!(finite(rate_hz, "rate_hz") > 0.0)) bad_argument("rate_hz", "must be > 0");
   s.rate_hz = rate_hz;
-  s.base_to_sensor = base_to_sensor.is_none() ? Pose3() : pose_from(base_to_sensor, "base_to_sensor");
+  s.base_to_sensor =
+      base_to_sensor.is_none() ? Pose3() : pose_from(base_to_sensor, "base_to_sensor");
   s.angle_min_rad = finite(angle_min, "angle_min");
   s.angle_increment_rad = angle_increment;
   s.beams = beams;
@@ -227,8 +228,8 @@ RunPtr simulate(const py::object& world_path, const py::object& route, const std
   {
     py::gil_scoped_release release;
     const TriangleMesh mesh = eval::load_world(world);
-    const eval::Route r = points.empty() ? eval::load_route(route_file)
-                                         : eval::route_from_points(points, "route");
+    const eval::Route r =
+        points.empty() ? eval::load_route(route_file) : eval::route_from_points(points, "route");
     auto sim = std::make_shared<eval::Simulation>(mesh, r.waypoints, r.start, params);
     sim->run().world = world;
     h->run = sim->run();
@@ -336,9 +337,8 @@ Pose tables are (N, 8) float64 arrays of t, x, y, z, qx, qy, qz, qw.
       .def_property(
           "odometry",
           [](const RunHandle& h) {
-            return tum_rows(h.run.odometry, [](const Odometry& o) -> const Pose3& {
-              return o.odom_to_base;
-            });
+            return tum_rows(h.run.odometry,
+                            [](const Odometry& o) -> const Pose3& { return o.odom_to_base; });
           },
           [](RunHandle& h, const py::object& rows) {
             std::vector<Odometry> odometry;
@@ -388,16 +388,15 @@ Pose tables are (N, 8) float64 arrays of t, x, y, z, qx, qy, qz, qw.
             h.run.imu = std::move(imu);
           },
           "Roll and pitch of the base: (N, 3) of t, roll, pitch.")
-      .def_property_readonly("scan_stamps",
-                             [](const RunHandle& h) {
-                               py::array_t<double> out(
-                                   static_cast<py::ssize_t>(h.run.scans.size()));
-                               for (std::size_t i = 0; i < h.run.scans.size(); ++i) {
-                                 out.mutable_at(static_cast<py::ssize_t>(i)) =
-                                     h.run.scans[i].stamp_s;
-                               }
-                               return out;
-                             })
+      .def_property_readonly(
+          "scan_stamps",
+          [](const RunHandle& h) {
+            py::array_t<double> out(static_cast<py::ssize_t>(h.run.scans.size()));
+            for (std::size_t i = 0; i < h.run.scans.size(); ++i) {
+              out.mutable_at(static_cast<py::ssize_t>(i)) = h.run.scans[i].stamp_s;
+            }
+            return out;
+          })
       .def_property_readonly("scan_sensors",
                              [](const RunHandle& h) {
                                std::vector<std::string> names;

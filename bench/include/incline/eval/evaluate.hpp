@@ -119,9 +119,9 @@ nlohmann::json evaluate(const EvaluateOptions& options, const EvaluateCallbacks&
 
 /// What `incline localize` is asked.
 struct LocalizeOptions {
-  std::string map;     ///< map YAML
-  std::string run;     ///< run folder
-  std::string config;  ///< localizer YAML; empty: defaults, starting at the truth if any
+  std::string map;      ///< map YAML
+  std::string run;      ///< run folder
+  std::string config;   ///< localizer YAML; empty: defaults, starting at the truth if any
   std::string backend;  ///< empty: the config's
   std::string out;      ///< folder for the outputs and summary.json; empty: none
   double settle_s{5.0};
@@ -131,14 +131,12 @@ struct LocalizeOptions {
 /// Returns the summary JSON ("run", "map", "backend", "replay", and
 /// "metrics" when the run has ground truth).
 nlohmann::json localize(const LocalizeOptions& options,
-                        const std::function<void(double)>& progress = {},
-                        Outcome* kept = nullptr);
+                        const std::function<void(double)>& progress = {}, Outcome* kept = nullptr);
 /// The same on a map and a run already in memory; `options.map` and
 /// `options.run` only label the summary.
 nlohmann::json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
                         const LocalizeOptions& options,
-                        const std::function<void(double)>& progress = {},
-                        Outcome* kept = nullptr);
+                        const std::function<void(double)>& progress = {}, Outcome* kept = nullptr);
 
 /// Writes `report` to `path`, indented. Throws std::runtime_error naming it.
 void write_json(const std::filesystem::path& path, const nlohmann::json& report);
