@@ -90,9 +90,17 @@ int run_compare(const MapOptions& o) {
   no_octomap.octomap = false;
   const mapping::Map built = mapping::load_map(o.map, no_octomap);
   const mapping::Map reference = mapping::load_map(o.reference, no_octomap);
-  const mapping::MapComparison c = mapping::compare_maps(built.grid, reference.grid);
+  if (o.ignore_border < 0) throw std::invalid_argument("--ignore-border must be >= 0");
+  mapping::CompareOptions options;
+  options.reference_border_cells = o.ignore_border;
+  const mapping::MapComparison c = mapping::compare_maps(built.grid, reference.grid, options);
+  if (!o.png.empty()) {
+    mapping::render_comparison(built.grid, reference.grid, o.png, options);
+    std::cerr << "wrote " << o.png << "\n";
+  }
   const json j{{"map", o.map},
                {"reference", o.reference},
+               {"ignore_border_cells", o.ignore_border},
                {"common_traversable_cells", c.common_traversable},
                {"elevation_diff_median_m", c.elevation_diff_median_m},
                {"elevation_diff_p95_m", c.elevation_diff_p95_m},
@@ -154,6 +162,11 @@ void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
   CLI::App* compare = map->add_subcommand(
       "compare", "elevation, traversability and obstacles against a reference map");
   compare->add_option("map", o.map, "map YAML to judge")->required();
+  compare
+      ->add_option("--ignore-border", o.ignore_border,
+                   "leave occupied cells within N cells of the reference's edge out of the F1")
+      ->capture_default_str();
+  compare->add_option("--png", o.png, "draw where the occupied cells agree and differ");
   compare->add_option("reference", o.reference, "reference map YAML")->required();
   compare->add_option("--json", o.json_out, "write the figures as JSON to this file");
   compare->callback([&] { exit_code = run_compare(o); });

@@ -22,6 +22,8 @@ struct MapOptions {
   std::string out;
   // compare
   std::string reference;
+  int ignore_border{0};
+  std::string png;
   // render
   int pixels_per_cell{2};
 };

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "incline/mapping/canvas.hpp"
+
 namespace incline::mapping {
 namespace {
 
@@ -23,15 +25,28 @@ bool occupied_near(const ElevationGrid& g, double x, double y) {
   return false;
 }
 
-/// Fraction of `a`'s occupied cells that `b` has within one cell.
-double matched_fraction(const ElevationGrid& a, const ElevationGrid& b) {
+/// Whether (x, y) lies in the reference's cells, more than `border` cells
+/// from its edge.
+bool inside(const ElevationGrid& reference, double x, double y, int border) {
+  int c = 0;
+  int r = 0;
+  const GridGeometry& g = reference.geometry;
+  return g.cell_of(x, y, c, r) && c >= border && r >= border && c < g.width - border &&
+         r < g.height - border;
+}
+
+/// Fraction of `a`'s occupied cells that `b` has within one cell, over the
+/// cells inside the reference's frame.
+double matched_fraction(const ElevationGrid& a, const ElevationGrid& b,
+                        const ElevationGrid& reference, int border) {
   std::size_t total = 0;
   std::size_t matched = 0;
   for (int r = 0; r < a.geometry.height; ++r) {
     for (int c = 0; c < a.geometry.width; ++c) {
       if (a.occupancy[a.index(c, r)] < 50) continue;
-      ++total;
       const Eigen::Vector2d xy = a.geometry.cell_centre(c, r);
+      if (border > 0 && !inside(reference, xy.x(), xy.y(), border)) continue;
+      ++total;
       matched += occupied_near(b, xy.x(), xy.y()) ? 1 : 0;
     }
   }
@@ -40,7 +55,8 @@ double matched_fraction(const ElevationGrid& a, const ElevationGrid& b) {
 
 }  // namespace
 
-MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& reference) {
+MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& reference,
+                           const CompareOptions& options) {
   MapComparison out;
   std::vector<double> diffs;
   std::size_t either = 0;
@@ -64,11 +80,57 @@ MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& refe
   }
   out.traversable_iou =
       either == 0 ? 0.0 : static_cast<double>(diffs.size()) / static_cast<double>(either);
-  out.occupied_precision = matched_fraction(built, reference);
-  out.occupied_recall = matched_fraction(reference, built);
+  const int border = std::max(0, options.reference_border_cells);
+  out.occupied_precision = matched_fraction(built, reference, reference, border);
+  out.occupied_recall = matched_fraction(reference, built, reference, border);
   const double pr = out.occupied_precision + out.occupied_recall;
   out.occupied_f1 = pr > 0.0 ? 2.0 * out.occupied_precision * out.occupied_recall / pr : 0.0;
   return out;
+}
+
+void render_comparison(const ElevationGrid& built, const ElevationGrid& reference,
+                       const std::filesystem::path& png_path, const CompareOptions& options) {
+  const GridGeometry& g = reference.geometry;
+  constexpr int kLegend = 30;
+  Canvas canvas(std::max(g.width, 420), g.height + kLegend);
+  const Rgb both_free{225, 225, 225};
+  const Rgb both_occupied{20, 150, 40};
+  const Rgb only_reference{220, 30, 30};
+  const Rgb only_built{30, 60, 220};
+  const int border = std::max(0, options.reference_border_cells);
+  for (int r = 0; r < g.height; ++r) {
+    for (int c = 0; c < g.width; ++c) {
+      const std::size_t i = reference.index(c, r);
+      const Eigen::Vector2d xy = g.cell_centre(c, r);
+      const bool ref_occ = reference.occupancy[i] >= 50;
+      const bool built_occ = occupied_at(built, xy.x(), xy.y());
+      Rgb colour = kWhite;
+      if (ref_occ && occupied_near(built, xy.x(), xy.y())) {
+        colour = both_occupied;
+      } else if (ref_occ) {
+        colour = only_reference;
+      } else if (built_occ) {
+        colour = occupied_near(reference, xy.x(), xy.y()) ? both_occupied : only_built;
+      } else if (reference.traversable(i) &&
+                 built.ground_at(xy.x(), xy.y()).status == GroundStatus::kTraversable) {
+        colour = both_free;
+      }
+      if (!inside(reference, xy.x(), xy.y(), border)) {  // left out: dimmed
+        for (std::uint8_t& channel : colour) {
+          channel = static_cast<std::uint8_t>(channel / 2 + 64);
+        }
+      }
+      canvas.set(c, g.height - 1 - r, colour);
+    }
+  }
+  const int y = g.height + 8;
+  canvas.fill(4, y, 16, y + 12, both_occupied);
+  canvas.text(20, y + 2, "both", 2);
+  canvas.fill(80, y, 92, y + 12, only_reference);
+  canvas.text(96, y + 2, "reference only", 2);
+  canvas.fill(270, y, 282, y + 12, only_built);
+  canvas.text(286, y + 2, "built only", 2);
+  canvas.save(png_path);
 }
 
 }  // namespace incline::mapping

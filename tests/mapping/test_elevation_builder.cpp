@@ -256,8 +256,10 @@ TEST(PointClouds, PcdLoadsAndBadCloudsAreErrors) {
 }
 
 // The paper's world, built at 0.1 m from the origin, against the paper's own
-// map (see the closing note of the maps issue for why occupied-cell F1 stays
-// below 0.8: trees and border lines in the paper's map are not in the mesh).
+// map. Occupied-cell F1 over the whole map stays below the 0.8 bar because the
+// paper's map draws what its mesh lacks: 1-3 cell lines along the map's own
+// borders, three trees and a patch (bench/reports/2026-12-13-maps-vs-paper/).
+// Leaving the 3-cell border frame out, the bar holds.
 TEST(PaperWorld, BuildsCloseToThePapersMap) {
   const fs::path dae = fs::path(INCLINE_SHARED_DATA_DIR) / "worlds/simple_uneven_house.dae";
   const fs::path yaml = fs::path(INCLINE_SHARED_DATA_DIR) / "maps/simple_uneven_house.yaml";
@@ -268,12 +270,42 @@ TEST(PaperWorld, BuildsCloseToThePapersMap) {
   const ElevationGrid built = build_elevation(*tree, {}, &surface);
   MapLoadOptions no_octomap;
   no_octomap.octomap = false;
-  const MapComparison c = compare_maps(built, load_map(yaml, no_octomap).grid);
+  const ElevationGrid reference = load_map(yaml, no_octomap).grid;
+  const MapComparison c = compare_maps(built, reference);
   EXPECT_LE(c.elevation_diff_median_m, 0.06);
   EXPECT_LE(c.elevation_diff_p95_m, 0.15);
   EXPECT_GE(c.traversable_iou, 0.90);
   EXPECT_GE(c.occupied_precision, 0.95);
-  EXPECT_GE(c.occupied_f1, 0.70);  // measured 0.727; the bar of 0.8 is not met (see above)
+  EXPECT_GE(c.occupied_f1, 0.70);  // measured 0.727 (see above)
+  CompareOptions frame;
+  frame.reference_border_cells = 3;
+  const MapComparison inner = compare_maps(built, reference, frame);
+  EXPECT_GE(inner.occupied_f1, 0.80);  // measured 0.847
+  EXPECT_GE(inner.occupied_precision, 0.95);
+}
+
+// The border frame leaves out exactly the cells near the reference's edge.
+TEST(CompareMaps, BorderFrameLeavesOutTheEdgeCells) {
+  ElevationGrid ref;
+  ref.geometry.resolution_m = 1.0;
+  ref.geometry.width = ref.geometry.height = 10;
+  ref.elevation_m.assign(100, 0.0F);
+  ref.occupancy.assign(100, kFree);
+  ElevationGrid built = ref;
+  for (int k = 0; k < 10; ++k) {  // a frame only the reference draws
+    ref.occupancy[ref.index(k, 0)] = ref.occupancy[ref.index(0, k)] = kOccupied;
+  }
+  ref.occupancy[ref.index(5, 5)] = built.occupancy[built.index(5, 6)] = kOccupied;  // a match
+  built.occupancy[built.index(8, 8)] = kOccupied;  // only in built, inside
+  const MapComparison all = compare_maps(built, ref);
+  EXPECT_NEAR(all.occupied_recall, 1.0 / 20.0, 1e-9);
+  EXPECT_NEAR(all.occupied_precision, 0.5, 1e-9);
+  CompareOptions frame;
+  frame.reference_border_cells = 1;
+  const MapComparison inner = compare_maps(built, ref, frame);
+  EXPECT_NEAR(inner.occupied_recall, 1.0, 1e-9);
+  EXPECT_NEAR(inner.occupied_precision, 0.5, 1e-9);
+  EXPECT_NEAR(inner.occupied_f1, 2.0 / 3.0, 1e-9);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 /// the paper's world against the paper's own map).
 
 #include <cstddef>
+#include <filesystem>
 
 #include "incline/mapping/map.hpp"
 
@@ -22,6 +23,24 @@ struct MapComparison {
   double occupied_recall{0.0};
 };
 
-MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& reference);
+/// What a comparison leaves out.
+struct CompareOptions {
+  /// Occupied cells within this many cells of the reference grid's edge
+  /// (and built cells outside the reference) are left out of the occupied
+  /// F1. The paper's simple_uneven_house map draws 1-3 cell lines along its
+  /// own borders where its world has nothing (about 1,500 of its 6,916
+  /// occupied cells); 3 leaves them out.
+  int reference_border_cells{0};
+};
+
+MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& reference,
+                           const CompareOptions& options = {});
+
+/// A picture of the comparison, one pixel per reference cell (north up):
+/// light grey traversable in both, green occupied in both (within one cell),
+/// red occupied only in the reference, blue only in `built`, the left-out
+/// border frame dimmed. Throws MapError when the PNG cannot be written.
+void render_comparison(const ElevationGrid& built, const ElevationGrid& reference,
+                       const std::filesystem::path& png_path, const CompareOptions& options = {});
 
 }  // namespace incline::mapping
