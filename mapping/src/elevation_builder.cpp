@@ -253,6 +253,27 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
       if (solid) settle(nc, nr, h, true, false);
     }
   }
+  if (p.mark_drop_offs) {
+    std::vector<std::size_t> edges;
+    for (int row = 0; row < g.height; ++row) {
+      for (int col = 0; col < g.width; ++col) {
+        const std::size_t i = grid.index(col, row);
+        if (grid.occupancy[i] != kFree) continue;
+        for (int k = 0; k < 4; ++k) {
+          const int nc = col + kDx[k];
+          const int nr = row + kDy[k];
+          if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+          const std::size_t n = grid.index(nc, nr);
+          if (grid.occupancy[n] == kUnknown || !std::isfinite(grid.elevation_m[n])) continue;
+          if (std::abs(grid.elevation_m[n] - grid.elevation_m[i]) > p.step_m) {
+            edges.push_back(i);
+            break;
+          }
+        }
+      }
+    }
+    for (const std::size_t i : edges) grid.occupancy[i] = kOccupied;  // elevation kept
+  }
   return grid;
 }
 

@@ -54,6 +54,35 @@ TEST(ElevationBuilder, ClimbsARampToAPlatformAndStopsAtWalls) {
   EXPECT_EQ(g.occupancy[g.index(5, 50)], kUnknown);  // x = -4.45
 }
 
+// The rim of a raised platform and the floor along its foot are obstacles
+// (a robot cannot drive off or onto it there), at their own elevations; the
+// way up, where every step is within `step_m`, stays free.
+TEST(ElevationBuilder, DropOffsAreObstaclesAndRampsAreNot) {
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {-4.0, -4.0, -0.2}, {4.0, 4.0, 0.0});
+    for (int i = 0; i < 4; ++i) {  // 0.1 m every 0.3 m up to a 0.4 m platform
+      add_box(t, {0.3 * i, -1.0, 0.0}, {0.3 * i + 0.3, 1.0, 0.1 * (i + 1)});
+    }
+    add_box(t, {1.2, -1.0, 0.0}, {3.0, 1.0, 0.4});
+  });
+  ElevationBuildParams params;
+  params.seed_x_m = -2.0;
+  const ElevationGrid g = build_elevation(*tree, params);
+  EXPECT_EQ(g.ground_at(2.0, 0.0).status, GroundStatus::kTraversable);  // the platform
+  EXPECT_EQ(g.ground_at(0.45, 0.0).status, GroundStatus::kTraversable);  // the ramp
+  EXPECT_EQ(g.ground_at(-0.5, 0.0).status, GroundStatus::kTraversable);  // its foot
+  EXPECT_EQ(g.ground_at(2.0, 0.95).status, GroundStatus::kNotTraversable);  // rim, on top
+  EXPECT_NEAR(z_at(g, 2.0, 0.95), 0.4, 1e-6);
+  EXPECT_EQ(g.ground_at(2.0, 1.05).status, GroundStatus::kNotTraversable);  // foot, beside
+  EXPECT_NEAR(z_at(g, 2.0, 1.05), 0.0, 1e-6);
+  EXPECT_EQ(g.ground_at(3.05, 0.0).status, GroundStatus::kNotTraversable);  // the far end
+  EXPECT_EQ(g.ground_at(2.0, 1.25).status, GroundStatus::kTraversable);  // a cell further out
+  params.mark_drop_offs = false;
+  const ElevationGrid open = build_elevation(*tree, params);
+  EXPECT_EQ(open.ground_at(2.0, 0.95).status, GroundStatus::kTraversable);
+  EXPECT_EQ(open.ground_at(2.0, 1.05).status, GroundStatus::kTraversable);
+}
+
 TEST(ElevationBuilder, ObstaclesMarkOccupancyWithoutChangingElevation) {
   const auto tree = tree_with([](octomap::OcTree& t) {
     add_box(t, {-3.0, -3.0, -0.2}, {3.0, 3.0, 0.0});
@@ -259,6 +288,7 @@ TEST(PointClouds, PcdLoadsAndBadCloudsAreErrors) {
 // map. Occupied-cell F1 over the whole map stays below the 0.8 bar because the
 // paper's map draws what its mesh lacks: 1-3 cell lines along the map's own
 // borders, three trees and a patch (bench/reports/2026-12-13-maps-vs-paper/).
+// Ramp sides and ledges both maps mark (`mark_drop_offs`).
 // Leaving the 3-cell border frame out, the bar holds.
 TEST(PaperWorld, BuildsCloseToThePapersMap) {
   const fs::path dae = fs::path(INCLINE_SHARED_DATA_DIR) / "worlds/simple_uneven_house.dae";
@@ -276,11 +306,11 @@ TEST(PaperWorld, BuildsCloseToThePapersMap) {
   EXPECT_LE(c.elevation_diff_p95_m, 0.15);
   EXPECT_GE(c.traversable_iou, 0.90);
   EXPECT_GE(c.occupied_precision, 0.95);
-  EXPECT_GE(c.occupied_f1, 0.70);  // measured 0.727 (see above)
+  EXPECT_GE(c.occupied_f1, 0.75);  // measured 0.765 (see above)
   CompareOptions frame;
   frame.reference_border_cells = 3;
   const MapComparison inner = compare_maps(built, reference, frame);
-  EXPECT_GE(inner.occupied_f1, 0.80);  // measured 0.847
+  EXPECT_GE(inner.occupied_f1, 0.85);  // measured 0.887
   EXPECT_GE(inner.occupied_precision, 0.95);
 }
 

@@ -45,6 +45,10 @@ struct ElevationBuildParams {
   /// within a step: sparse real scans leave such one-cell holes in floors.
   /// The hole gets the mean of the two grounds.
   bool bridge_gaps{true};
+  /// Mark as obstacles the cells beside known ground more than `step_m`
+  /// higher or lower: the sides of a ramp, a ledge, a raised floor's rim,
+  /// which a robot cannot drive across (the paper's maps mark them so).
+  bool mark_drop_offs{true};
 };
 
 /// The highest point that fell in each voxel: places the ground inside its
