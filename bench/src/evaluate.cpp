@@ -1,5 +1,6 @@
 #include "incline/eval/evaluate.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -12,6 +13,9 @@
 #include "incline/mapping/localizer_config.hpp"
 #include "incline/mapping/world.hpp"
 #include "incline/raycast/caster.hpp"
+#ifdef INCLINE_HAVE_EMBREE
+#include "incline/raycast/mesh_caster.hpp"
+#endif
 
 namespace incline::eval {
 namespace {
@@ -229,8 +233,23 @@ json map_info_json(const mapping::MapInfo& info) {
   return j;
 }
 
+std::vector<std::string> evaluate_backends() {
+  std::vector<std::string> backends = raycast::caster_backends();
+#ifdef INCLINE_HAVE_EMBREE
+  backends.emplace_back("mesh");
+#endif
+  return backends;
+}
+
 json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outcome* kept) {
   const auto t0 = Clock::now();
+  const std::vector<std::string> backends = evaluate_backends();
+  if (std::find(backends.begin(), backends.end(), o.backend) == backends.end()) {
+    std::string known;
+    for (const std::string& b : backends) known += (known.empty() ? "" : ", ") + b;
+    throw std::invalid_argument("backend: unknown backend '" + o.backend + "' (known: " + known +
+                                ")");
+  }
   const TriangleMesh world = load_world(o.world);
   const Route route =
       o.waypoints.empty() ? load_route(o.route) : route_from_points(o.waypoints, o.route);
@@ -258,8 +277,21 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   params.init_pose =
       Pose3::from_xyz_rpy(start.x() + o.init_offset[0], start.y() + o.init_offset[1], start.z(),
                           r0.roll_rad, r0.pitch_rad, r0.yaw_rad + o.init_offset[2]);
-  Outcome r =
-      localize_and_score(sim.run(), sim, map, params, o.backend, o.settle_s, callbacks.progress);
+  Outcome r;
+  if (o.backend == "mesh") {
+    // The oracle: the filter casts against the world's exact geometry, as
+    // the simulator does; what is left of the error is the filter's own.
+#ifdef INCLINE_HAVE_EMBREE
+    const raycast::MeshCaster exact(world, params.threads);
+    r.replay = replay(sim.run(), sim, exact, map.grid, params, callbacks.progress);
+    r.metrics = score(r.replay, sim.run().ground_truth, o.settle_s);
+    r.scored = true;
+#else
+    throw std::invalid_argument("backend mesh needs incline built with Embree");
+#endif
+  } else {
+    r = localize_and_score(sim.run(), sim, map, params, o.backend, o.settle_s, callbacks.progress);
+  }
   json j{{"world", o.world},
          {"route", o.route},
          {"map", o.map},

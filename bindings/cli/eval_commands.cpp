@@ -175,8 +175,9 @@ void add_eval_options(CLI::App* cmd, EvalOptions& o) {
       ->capture_default_str();
   cmd->add_option("--map-resolution", o.map_resolution_m, "voxel size of the auto map, m")
       ->capture_default_str();
-  cmd->add_option("--backend", o.backend, "embree or octomap")
-      ->check(CLI::IsMember(raycast::caster_backends()))
+  cmd->add_option("--backend", o.backend,
+                  "embree or octomap (the map), or mesh (the world itself: the oracle)")
+      ->check(CLI::IsMember(eval::evaluate_backends()))
       ->capture_default_str();
   cmd->add_option("--init-offset", o.init_offset, "DX,DY,DYAW of the initial estimate")
       ->delimiter(',')

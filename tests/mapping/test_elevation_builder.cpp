@@ -68,15 +68,15 @@ TEST(ElevationBuilder, DropOffsAreObstaclesAndRampsAreNot) {
   ElevationBuildParams params;
   params.seed_x_m = -2.0;
   const ElevationGrid g = build_elevation(*tree, params);
-  EXPECT_EQ(g.ground_at(2.0, 0.0).status, GroundStatus::kTraversable);  // the platform
-  EXPECT_EQ(g.ground_at(0.45, 0.0).status, GroundStatus::kTraversable);  // the ramp
-  EXPECT_EQ(g.ground_at(-0.5, 0.0).status, GroundStatus::kTraversable);  // its foot
+  EXPECT_EQ(g.ground_at(2.0, 0.0).status, GroundStatus::kTraversable);      // the platform
+  EXPECT_EQ(g.ground_at(0.45, 0.0).status, GroundStatus::kTraversable);     // the ramp
+  EXPECT_EQ(g.ground_at(-0.5, 0.0).status, GroundStatus::kTraversable);     // its foot
   EXPECT_EQ(g.ground_at(2.0, 0.95).status, GroundStatus::kNotTraversable);  // rim, on top
   EXPECT_NEAR(z_at(g, 2.0, 0.95), 0.4, 1e-6);
   EXPECT_EQ(g.ground_at(2.0, 1.05).status, GroundStatus::kNotTraversable);  // foot, beside
   EXPECT_NEAR(z_at(g, 2.0, 1.05), 0.0, 1e-6);
   EXPECT_EQ(g.ground_at(3.05, 0.0).status, GroundStatus::kNotTraversable);  // the far end
-  EXPECT_EQ(g.ground_at(2.0, 1.25).status, GroundStatus::kTraversable);  // a cell further out
+  EXPECT_EQ(g.ground_at(2.0, 1.25).status, GroundStatus::kTraversable);     // a cell further out
   params.mark_drop_offs = false;
   const ElevationGrid open = build_elevation(*tree, params);
   EXPECT_EQ(open.ground_at(2.0, 0.95).status, GroundStatus::kTraversable);

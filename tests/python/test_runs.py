@@ -167,11 +167,21 @@ def test_evaluate_matches_the_cli_and_reports_progress(yard, tmp_path):
     assert as_array["translation_mean_m"] == got["translation_mean_m"]
 
 
+def test_evaluate_with_the_mesh_oracle(yard):
+    # The filter casts against the world's triangles: the same pipeline, no map error.
+    got = incline.evaluate(world=yard[0], route=yard[1], sensors="2d", seed=5,
+                           map_resolution=0.2, backend="mesh")
+    assert got["backend"] == "mesh" and got["replay"]["corrections"] > 50
+    assert got["translation_mean_m"] < 0.2
+
+
 def test_evaluate_errors(yard, tmp_path):
     with pytest.raises(ValueError, match="sensors: unknown sensor 'sonar'"):
         incline.evaluate(world=yard[0], route=yard[1], sensors="sonar")
     with pytest.raises(FileNotFoundError, match="world"):
         incline.evaluate(world=tmp_path / "none.obj", route=yard[1])
+    with pytest.raises(ValueError, match="unknown backend 'optix'"):
+        incline.evaluate(world=yard[0], route=yard[1], sensors="2d", backend="optix")
     with pytest.raises(ValueError, match="init_offset"):
         incline.evaluate(world=yard[0], route=yard[1], init_offset=(0.1, 0.2))
     with pytest.raises(ValueError, match="route"):

@@ -94,6 +94,9 @@ struct EvaluateOptions {
   std::string map{"auto"};  ///< auto: built from the world; else a map YAML
   double map_resolution_m{0.1};
   std::string sensors{"2d,3d"};
+  /// embree or octomap (casting against the map), or mesh: the oracle that
+  /// casts against the world's exact triangles, as the simulator does, so
+  /// the error left is the filter's own and not the map's.
   std::string backend{"embree"};
   /// DX, DY (m), DYAW (rad) of the initial estimate from the true start:
   /// 0.3 m diagonally and 0.1 rad, the paper's offset.
@@ -104,6 +107,9 @@ struct EvaluateOptions {
   double settle_s{5.0};
   std::string plots;  ///< folder for the outputs and summary.json; empty: none
 };
+
+/// The backends `evaluate` takes: the map casters' and "mesh".
+std::vector<std::string> evaluate_backends();
 
 /// Progress reports of a long evaluation.
 struct EvaluateCallbacks {
