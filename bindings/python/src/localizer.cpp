@@ -1,5 +1,7 @@
 // incline.Localizer: the 6-DoF filter driven step by step from Python.
 
+#include <mutex>
+
 #include <octomap/OcTree.h>
 
 #include "convert.hpp"
@@ -11,10 +13,13 @@ namespace incline::python {
 namespace {
 
 /// The filter with the caster it corrects through and the map both read.
+/// The filter is fed from one thread at a time: calls that release the GIL
+/// take `busy` first, so Python threads sharing a localizer queue up.
 struct LocalizerHandle {
   MapPtr map;
   std::unique_ptr<raycast::OctreeRayCaster> caster;
   std::unique_ptr<Localizer> filter;
+  std::mutex busy;
 };
 
 /// `config`: None (defaults), a YAML/JSON text from the Python layer
@@ -89,7 +94,9 @@ void bind_localizer(py::module_& m) {
       .def(
           "reset",
           [](LocalizerHandle& h, const py::object& pose) {
-            h.filter->reset(pose_from(pose, "pose"));
+            const Pose3 p = pose_from(pose, "pose");
+            const std::lock_guard<std::mutex> lock(h.busy);
+            h.filter->reset(p);
           },
           py::arg("pose"))
       .def(
@@ -97,14 +104,17 @@ void bind_localizer(py::module_& m) {
           [](LocalizerHandle& h, double t, const py::object& pose) {
             const Odometry odometry{finite(t, "t"), pose_from(pose, "pose")};
             py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> lock(h.busy);
             return h.filter->add_odometry(odometry);
           },
           py::arg("t"), py::arg("pose"))
       .def(
           "add_inclination",
           [](LocalizerHandle& h, double t, double roll, double pitch) {
-            return h.filter->add_inclination(
-                {finite(t, "t"), finite(roll, "roll"), finite(pitch, "pitch")});
+            const Inclination inclination{finite(t, "t"), finite(roll, "roll"),
+                                          finite(pitch, "pitch")};
+            const std::lock_guard<std::mutex> lock(h.busy);
+            return h.filter->add_inclination(inclination);
           },
           py::arg("t"), py::arg("roll"), py::arg("pitch"))
       .def(
@@ -123,6 +133,7 @@ void bind_localizer(py::module_& m) {
             scan.ranges_m.assign(r.data(), r.data() + r.size());
             const Pose3 extrinsic = sensor_pose(base_to_sensor);
             py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> lock(h.busy);
             return h.filter->add_scan(scan, extrinsic);
           },
           py::arg("t"), py::arg("sensor"), py::arg("ranges"), py::arg("angle_min"),
@@ -138,12 +149,17 @@ void bind_localizer(py::module_& m) {
             cloud.points = points_copy(points, "points");
             const Pose3 extrinsic = sensor_pose(base_to_sensor);
             py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> lock(h.busy);
             return h.filter->add_cloud(cloud, extrinsic);
           },
           py::arg("t"), py::arg("sensor"), py::arg("points"), py::arg("base_to_sensor"))
       .def("estimate",
-           [](const LocalizerHandle& h) {
-             const PoseEstimate e = h.filter->estimate();
+           [](LocalizerHandle& h) {
+             PoseEstimate e;
+             {
+               const std::lock_guard<std::mutex> lock(h.busy);
+               e = h.filter->estimate();
+             }
              py::array_t<double> cov({6, 6});
              auto c = cov.mutable_unchecked<2>();
              for (int r = 0; r < 6; ++r) {
@@ -152,7 +168,8 @@ void bind_localizer(py::module_& m) {
              return py::make_tuple(matrix_of(e.pose), cov, e.quality);
            })
       .def("particles",
-           [](const LocalizerHandle& h) {
+           [](LocalizerHandle& h) {
+             const std::lock_guard<std::mutex> lock(h.busy);
              const ParticleSet& p = h.filter->particles();
              const auto n = static_cast<py::ssize_t>(p.size());
              py::array_t<double> poses({n, py::ssize_t{6}});

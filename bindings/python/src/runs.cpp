@@ -183,17 +183,24 @@ py::object scan(const RunHandle& h, std::size_t i) {
     throw py::index_error("scan " + std::to_string(i) + " of a run with " +
                           std::to_string(h.run.scans.size()) + " scans");
   }
+  // Scans added from Python are read with the GIL held (another thread may
+  // be adding more); only reading a file or simulating releases it.
+  const bool in_memory = h.lasers.count(i) != 0 || h.clouds.count(i) != 0;
   const HandleScans scans(h);
   if (h.run.sensors[h.run.scans[i].sensor].type == SourceParams::Type::kLaser) {
     Scan2D s;
-    {
+    if (in_memory) {
+      s = scans.laser(i);
+    } else {
       py::gil_scoped_release release;
       s = scans.laser(i);
     }
     return py::array_t<float>(static_cast<py::ssize_t>(s.ranges_m.size()), s.ranges_m.data());
   }
   PointCloud c;
-  {
+  if (in_memory) {
+    c = scans.cloud(i);
+  } else {
     py::gil_scoped_release release;
     c = scans.cloud(i);
   }
@@ -313,6 +320,7 @@ A run in incline's run format: sensors, odometry, IMU, optional ground truth,
 and scans (see bench/include/incline/eval/run.hpp). Read one with Run.read,
 make one with simulate(), or fill an empty Run() from your robot and write it.
 Pose tables are (N, 8) float64 arrays of t, x, y, z, qx, qy, qz, qw.
+Do not change a Run from one thread while another writes or replays it.
 )doc")
       .def(py::init([] { return std::make_shared<RunHandle>(); }))
       .def_static("read", &read, py::arg("path"), "Reads a run folder (RunError names file:line).")
