@@ -70,9 +70,11 @@ def test_a_run_built_in_python_round_trips(tmp_path):
     run.imu = np.stack([t, 0.01 * t, -0.02 * t], 1)
     run.add_scan(0.1, "front", [1.0, 2.0, np.nan, np.inf, 5.0])
     run.add_scan(0.2, "top", np.array([[1, 2, 3], [4, 5, 6]], np.float32))
+    run.add_scan(0.4, "top", np.zeros((0, 3)))  # an empty cloud is a scan too
     run.write(tmp_path / "run")
     back = incline.Run.read(tmp_path / "run")
-    assert back.world == "my robot" and len(back) == 2
+    assert back.world == "my robot" and len(back) == 3
+    assert back.scan(2).shape == (0, 3)
     assert back.sensors[0]["base_to_sensor"][0, 3] == pytest.approx(0.2)
     assert back.sensors[1]["rate_hz"] == pytest.approx(5.0)
     ranges = back.scan(0)

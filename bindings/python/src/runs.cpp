@@ -187,25 +187,19 @@ py::object scan(const RunHandle& h, std::size_t i) {
   // be adding more); only reading a file or simulating releases it.
   const bool in_memory = h.lasers.count(i) != 0 || h.clouds.count(i) != 0;
   const HandleScans scans(h);
+  auto read = [in_memory](const auto& get) {
+    if (in_memory) return get();
+    py::gil_scoped_release release;
+    return get();
+  };
   if (h.run.sensors[h.run.scans[i].sensor].type == SourceParams::Type::kLaser) {
-    Scan2D s;
-    if (in_memory) {
-      s = scans.laser(i);
-    } else {
-      py::gil_scoped_release release;
-      s = scans.laser(i);
-    }
+    const Scan2D s = read([&] { return scans.laser(i); });
     return py::array_t<float>(static_cast<py::ssize_t>(s.ranges_m.size()), s.ranges_m.data());
   }
-  PointCloud c;
-  if (in_memory) {
-    c = scans.cloud(i);
-  } else {
-    py::gil_scoped_release release;
-    c = scans.cloud(i);
-  }
+  const PointCloud c = read([&] { return scans.cloud(i); });
   py::array_t<float> out({static_cast<py::ssize_t>(c.points.size()), py::ssize_t{3}});
-  std::copy_n(c.points.data()->data(), 3 * c.points.size(), out.mutable_data());
+  std::copy_n(reinterpret_cast<const float*>(c.points.data()), 3 * c.points.size(),
+              out.mutable_data());
   return out;
 }
 
