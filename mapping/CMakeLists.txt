@@ -10,7 +10,8 @@ incline_add_module(mapping
   src/canvas.cpp
   src/pcd_source.cpp
   src/localizer_config.cpp
-  src/world.cpp)
+  src/world.cpp
+  src/ground_surface.cpp)
 target_link_libraries(incline_mapping PUBLIC incline::core incline::octomap PRIVATE yaml-cpp assimp::assimp PNG::PNG ${PCL_LIBRARIES})
 # PCL's headers stay inside pcd_source.cpp. Its include list holds
 # /usr/include itself, which must not become a -I (it breaks #include_next).

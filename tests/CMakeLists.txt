@@ -25,9 +25,11 @@ incline_add_test(test_raycast
   raycast/test_conformance.cpp
   raycast/test_voxel_grid.cpp
   raycast/test_agreement.cpp
-  raycast/test_workload.cpp)
+  raycast/test_workload.cpp
+  raycast/test_surface.cpp)
 incline_add_test(test_mapping mapping/test_octree_io.cpp mapping/test_map.cpp
-  mapping/test_elevation_builder.cpp mapping/test_localizer_config.cpp)
+  mapping/test_elevation_builder.cpp mapping/test_localizer_config.cpp
+  mapping/test_ground_surface.cpp)
 incline_add_test(test_shared_maps raycast/test_shared_maps.cpp)
 if(INCLINE_WITH_EMBREE)  # the simulator casts with Embree
   incline_add_test(test_eval eval/test_run.cpp eval/test_simulator.cpp eval/test_evaluate.cpp)

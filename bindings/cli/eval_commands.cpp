@@ -176,7 +176,8 @@ void add_eval_options(CLI::App* cmd, EvalOptions& o) {
   cmd->add_option("--map-resolution", o.map_resolution_m, "voxel size of the auto map, m")
       ->capture_default_str();
   cmd->add_option("--backend", o.backend,
-                  "embree or octomap (the map), or mesh (the world itself: the oracle)")
+                  "embree or octomap (the map's voxels), terrain (Embree, ground from the "
+                  "elevation grid), or mesh (the world itself: the oracle)")
       ->check(CLI::IsMember(eval::evaluate_backends()))
       ->capture_default_str();
   cmd->add_option("--init-offset", o.init_offset, "DX,DY,DYAW of the initial estimate")
@@ -202,8 +203,8 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   loc->add_option("--map", o.map, "map YAML")->required();
   loc->add_option("--run", o.run, "run folder")->required();
   loc->add_option("--config", o.config, "localizer YAML (default: built-in defaults)");
-  loc->add_option("--backend", o.run_backend, "embree or octomap (default: the config's)")
-      ->check(CLI::IsMember(raycast::caster_backends()));
+  loc->add_option("--backend", o.run_backend, "embree, octomap or terrain (default: the config's)")
+      ->check(CLI::IsMember(eval::map_backends()));
   loc->add_option("--out", o.out, "folder for trajectory.tum, steps.csv, summary.json");
   loc->add_option("--json", o.json_out, "write the summary as JSON to this file");
   loc->add_flag("--quiet", o.quiet, "no progress bar");

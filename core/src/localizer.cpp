@@ -59,6 +59,8 @@ void LocalizerParams::validate() const {
         std::pair{"translation_noise", motion.translation_noise},
         std::pair{"rotation_noise", motion.rotation_noise},
         std::pair{"heading_noise_per_m", motion.heading_noise_per_m},
+        std::pair{"odom_scale_error", motion.odom_scale_error},
+        std::pair{"odom_scale_walk", motion.odom_scale_walk},
         std::pair{"reseed_noise_xy", reseed.noise_xy_m},
         std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad}}) {
     require(std::isfinite(v) && v >= 0.0, key, "must be a finite number >= 0");
@@ -136,6 +138,7 @@ void Localizer::reset(const Pose3& pose) {
                             rpy.pitch_rad, rpy.yaw_rad + params_.init_error_yaw * rng.normal());
     settle(p);
     particles_.poses[i] = p;
+    particles_.odom_scales[i] = 1.0 + params_.motion.odom_scale_error * rng.normal();
   }
   particles_.set_uniform_weights();
   times_ = PhaseTimes{};
@@ -195,7 +198,8 @@ void Localizer::predict_to_latest() {
   const std::uint64_t event = predict_events_++;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     Rng rng(params_.seed, (0x3ULL << 60U) ^ (event << 24U) ^ i);
-    Pose3 p = sample_motion(particles_.poses[i], delta, params_.motion, rng);
+    Pose3 p =
+        sample_motion(particles_.poses[i], delta, params_.motion, rng, &particles_.odom_scales[i]);
     settle(p);
     particles_.poses[i] = p;
   }

@@ -23,6 +23,11 @@ Pose3 jittered(const Pose3& pose, const ReseedParams& params, Rng& rng) {
                              rpy.pitch_rad, rpy.yaw_rad + params.noise_yaw_rad * rng.normal());
 }
 
+/// Particle `i`'s odometry scale (1 for sets built without scales).
+double scale_of(const ParticleSet& p, std::size_t i) {
+  return i < p.odom_scales.size() ? p.odom_scales[i] : 1.0;
+}
+
 /// Indices of the particles sorted by weight, heaviest first; ties by index.
 std::vector<std::size_t> by_weight(const ParticleSet& p) {
   std::vector<std::size_t> order(p.size());
@@ -42,7 +47,10 @@ void reseed(const ParticleSet& in, ParticleSet& out, std::size_t count, const Re
   const std::size_t kept = std::min(count - losers, in.size());
   const std::size_t winners =
       std::clamp<std::size_t>(frac(params.percentage_winners), 1, in.size());
-  for (std::size_t i = 0; i < kept; ++i) out.poses.push_back(in.poses[order[i]]);
+  for (std::size_t i = 0; i < kept; ++i) {
+    out.poses.push_back(in.poses[order[i]]);
+    out.odom_scales.push_back(scale_of(in, order[i]));
+  }
   const double index_std = static_cast<double>(winners) / 2.0;
   for (std::size_t i = out.size(); i < count; ++i) {
     Rng rng(seed, stream(event, i));
@@ -50,6 +58,7 @@ void reseed(const ParticleSet& in, ParticleSet& out, std::size_t count, const Re
     const auto k =
         std::min(winners - 1, static_cast<std::size_t>(std::abs(rng.normal()) * index_std));
     out.poses.push_back(jittered(in.poses[order[k]], params, rng));
+    out.odom_scales.push_back(scale_of(in, order[k]));
   }
 }
 
@@ -69,6 +78,7 @@ void low_variance(const ParticleSet& in, ParticleSet& out, std::size_t count,
     } else {
       out.poses.push_back(in.poses[src]);
     }
+    out.odom_scales.push_back(scale_of(in, src));
     last_src = src;
     target += step;
   }
@@ -91,6 +101,7 @@ void renew(ParticleSet& particles, std::size_t count, const ReseedParams& params
   if (particles.size() == 0 || count == 0) return;
   ParticleSet next;
   next.poses.reserve(count);
+  next.odom_scales.reserve(count);
   if (params.method == ReseedParams::Method::kReseed) {
     reseed(particles, next, count, params, seed, event);
   } else {

@@ -134,6 +134,8 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
       num(lp.motion.translation_noise, "translation_noise"),
       num(lp.motion.rotation_noise, "rotation_noise"),
       num(lp.motion.heading_noise_per_m, "heading_noise_per_m"),
+      num(lp.motion.odom_scale_error, "odom_scale_error"),
+      num(lp.motion.odom_scale_walk, "odom_scale_walk"),
       num(lp.terrain.slope_half_baseline_m, "slope_half_baseline"),
       num(lp.beam_model.likelihood_floor, "likelihood_floor"),
       num(lp.beam_model.hit_threshold_sigmas, "hit_threshold_sigmas"),
@@ -254,6 +256,8 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   kv("translation_noise", p.motion.translation_noise);
   kv("rotation_noise", p.motion.rotation_noise);
   kv("heading_noise_per_m", p.motion.heading_noise_per_m);
+  kv("odom_scale_error", p.motion.odom_scale_error);
+  kv("odom_scale_walk", p.motion.odom_scale_walk);
   kv("slope_half_baseline", p.terrain.slope_half_baseline_m);
   out << YAML::Key << "planar" << YAML::Value << p.terrain.planar;
   kv("likelihood_floor", p.beam_model.likelihood_floor);

@@ -124,11 +124,14 @@ struct EmbreeCaster::Impl {
   KeyFrame frame;
   std::vector<detail::FaceQuad> quads;  // kMergedQuads, kUnitQuads
   std::vector<LeafBox> boxes;           // kLeafBoxes
+  TriangleMesh surface;                 // extra triangles traced with the voxels
+  unsigned voxel_geom{RTC_INVALID_GEOMETRY_ID};
   RTCDevice device{nullptr};
   RTCScene scene{nullptr};
   std::atomic<long long> embree_bytes{0};  // what Embree holds, from its memory monitor
   mutable tbb::task_arena arena;
   int packet_width;
+  double face_inset;  // CasterParams::face_inset_voxels
   double inv_resolution;
   float res_f;  // the resolution, rounded up to a float
   BuildInfo info;
@@ -138,6 +141,7 @@ struct EmbreeCaster::Impl {
         frame(grid.frame()),
         arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic),
         packet_width(params.packet_width),
+        face_inset(params.face_inset_voxels),
         inv_resolution(1.0 / frame.resolution),
         res_f(std::nextafter(static_cast<float>(frame.resolution),
                              std::numeric_limits<float>::infinity())) {}
@@ -172,7 +176,7 @@ struct EmbreeCaster::Impl {
       rtcSetGeometryBoundsFunction(geom, &leaf_box_bounds, nullptr);
       rtcSetGeometryIntersectFunction(geom, &leaf_box_intersect);
       rtcCommitGeometry(geom);
-      rtcAttachGeometry(scene, geom);
+      voxel_geom = rtcAttachGeometry(scene, geom);
       rtcReleaseGeometry(geom);
     }
     if (!quads.empty()) {
@@ -191,7 +195,8 @@ struct EmbreeCaster::Impl {
         const int a = f.axis;
         const int ua = (a + 1) % 3;
         const int wa = (a + 2) % 3;
-        const auto plane = static_cast<float>(frame.lower(f.layer + (f.sign > 0 ? 1 : 0)));
+        const auto plane = static_cast<float>(frame.lower(f.layer + (f.sign > 0 ? 1 : 0)) -
+                                              f.sign * face_inset * frame.resolution);
         const auto u_lo = static_cast<float>(frame.lower(f.u0));
         const auto u_hi = static_cast<float>(frame.lower(f.u1 + 1));
         const auto w_lo = static_cast<float>(frame.lower(f.w0));
@@ -207,13 +212,58 @@ struct EmbreeCaster::Impl {
         }
       }
       rtcCommitGeometry(geom);
-      rtcAttachGeometry(scene, geom);
+      voxel_geom = rtcAttachGeometry(scene, geom);
       rtcReleaseGeometry(geom);
     }
+    if (!surface.triangles.empty()) attach_surface();
     arena.execute([&] { rtcCommitScene(scene); });
     if (const RTCError e = rtcGetDeviceError(device); e != RTC_ERROR_NONE) {
       throw std::runtime_error("embree: scene build failed: " + embree_error_text(e));
     }
+  }
+
+  void attach_surface() {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), surface.vertices.size()));
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), surface.triangles.size()));
+    if (vertices == nullptr || indices == nullptr) {
+      rtcReleaseGeometry(geom);
+      throw std::runtime_error("embree: cannot allocate the surface buffers: " +
+                               embree_error_text(rtcGetDeviceError(device)));
+    }
+    for (std::size_t v = 0; v < surface.vertices.size(); ++v) {
+      for (int j = 0; j < 3; ++j)
+        vertices[3 * v + static_cast<std::size_t>(j)] = surface.vertices[v][j];
+    }
+    for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+      for (int j = 0; j < 3; ++j) {
+        indices[3 * t + static_cast<std::size_t>(j)] = surface.triangles[t][j];
+      }
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+  }
+
+  /// Turns Embree's hit on primitive `prim` of geometry `geom` into a
+  /// result: dispatches to the voxel resolution or, for a surface triangle,
+  /// the hit point itself.
+  void resolve_hit(const Ray& ray, const Eigen::Vector3f& dir, unsigned geom, unsigned prim,
+                   float tfar, RayResult& out) const {
+    if (geom == voxel_geom && face_inset == 0.0) return resolve(ray, dir, prim, tfar, out);
+    // A surface triangle or an inset face: the range is Embree's distance,
+    // the "voxel" the one the hit point lies in, the max-range rule on the
+    // range.
+    if (!(tfar <= ray.max_range_m)) return detail::set_no_hit(out, ray.max_range_m);
+    const Eigen::Vector3d hit = (ray.origin + tfar * dir).cast<double>();
+    VoxelKey key;
+    out.status = RayStatus::kHit;
+    out.range_m = tfar;
+    out.voxel_centre = frame.key_of(hit, key) ? frame.centre(key).cast<float>() : hit.cast<float>();
   }
 
   /// Turns Embree's hit on primitive `prim` (a quad or a leaf box) into a
@@ -399,7 +449,7 @@ struct EmbreeCaster::Impl {
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         detail::set_no_hit(results[i], rays[i].max_range_m);
       } else {
-        resolve(rays[i], dir, rh.hit.primID, rh.ray.tfar, results[i]);
+        resolve_hit(rays[i], dir, rh.hit.geomID, rh.hit.primID, rh.ray.tfar, results[i]);
       }
     }
   }
@@ -445,7 +495,8 @@ struct EmbreeCaster::Impl {
         if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) {
           detail::set_no_hit(results[i], rays[i].max_range_m);
         } else {
-          resolve(rays[i], dirs[l], rh.hit.primID[l], rh.ray.tfar[l], results[i]);
+          resolve_hit(rays[i], dirs[l], rh.hit.geomID[l], rh.hit.primID[l], rh.ray.tfar[l],
+                      results[i]);
         }
       }
     }
@@ -466,7 +517,25 @@ struct EmbreeCaster::Impl {
   }
 };
 
-EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& params) {
+EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& params)
+    : EmbreeCaster(tree, TriangleMesh{}, params) {}
+
+EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, TriangleMesh surface,
+                           const CasterParams& params) {
+  for (const auto& t : surface.triangles) {
+    if (t.maxCoeff() >= surface.vertices.size()) {
+      throw std::invalid_argument("embree: a surface triangle indexes past the vertices");
+    }
+  }
+  for (const Eigen::Vector3f& v : surface.vertices) {
+    if (!v.allFinite()) throw std::invalid_argument("embree: a surface vertex is not finite");
+  }
+  if (!(params.face_inset_voxels >= 0.0 && params.face_inset_voxels <= 0.5)) {
+    throw std::invalid_argument("embree: face_inset_voxels must be in [0, 0.5]");
+  }
+  if (params.face_inset_voxels != 0.0 && params.geometry == CasterParams::Geometry::kLeafBoxes) {
+    throw std::invalid_argument("embree: face_inset_voxels needs quads, not leaf boxes");
+  }
   if (params.packet_width != 1 && params.packet_width != 4 && params.packet_width != 8 &&
       params.packet_width != 16) {
     throw std::invalid_argument("embree: packet_width must be 1, 4, 8 or 16 (got " +
@@ -479,7 +548,7 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
     case CasterParams::Geometry::kAuto: {
       impl_->quads = detail::exposed_faces(impl_->grid, /*merge=*/true);
       const std::size_t leaves = impl_->grid.occupied_leaves();
-      if (2 * impl_->quads.size() > 3 * leaves) {
+      if (2 * impl_->quads.size() > 3 * leaves && params.face_inset_voxels == 0.0) {
         impl_->quads = {};
         impl_->boxes = leaf_boxes(tree, impl_->frame);
         info.representation = "leaf-boxes";
@@ -501,9 +570,12 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& para
       info.representation = "leaf-boxes";
       break;
   }
+  if (!surface.triangles.empty()) info.representation += "+surface";
+  const std::size_t surface_triangles = surface.triangles.size();
+  impl_->surface = std::move(surface);
   impl_->build(params.robust, params.high_quality_bvh);
   info.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  info.primitives = impl_->quads.size() + impl_->boxes.size();
+  info.primitives = impl_->quads.size() + impl_->boxes.size() + surface_triangles;
   info.memory_bytes = static_cast<std::size_t>(std::max(0LL, impl_->embree_bytes.load())) +
                       impl_->quads.capacity() * sizeof(detail::FaceQuad) +
                       impl_->boxes.capacity() * sizeof(LeafBox) + impl_->grid.memory_bytes();

@@ -108,5 +108,30 @@ TEST(MotionModel, SpreadMatchesItsParameters) {
   EXPECT_NEAR(rms(yaw), 0.02, 0.02 * 0.03);
 }
 
+// A particle's odometry scale multiplies the step, and walks by
+// odom_scale_walk * sqrt(distance) per step.
+TEST(MotionModel, OdometryScaleStretchesTheStepAndWalks) {
+  MotionParams quiet;
+  quiet.translation_noise = quiet.rotation_noise = quiet.heading_noise_per_m = 0.0;
+  Rng rng(1);
+  double scale = 1.1;
+  const Pose3 after =
+      sample_motion(Pose3(), Pose3::from_xyz_rpy(2, 0, 0, 0, 0, 0), quiet, rng, &scale);
+  EXPECT_NEAR(after.x(), 2.2, 1e-12);
+  EXPECT_EQ(scale, 1.1);  // no walk asked for
+  quiet.odom_scale_walk = 0.01;
+  std::vector<double> change;
+  for (int i = 0; i < 20000; ++i) {
+    Rng r(5, static_cast<std::uint64_t>(i));
+    double s = 1.0;
+    (void)sample_motion(Pose3(), Pose3::from_xyz_rpy(4, 0, 0, 0, 0, 0), quiet, r, &s);
+    change.push_back(s - 1.0);
+  }
+  double ss = 0;
+  for (double c : change) ss += c * c;
+  EXPECT_NEAR(std::sqrt(ss / static_cast<double>(change.size())), 0.02,
+              0.02 * 0.03);  // 0.01 sqrt(4)
+}
+
 }  // namespace
 }  // namespace incline

@@ -112,5 +112,23 @@ TEST(Estimate, WeightedMeanCircularYawAndCovariance) {
   EXPECT_TRUE(e.covariance.isApprox(e.covariance.transpose()));
 }
 
+// Renewal carries each particle's odometry scale with it: a copy of x = 99
+// has x = 99's scale, under both methods.
+TEST(Resampling, RenewalKeepsEachParticlesOdometryScale) {
+  for (const auto method : {ReseedParams::Method::kReseed, ReseedParams::Method::kLowVariance}) {
+    ParticleSet p = ramp_of_weights(100);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.odom_scales[i] = 1.0 + 0.001 * static_cast<double>(i);
+    ReseedParams params;
+    params.method = method;
+    renew(p, 80, params, 3, 0);
+    ASSERT_EQ(p.odom_scales.size(), 80U);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double source = std::round(p.poses[i].x());  // jitter is 2 cm
+      EXPECT_DOUBLE_EQ(p.odom_scales[i], 1.0 + 0.001 * source);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace incline

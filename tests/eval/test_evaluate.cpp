@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include "incline/eval/evaluate.hpp"
 #include "incline/eval/replay.hpp"
 #include "incline/eval/simulator.hpp"
 #include "incline/mapping/world.hpp"
 #include "incline/raycast/caster.hpp"
+#include "incline/raycast/mesh_caster.hpp"
 #include "test_eval_world.hpp"
 
 namespace incline::eval {
@@ -34,7 +36,7 @@ TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
       Pose3::from_xyz_rpy(start.x() + 0.21, start.y() + 0.21, 0, 0, 0, start.yaw() + 0.1);
   params.init_error_x = params.init_error_y = 0.3;
   params.init_error_yaw = 0.1;
-  const auto caster = raycast::make_caster(GetParam(), *map.octree);
+  const auto caster = make_map_caster(GetParam(), map, {});
   const Replay r = replay(sim.run(), sim, *caster, map.grid, params);
   const Metrics m = score(r, sim.run().ground_truth, 5.0);
   ASSERT_GT(m.samples, 150U);
@@ -45,8 +47,58 @@ TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
   EXPECT_GT(m.realtime_factor, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(raycast::caster_backends()),
+INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(map_backends()),
                          [](const auto& param_info) { return param_info.param; });
+
+// The terrain caster reads the ramp's slope and the walls closer to the
+// world's own geometry than the voxels do: beams from 0.7 m above the ramp
+// and the yard, all around and 5-25 degrees down, against the mesh's ranges.
+TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
+  const TriangleMesh world = testing::small_world();
+  const mapping::Map map = mapping::build_map_from_mesh(world, 0.1, -6.0, -5.0);
+  const raycast::MeshCaster exact(world);
+  const auto voxels = make_map_caster("embree", map, {});
+  const auto terrain = make_map_caster("terrain", map, {});
+  EXPECT_NE(terrain->build_info().representation.find("+surface"), std::string::npos);
+  std::vector<Ray> rays;
+  for (double x = -8.0; x <= 6.0; x += 0.37) {
+    for (double y = -6.0; y <= 6.0; y += 1.1) {
+      const GroundHeight g = map.grid.ground_at(x, y);
+      if (g.status != GroundStatus::kTraversable) continue;
+      for (int k = 0; k < 36; ++k) {
+        const double az = k * 0.1745;
+        const double el = -(5.0 + 20.0 * (k % 5) / 4.0) * 0.01745;
+        rays.push_back({Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), g.z_m + 0.7F),
+                        Eigen::Vector3f(static_cast<float>(std::cos(az) * std::cos(el)),
+                                        static_cast<float>(std::sin(az) * std::cos(el)),
+                                        static_cast<float>(std::sin(el))),
+                        15.0F});
+      }
+    }
+  }
+  ASSERT_GT(rays.size(), 5000U);
+  std::vector<RayResult> truth(rays.size()), a(rays.size()), b(rays.size());
+  exact.cast(rays, truth);
+  voxels->cast(rays, a);
+  terrain->cast(rays, b);
+  double err_voxels = 0.0;
+  double err_terrain = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (truth[i].status != RayStatus::kHit || a[i].status != RayStatus::kHit ||
+        b[i].status != RayStatus::kHit) {
+      continue;
+    }
+    err_voxels += std::abs(a[i].range_m - truth[i].range_m);
+    err_terrain += std::abs(b[i].range_m - truth[i].range_m);
+    ++n;
+  }
+  ASSERT_GT(n, rays.size() / 2);
+  err_voxels /= static_cast<double>(n);
+  err_terrain /= static_cast<double>(n);
+  EXPECT_LT(err_terrain, 0.5 * err_voxels)
+      << "voxels " << err_voxels << " m, terrain " << err_terrain << " m";
+}
 
 TEST(Metrics, StatsAndWrappedYaw) {
   const ErrorStats s = stats({0.1, 0.2, 0.3, 0.4});

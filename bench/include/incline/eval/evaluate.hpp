@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +24,7 @@
 #include "incline/eval/run.hpp"
 #include "incline/eval/simulator.hpp"
 #include "incline/mapping/map.hpp"
+#include "incline/raycast/caster.hpp"
 
 namespace incline::eval {
 
@@ -61,6 +63,19 @@ struct Outcome {
   Metrics metrics;
   bool scored{false};
 };
+
+/// The ray caster `backend` names over `map`: a `raycast::make_caster`
+/// backend over the map's OctoMap, or "terrain": Embree over the voxels
+/// with the ground of the elevation grid as a smooth surface in place of
+/// its voxel steps (mapping/ground_surface.hpp). Throws for a map without
+/// an OctoMap or an unknown backend.
+/// The backends `make_map_caster` knows: `raycast::caster_backends()` and,
+/// with Embree, "terrain".
+std::vector<std::string> map_backends();
+
+std::unique_ptr<raycast::OctreeRayCaster> make_map_caster(const std::string& backend,
+                                                          const mapping::Map& map,
+                                                          const raycast::CasterParams& params);
 
 /// Replays `run` on `map` with the backend `backend` (empty: the params'),
 /// then scores it, leaving out the first `settle_s` seconds. Throws

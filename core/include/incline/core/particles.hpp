@@ -15,7 +15,11 @@ namespace incline {
 /// and possible hits of the last correction (Algorithm 1).
 struct ParticleSet {
   std::vector<Pose3> poses;
-  std::vector<double> weights;       ///< normalised: they sum to 1
+  std::vector<double> weights;  ///< normalised: they sum to 1
+  /// Each particle's guess of the odometry's distance scale (1 = exact):
+  /// wheel odometry is off by a factor that persists over a run, which a
+  /// random walk alone cannot follow along a corridor the scans do not fix.
+  std::vector<double> odom_scales;
   std::vector<float> hits;           ///< readings that matched, last correction
   std::vector<float> possible_hits;  ///< readings used, last correction
 
@@ -24,6 +28,7 @@ struct ParticleSet {
   void resize(std::size_t n) {
     poses.resize(n);
     weights.resize(n, 0.0);
+    odom_scales.resize(n, 1.0);
     hits.resize(n, 0.0F);
     possible_hits.resize(n, 0.0F);
   }

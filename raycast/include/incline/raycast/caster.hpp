@@ -49,6 +49,14 @@ struct CasterParams {
   bool robust{true};
   /// Embree only: build the BVH at RTC_BUILD_QUALITY_HIGH (slower build).
   bool high_quality_bvh{false};
+  /// Embree quads only: move every exposed face this many voxels into its
+  /// voxel (0.5 = the voxel's mid-plane). A voxel only says that a surface
+  /// lies somewhere inside it; its face is on average half a voxel in front
+  /// of that surface, so walls read short by that much and the filter sits
+  /// away from them. Anything but 0 breaks the exact-voxel contract (the
+  /// range is the distance to the inset face, the voxel the one the hit
+  /// point is in): the "terrain" map caster uses 0.5.
+  double face_inset_voxels{0.0};
   /// OctoMap only: clip each ray's max range to where it leaves the bounding
   /// box of the occupied voxels before calling castRay. Changes no answer
   /// (castRay finds nothing occupied out there) and saves the walk through

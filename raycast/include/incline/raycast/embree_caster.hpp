@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "incline/core/mesh.hpp"
 #include "incline/raycast/caster.hpp"
 
 namespace incline::raycast {
@@ -18,6 +19,15 @@ namespace incline::raycast {
 class EmbreeCaster final : public OctreeRayCaster {
  public:
   explicit EmbreeCaster(const octomap::OcTree& tree, const CasterParams& params = {});
+  /// The same, with `surface`'s triangles traced together with the voxel
+  /// faces: whichever is nearer is hit. A triangle hit reports Embree's
+  /// distance as the range (the max-range rule applies to it) and the voxel
+  /// containing the hit point as its centre. Used to give the ground its
+  /// smooth height from the elevation grid instead of voxel steps
+  /// (mapping::ground_surface); such a caster no longer answers as OctoMap
+  /// does, by design. Throws std::invalid_argument for a triangle indexing
+  /// past the vertices or a non-finite vertex.
+  EmbreeCaster(const octomap::OcTree& tree, TriangleMesh surface, const CasterParams& params = {});
   ~EmbreeCaster() override;
   EmbreeCaster(const EmbreeCaster&) = delete;
   EmbreeCaster& operator=(const EmbreeCaster&) = delete;

@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// The ground as a smooth surface. A voxel map turns a smooth hill into
+/// 0.1 m steps, and a beam meeting a step at a grazing angle reads a range
+/// the real slope does not give (the paper experiment's report measured that
+/// about half of the filter's error is this). The elevation grid already
+/// knows the ground's height to within a voxel, finer than the steps: these
+/// functions hand that surface to the ray caster in place of the voxels it
+/// replaces (`incline evaluate --backend terrain`).
+
+#include <memory>
+
+#include "incline/core/mesh.hpp"
+#include "incline/mapping/map.hpp"
+
+namespace incline::mapping {
+
+/// Which cells the surface covers: traversable cells whose eight neighbours
+/// are all traversable too (at the rim of the ground, beside walls, ledges
+/// and unknown space, the voxels stay).
+[[nodiscard]] std::vector<bool> interior_ground(const ElevationGrid& grid);
+
+/// Triangles through the centres of the traversable cells at their
+/// elevation: two per 2 x 2 block of traversable cells, split along the
+/// flatter diagonal, one where three of the four are; flat blocks of one
+/// height merged into rectangles of two triangles. Map frame.
+[[nodiscard]] TriangleMesh ground_surface(const ElevationGrid& grid);
+
+/// A copy of `tree` without the occupied voxels the surface stands for: in
+/// the columns of interior ground cells (`interior_ground`), every voxel
+/// whose bottom is at or below the cell's elevation. Voxels above the ground
+/// (tables, roofs, walls) stay. The grid and the tree must share the frame.
+[[nodiscard]] std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
+                                                              const ElevationGrid& grid);
+
+}  // namespace incline::mapping

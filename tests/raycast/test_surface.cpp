@@ -1,0 +1,129 @@
+// The Embree caster with extra triangles (the ground's smooth surface) and
+// with faces inset into their voxels: what the "terrain" map caster is made of.
+
+#ifdef INCLINE_HAVE_EMBREE
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "incline/raycast/embree_caster.hpp"
+#include "test_maps.hpp"
+
+namespace incline::raycast {
+namespace {
+
+using incline::testing::empty_tree;
+using incline::testing::tree_with;
+using mapping::add_box;
+using V = Eigen::Vector3f;
+
+/// The plane z = 0.1 x over [-5, 5]^2 as two triangles.
+TriangleMesh tilted_plane() {
+  TriangleMesh m;
+  const auto p = [](float x, float y) { return V(x, y, 0.1F * x); };
+  m.add_quad(p(-5, -5), p(5, -5), p(5, 5), p(-5, 5));
+  return m;
+}
+
+RayResult cast_one(const EmbreeCaster& caster, const Ray& ray) {
+  RayResult r;
+  caster.cast(std::span<const Ray>(&ray, 1), std::span<RayResult>(&r, 1));
+  return r;
+}
+
+TEST(EmbreeSurface, RangeToTheTriangles) {
+  const auto tree = empty_tree();
+  const EmbreeCaster caster(*tree, tilted_plane());
+  const RayResult down = cast_one(caster, {V(0, 0, 1), V(0, 0, -1), 10.0F});
+  ASSERT_EQ(down.status, RayStatus::kHit);
+  EXPECT_NEAR(down.range_m, 1.0F, 1e-5F);
+  // Slanted: 1 - s = 0.1 s with s = t / sqrt(2).
+  const RayResult slant = cast_one(caster, {V(0, 0, 1), V(1, 0, -1), 10.0F});
+  ASSERT_EQ(slant.status, RayStatus::kHit);
+  EXPECT_NEAR(slant.range_m, std::sqrt(2.0F) / 1.1F, 1e-5F);
+  // The voxel the hit point lies in: x = 1/1.1 = 0.909, z = 0.0909.
+  EXPECT_NEAR(slant.voxel_centre.x(), 0.95F, 1e-5F);
+  EXPECT_NEAR(slant.voxel_centre.z(), 0.05F, 1e-5F);
+  EXPECT_EQ(caster.build_info().primitives, 2U);
+  EXPECT_NE(caster.build_info().representation.find("+surface"), std::string::npos);
+}
+
+TEST(EmbreeSurface, TheNearerOfVoxelAndTriangleWins) {
+  // A voxel block above the plane at x in [1, 1.2].
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {1.0, -0.1, 0.3}, {1.2, 0.1, 0.5});
+  });
+  const EmbreeCaster with(*tree, tilted_plane());
+  const EmbreeCaster voxels_only(*tree);
+  const Ray level{V(0, 0.05F, 0.45F), V(1, 0, 0), 10.0F};
+  const RayResult a = cast_one(with, level);
+  const RayResult b = cast_one(voxels_only, level);
+  ASSERT_EQ(a.status, RayStatus::kHit);
+  EXPECT_EQ(a.range_m, b.range_m);  // the voxel's exact entry, as without triangles
+  EXPECT_EQ(a.voxel_centre, b.voxel_centre);
+  EXPECT_NEAR(a.range_m, 1.0F, 1e-6F);
+  // Under the block, the plane.
+  const RayResult c = cast_one(with, {V(1.1F, 0.0F, 0.2F), V(0, 0, -1), 10.0F});
+  ASSERT_EQ(c.status, RayStatus::kHit);
+  EXPECT_NEAR(c.range_m, 0.2F - 0.11F, 1e-5F);
+}
+
+TEST(EmbreeSurface, MaxRangeAppliesToTheTriangleRange) {
+  const auto tree = empty_tree();
+  const EmbreeCaster caster(*tree, tilted_plane());
+  EXPECT_EQ(cast_one(caster, {V(0, 0, 1), V(0, 0, -1), 0.99F}).status, RayStatus::kNoHit);
+  EXPECT_EQ(cast_one(caster, {V(0, 0, 1), V(0, 0, -1), 1.01F}).status, RayStatus::kHit);
+  EXPECT_EQ(cast_one(caster, {V(0, 0, 1), V(0, 0, 1), 10.0F}).status, RayStatus::kNoHit);
+}
+
+TEST(EmbreeSurface, RejectsABadMesh) {
+  const auto tree = empty_tree();
+  TriangleMesh past = tilted_plane();
+  past.triangles[0][2] = 7;
+  EXPECT_THROW(EmbreeCaster(*tree, past), std::invalid_argument);
+  TriangleMesh nan = tilted_plane();
+  nan.vertices[1].x() = std::nanf("");
+  EXPECT_THROW(EmbreeCaster(*tree, nan), std::invalid_argument);
+}
+
+TEST(EmbreeInset, FacesMoveIntoTheirVoxels) {
+  // A wall one voxel thick at x in [1.0, 1.1].
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {1.0, -0.5, 0.0}, {1.1, 0.5, 1.0});
+  });
+  CasterParams half;
+  half.face_inset_voxels = 0.5;
+  const EmbreeCaster inset(*tree, half);
+  const EmbreeCaster exact(*tree);
+  const Ray towards{V(0, 0.05F, 0.45F), V(1, 0, 0), 10.0F};
+  const RayResult a = cast_one(inset, towards);
+  const RayResult b = cast_one(exact, towards);
+  ASSERT_EQ(a.status, RayStatus::kHit);
+  EXPECT_NEAR(b.range_m, 1.0F, 1e-6F);
+  EXPECT_NEAR(a.range_m, 1.05F, 1e-5F);  // the voxel's mid-plane
+  EXPECT_EQ(a.voxel_centre, b.voxel_centre);
+  // From the other side too.
+  const RayResult back = cast_one(inset, {V(2.0F, 0.05F, 0.45F), V(-1, 0, 0), 10.0F});
+  ASSERT_EQ(back.status, RayStatus::kHit);
+  EXPECT_NEAR(back.range_m, 0.95F, 1e-5F);
+}
+
+TEST(EmbreeInset, RejectsBadValues) {
+  const auto tree = empty_tree();
+  CasterParams p;
+  p.face_inset_voxels = 0.6;
+  EXPECT_THROW(EmbreeCaster(*tree, p), std::invalid_argument);
+  p.face_inset_voxels = std::nan("");
+  EXPECT_THROW(EmbreeCaster(*tree, p), std::invalid_argument);
+  p.face_inset_voxels = 0.5;
+  p.geometry = CasterParams::Geometry::kLeafBoxes;
+  EXPECT_THROW(EmbreeCaster(*tree, p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incline::raycast
+
+#endif  // INCLINE_HAVE_EMBREE
