@@ -6,7 +6,9 @@
 # the OctoMap backend and with the planar baseline. Results in OUT (default
 # out/paper): one JSON and a plot folder per run; summarise with
 # bench/paper_table.py OUT. Environment: RES (map resolution, default 0.1),
-# SETS=lidar to run only the 3D and 2D + 3D Embree runs.
+# SETS=lidar to run only the 3D and 2D + 3D Embree runs, SETS=terrain to run
+# the 2D, 3D and 2D + 3D runs with the terrain caster (Embree, ground from the
+# elevation grid, faces at their voxels' mid-plane) only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${INCLINE_BUILD_DIR:-build}
@@ -39,6 +41,15 @@ run() {  # name, then evaluate's arguments
   "$incline" evaluate --world "$world" --map "$out/map/house.yaml" --seed 1 --quiet \
     --json "$out/$name.json" --plots "$out/$name" "$@"
 }
+if [[ $sets == terrain ]]; then
+  for route in bench/routes/house_*.csv; do
+    r=$(basename "$route" .csv)
+    for s in 2d 3d 2d,3d; do
+      run "${r}_${s/,/+}_terrain" --route "$route" --sensors "$s" --backend terrain
+    done
+  done
+  exit 0
+fi
 for route in bench/routes/house_*.csv; do
   r=$(basename "$route" .csv)
   for s in 2d 3d 2d,3d; do

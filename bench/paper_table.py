@@ -42,7 +42,7 @@ def main():
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for route in routes:
         for sensors in ("2d", "3d", "2d+3d"):
-            for variant in ("embree", "octomap", "planar"):
+            for variant in ("embree", "terrain", "octomap", "planar"):
                 j = runs.get((route, sensors, variant))
                 if j is None:
                     continue
@@ -55,7 +55,7 @@ def main():
           " | paper mean / max / yaw mean / yaw max |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for sensors in ("2d", "3d", "2d+3d"):
-        for variant in ("embree", "octomap", "planar"):
+        for variant in ("embree", "terrain", "octomap", "planar"):
             js = [runs[(r, sensors, variant)] for r in routes if (r, sensors, variant) in runs]
             if not js:
                 continue

@@ -167,3 +167,14 @@ def test_threads_give_identical_answers(room):
     two = incline.RayCaster(room, threads=2).cast(origins, directions, 8.0)
     for a, b in zip(one, two):
         np.testing.assert_array_equal(a, b)
+
+
+def test_terrain_backend_reads_walls_at_their_voxels_mid_plane(wall_map):
+    """'terrain' (Embree, the ground from the elevation grid, faces inset half
+    a voxel) is not the exact contract: the wall reads half a voxel farther."""
+    caster = incline.RayCaster(wall_map, backend="terrain", threads=1)
+    assert "terrain" not in incline.backends()  # backends() lists the exact ones
+    ranges, statuses, _ = caster.cast(np.array([[0.0, 0.05, 0.05]], np.float32),
+                                      np.array([[1, 0, 0]], np.float32), 10.0)
+    assert statuses[0] == HIT
+    assert ranges[0] == pytest.approx(2.05, abs=1e-4)

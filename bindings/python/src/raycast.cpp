@@ -6,6 +6,7 @@
 #include <octomap/OcTree.h>
 
 #include "convert.hpp"
+#include "incline/eval/evaluate.hpp"
 #include "incline/raycast/caster.hpp"
 
 namespace incline::python {
@@ -25,7 +26,7 @@ std::unique_ptr<CasterHandle> make(const MapPtr& map, const std::string& backend
     bad_argument("map", "has no OctoMap (load it with octomap=True, or build it)");
   }
   if (threads < 0) bad_argument("threads", "must be >= 0 (0: all cores)");
-  const auto known = raycast::caster_backends();
+  const auto known = eval::map_backends();
   if (std::find(known.begin(), known.end(), backend) == known.end()) {
     std::string list;
     for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
@@ -37,7 +38,7 @@ std::unique_ptr<CasterHandle> make(const MapPtr& map, const std::string& backend
   raycast::CasterParams params;
   params.threads = threads;
   py::gil_scoped_release release;
-  h->caster = raycast::make_caster(backend, *map->map.octree, params);
+  h->caster = eval::make_map_caster(backend, map->map, params);
   return h;
 }
 
@@ -192,7 +193,8 @@ GIL is released while casting.)doc")
     }
     return names;
   });
-  m.def("backends", &raycast::caster_backends, "The ray-casting backends compiled in.");
+  m.def("backends", &raycast::caster_backends,
+        "The exact ray-casting backends compiled in (RayCaster and Localizer also take \"terrain\").");
 }
 
 }  // namespace incline::python
