@@ -216,10 +216,18 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   ev->callback([&] { exit_code = run_evaluate(o); });
 
   CLI::App* demo = app.add_subcommand(
-      "demo", "evaluate on the built-in world with 2D + 3D lidar and Embree, with plots");
+      "demo",
+      "evaluate on the built-in world with 2D + 3D lidar and Embree (the terrain caster unless "
+      "--backend names another), with plots");
   add_eval_options(demo, o);
   demo->add_option("--plots", o.plots, "output folder (default out/demo)");
-  demo->callback([&] { exit_code = run_demo(o); });
+  demo->callback([&o, &exit_code, demo] {
+    // The demo shows the best Embree configuration: the terrain caster
+    // (0.050 m mean error on the built-in world vs 0.079 m for the exact
+    // voxels, and faster; README).
+    if (demo->count("--backend") == 0) o.backend = "terrain";
+    exit_code = run_demo(o);
+  });
 }
 
 }  // namespace incline::cli

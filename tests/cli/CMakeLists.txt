@@ -108,6 +108,10 @@ add_test(NAME cli.localize_yard
   COMMAND ${cli} localize --map ${out}/yard_map/yard.yaml --run ${out}/yard_run
           --out ${out}/yard_loc --json ${out}/localize.json --quiet)
 set_tests_properties(cli.localize_yard PROPERTIES DEPENDS "cli.simulate_yard;cli.map_build_yard")
+add_test(NAME cli.localize_yard_terrain
+  COMMAND ${cli} localize --map ${out}/yard_map/yard.yaml --run ${out}/yard_run --backend terrain
+          --json ${out}/localize_terrain.json --quiet)
+set_tests_properties(cli.localize_yard_terrain PROPERTIES DEPENDS "cli.simulate_yard;cli.map_build_yard")
 add_test(NAME cli.evaluate_yard
   COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
           --backend embree --seed 3 --json ${out}/evaluate.json --plots ${out}/yard_eval --quiet)
@@ -116,6 +120,11 @@ if(Python3_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/localize.json
             replay.corrections replay.realtime_factor metrics.translation_mean_m metrics.yaw_mean_rad)
   set_tests_properties(cli.localize_json_keys PROPERTIES DEPENDS cli.localize_yard)
+  add_test(NAME cli.localize_terrain_json
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py
+            ${out}/localize_terrain.json backend=terrain replay.corrections
+            metrics.translation_mean_m)
+  set_tests_properties(cli.localize_terrain_json PROPERTIES DEPENDS cli.localize_yard_terrain)
   add_test(NAME cli.evaluate_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/evaluate.json
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean

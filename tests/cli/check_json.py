@@ -1,17 +1,24 @@
-"""Checks that a JSON report holds the given (dotted) keys with non-null values."""
+"""Checks that a JSON report holds the given (dotted) keys with non-null
+values; KEY=VALUE also checks that the value, as text, is VALUE."""
 import json
 import sys
 
 with open(sys.argv[1], encoding="utf-8") as f:
     report = json.load(f)
 missing = []
-for key in sys.argv[2:]:
+wrong = []
+for arg in sys.argv[2:]:
+    key, _, want = arg.partition("=")
     node = report
     for part in key.split("."):
         if not isinstance(node, dict) or part not in node or node[part] is None:
             missing.append(key)
+            node = None
             break
         node = node[part]
-if missing:
-    sys.exit(f"{sys.argv[1]}: missing keys: {', '.join(missing)}")
+    if node is not None and want and str(node) != want:
+        wrong.append(f"{key} is {node!r}, not {want!r}")
+if missing or wrong:
+    sys.exit(f"{sys.argv[1]}: " + "; ".join(
+        ([f"missing keys: {', '.join(missing)}"] if missing else []) + wrong))
 print(f"{sys.argv[1]}: all {len(sys.argv) - 2} keys present")
