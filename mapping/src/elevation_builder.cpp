@@ -92,8 +92,7 @@ std::unique_ptr<octomap::OcTree> octree_from_points(std::span<const Eigen::Vecto
 }
 
 SurfaceHeights::SurfaceHeights(std::span<const Eigen::Vector3f> points,
-                               const octomap::OcTree& tree)
-    : res_(tree.getResolution()) {
+                               const octomap::OcTree& tree) {
   for (const Eigen::Vector3f& q : points) {
     octomap::OcTreeKey k;
     if (!q.allFinite() || !tree.coordToKeyChecked(octomap::point3d(q.x(), q.y(), q.z()), k))
@@ -101,54 +100,17 @@ SurfaceHeights::SurfaceHeights(std::span<const Eigen::Vector3f> points,
     const std::uint64_t packed = static_cast<std::uint64_t>(k[0]) |
                                  (static_cast<std::uint64_t>(k[1]) << 16U) |
                                  (static_cast<std::uint64_t>(k[2]) << 32U);
-    Fit& f = fits_[packed];
-    if (f.n == 0) f.centre_z = static_cast<float>(tree.keyToCoord(k[2]));
-    const double x = static_cast<double>(q.x()) - tree.keyToCoord(k[0]);
-    const double y = static_cast<double>(q.y()) - tree.keyToCoord(k[1]);
-    const double z = q.z();
-    f.max_z = std::max(f.max_z, q.z());
-    f.n += 1;
-    f.x += x;
-    f.y += y;
-    f.z += z;
-    f.xx += x * x;
-    f.xy += x * y;
-    f.yy += y * y;
-    f.xz += x * z;
-    f.yz += y * z;
+    auto [it, inserted] = max_z_.try_emplace(packed, q.z());
+    if (!inserted) it->second = std::max(it->second, q.z());
   }
 }
 
 std::optional<double> SurfaceHeights::top(unsigned kx, unsigned ky, unsigned kz) const {
   const auto it =
-      fits_.find(static_cast<std::uint64_t>(kx) | (static_cast<std::uint64_t>(ky) << 16U) |
-                 (static_cast<std::uint64_t>(kz) << 32U));
-  if (it == fits_.end()) return std::nullopt;
-  const Fit& f = it->second;
-  const double highest = f.max_z;
-  if (f.n < 3) return highest;
-  // z = a + b x + c y; the normal equations by Cramer's rule; a is the
-  // height above the voxel centre.
-  const double m[3][3] = {{f.n, f.x, f.y}, {f.x, f.xx, f.xy}, {f.y, f.xy, f.yy}};
-  const double r[3] = {f.z, f.xz, f.yz};
-  const auto det3 = [](const double (&a)[3][3]) {
-    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-           a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-  };
-  const double det = det3(m);
-  // The points must spread over the cell in x and y: det ~ n^3 var_x var_y.
-  const double spread = 1e-3 * f.n * f.n * f.n * std::pow(0.1 * res_, 4);
-  if (!(std::abs(det) > spread)) return highest;
-  double ma[3][3];
-  for (int i = 0; i < 3; ++i) {
-    ma[i][0] = r[i];
-    ma[i][1] = m[i][1];
-    ma[i][2] = m[i][2];
-  }
-  const double a = det3(ma) / det;
-  const double lo = static_cast<double>(f.centre_z) - 0.5 * res_;
-  return std::clamp(a, lo, highest);
+      max_z_.find(static_cast<std::uint64_t>(kx) | (static_cast<std::uint64_t>(ky) << 16U) |
+                  (static_cast<std::uint64_t>(kz) << 32U));
+  if (it == max_z_.end()) return std::nullopt;
+  return static_cast<double>(it->second);
 }
 
 ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& p,

@@ -208,34 +208,6 @@ TEST(SurfaceHeights, PlaceTheGroundInsideItsTopVoxel) {
   EXPECT_NEAR(fine.ground_at(0.25, 0.25).z_m, 0.03, 1e-6);
 }
 
-// A slope z = 0.02 + 0.25 x: the highest point of a 0.1 m cell stands
-// 0.25 x 0.05 = 1.25 cm above the cell centre's height; the plane fitted to
-// the voxel's points gives the centre's height.
-TEST(SurfaceHeights, SlopedGroundAtTheCellCentre) {
-  std::vector<Eigen::Vector3f> points;
-  for (float x = -1.0F; x < 1.0F; x += 0.01F) {
-    for (float y = -1.0F; y < 1.0F; y += 0.01F) points.emplace_back(x, y, 0.02F + 0.25F * x);
-  }
-  const auto tree = octree_from_points(points, 0.1);
-  const SurfaceHeights surface(points, *tree);
-  ElevationBuildParams params;
-  params.seed_x_m = 0.05;
-  params.seed_y_m = 0.05;
-  const ElevationGrid g = build_elevation(*tree, params, &surface);
-  int checked = 0;
-  for (const double x : {-0.55, -0.25, 0.05, 0.35, 0.65}) {
-    const GroundHeight h = g.ground_at(x, 0.15);
-    ASSERT_EQ(h.status, GroundStatus::kTraversable) << x;
-    int col = 0;
-    int row = 0;
-    ASSERT_TRUE(g.geometry.cell_of(x, 0.15, col, row));
-    const double cx = g.geometry.cell_centre(col, row).x();
-    EXPECT_NEAR(h.z_m, 0.02 + 0.25 * cx, 0.002) << "cell centre x " << cx;
-    ++checked;
-  }
-  EXPECT_EQ(checked, 5);
-}
-
 TEST(MeshSampling, ObjFloorAndBlockBecomeAMap) {
   const fs::path dir = fs::temp_directory_path() / ("incline_mesh_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -4,7 +4,6 @@
 /// and the elevation grid flood-filled over that OcTree from a seed (paper,
 /// section "Map representation").
 
-#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -52,29 +51,18 @@ struct ElevationBuildParams {
   bool mark_drop_offs{true};
 };
 
-/// Where the surface lies inside each voxel, from the points that fell in
-/// it: places the ground inside its top voxel instead of at the voxel's top
-/// face (half a voxel too high on average).
+/// The highest point that fell in each voxel: places the ground inside its
+/// top voxel instead of at the voxel's top face (half a voxel too high on
+/// average).
 class SurfaceHeights {
  public:
   /// Keys `points` as `tree` would (its resolution).
   SurfaceHeights(std::span<const Eigen::Vector3f> points, const octomap::OcTree& tree);
-  /// The surface's height above the centre of voxel (kx, ky, kz): a plane
-  /// fitted to the voxel's points (least squares), evaluated at the
-  /// column's centre and kept within the voxel and below its highest point;
-  /// the highest point where the points do not span a plane (fewer than
-  /// three, or on a line). The highest point of a sloped cell would stand
-  /// slope x half a cell too high. Nothing when no point fell in the voxel.
+  /// The highest point in voxel (kx, ky, kz), or nothing.
   [[nodiscard]] std::optional<double> top(unsigned kx, unsigned ky, unsigned kz) const;
 
  private:
-  struct Fit {  // sums over the points, x and y relative to the voxel centre
-    float max_z{-std::numeric_limits<float>::infinity()};
-    float centre_z{0.0F};  // the voxel's centre height
-    double n{0}, x{0}, y{0}, z{0}, xx{0}, xy{0}, yy{0}, xz{0}, yz{0};
-  };
-  std::unordered_map<std::uint64_t, Fit> fits_;
-  double res_{0.1};
+  std::unordered_map<std::uint64_t, float> max_z_;
 };
 
 /// Flood-fills the ground of `tree` from the seed. Grid cells are the tree's
@@ -89,14 +77,14 @@ class SurfaceHeights {
 /// not reach are unknown (NaN elevation, occupancy kUnknown). Throws
 /// std::invalid_argument naming the seed when it is off the map, has no
 /// ground, or stands inside an obstacle.
-/// With `surface`, a ground voxel's height is the surface's height at the
-/// cell centre inside it (`SurfaceHeights::top`) rather than its top face.
+/// With `surface`, a ground voxel's height is the highest point in it
+/// rather than its top face.
 ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params,
                               const SurfaceHeights* surface = nullptr);
 
 /// A whole map from a point set, as `incline map build` makes it: the points
 /// voxelised at `resolution_m`, then the elevation flood-filled with
-/// `params`, each ground voxel at the surface's height inside it. Throws what
+/// `params`, each ground voxel at the highest point in it. Throws what
 /// `octree_from_points` and `build_elevation` throw.
 Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
               const ElevationBuildParams& params);
