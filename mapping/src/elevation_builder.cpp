@@ -9,6 +9,8 @@
 
 #include <octomap/OcTree.h>
 
+#include "occupied_leaves.hpp"
+
 namespace incline::mapping {
 namespace {
 
@@ -26,26 +28,19 @@ struct Columns {
 };
 
 Columns columns_of(const octomap::OcTree& tree) {
-  const int depth = static_cast<int>(tree.getTreeDepth());
   struct Leaf {
     octomap::OcTreeKey lo;
     int size;
   };
   std::vector<Leaf> leaves;
   int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = std::numeric_limits<int>::min(), y1 = x1;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const int size = 1 << (depth - static_cast<int>(it.getDepth()));
-    const double offset = 0.5 * (size - 1) * tree.getResolution();
-    const octomap::point3d c = it.getCoordinate();
-    octomap::OcTreeKey lo;
-    for (unsigned a = 0; a < 3; ++a) lo[a] = tree.coordToKey(static_cast<double>(c(a)) - offset);
+  detail::for_each_occupied_leaf(tree, [&](const octomap::OcTreeKey& lo, int size, float) {
     leaves.push_back({lo, size});
     x0 = std::min(x0, static_cast<int>(lo[0]));
     y0 = std::min(y0, static_cast<int>(lo[1]));
     x1 = std::max(x1, static_cast<int>(lo[0]) + size - 1);
     y1 = std::max(y1, static_cast<int>(lo[1]) + size - 1);
-  }
+  });
   Columns cols;
   if (leaves.empty()) return cols;
   cols.kx0 = x0;

@@ -7,6 +7,8 @@
 
 #include <octomap/OcTree.h>
 
+#include "occupied_leaves.hpp"
+
 namespace incline::mapping {
 
 std::vector<bool> interior_ground(const ElevationGrid& grid) {
@@ -133,15 +135,7 @@ std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
   out->setClampingThresMax(tree.getClampingThresMax());
   const std::vector<bool> inside = interior_ground(grid);
   const double res = tree.getResolution();
-  const int depth = static_cast<int>(tree.getTreeDepth());
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const float value = it->getLogOdds();
-    const int size = 1 << (depth - static_cast<int>(it.getDepth()));
-    const double offset = 0.5 * (size - 1) * res;
-    const octomap::point3d c = it.getCoordinate();
-    octomap::OcTreeKey lo;
-    for (unsigned a = 0; a < 3; ++a) lo[a] = tree.coordToKey(static_cast<double>(c(a)) - offset);
+  detail::for_each_occupied_leaf(tree, [&](const octomap::OcTreeKey& lo, int size, float value) {
     for (int dx = 0; dx < size; ++dx) {
       for (int dy = 0; dy < size; ++dy) {
         octomap::OcTreeKey k(static_cast<octomap::key_type>(lo[0] + dx),
@@ -160,7 +154,7 @@ std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
         }
       }
     }
-  }
+  });
   out->updateInnerOccupancy();
   out->prune();
   return out;

@@ -215,38 +215,11 @@ struct EmbreeCaster::Impl {
       voxel_geom = rtcAttachGeometry(scene, geom);
       rtcReleaseGeometry(geom);
     }
-    if (!surface.triangles.empty()) attach_surface();
+    if (!surface.triangles.empty()) detail::attach_triangles(device, scene, surface);
     arena.execute([&] { rtcCommitScene(scene); });
     if (const RTCError e = rtcGetDeviceError(device); e != RTC_ERROR_NONE) {
       throw std::runtime_error("embree: scene build failed: " + embree_error_text(e));
     }
-  }
-
-  void attach_surface() {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                3 * sizeof(float), surface.vertices.size()));
-    auto* indices = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(unsigned), surface.triangles.size()));
-    if (vertices == nullptr || indices == nullptr) {
-      rtcReleaseGeometry(geom);
-      throw std::runtime_error("embree: cannot allocate the surface buffers: " +
-                               embree_error_text(rtcGetDeviceError(device)));
-    }
-    for (std::size_t v = 0; v < surface.vertices.size(); ++v) {
-      for (int j = 0; j < 3; ++j)
-        vertices[3 * v + static_cast<std::size_t>(j)] = surface.vertices[v][j];
-    }
-    for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
-      for (int j = 0; j < 3; ++j) {
-        indices[3 * t + static_cast<std::size_t>(j)] = surface.triangles[t][j];
-      }
-    }
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene, geom);
-    rtcReleaseGeometry(geom);
   }
 
   /// Turns Embree's hit on primitive `prim` of geometry `geom` into a

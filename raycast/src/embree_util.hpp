@@ -1,9 +1,13 @@
 #pragma once
 // Small helpers every Embree scene in this module needs.
 
+#include <cstddef>
+#include <stdexcept>
 #include <string>
 
 #include <embree3/rtcore.h>
+
+#include "incline/core/mesh.hpp"
 
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -42,6 +46,32 @@ inline std::string embree_error_text(RTCError e) {
       return "cancelled";
   }
   return "error " + std::to_string(static_cast<int>(e));
+}
+
+/// Attaches `mesh` to `scene` as one committed triangle geometry; returns
+/// its geometry ID. The indices must already be checked against the vertices.
+inline unsigned attach_triangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh) {
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                             mesh.triangles.size()));
+  if (v == nullptr || idx == nullptr) {
+    rtcReleaseGeometry(geom);
+    throw std::runtime_error("embree: cannot allocate the triangle buffers: " +
+                             embree_error_text(rtcGetDeviceError(device)));
+  }
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    for (int a = 0; a < 3; ++a) v[3 * i + static_cast<std::size_t>(a)] = mesh.vertices[i][a];
+  }
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int a = 0; a < 3; ++a) idx[3 * i + static_cast<std::size_t>(a)] = mesh.triangles[i][a];
+  }
+  rtcCommitGeometry(geom);
+  const unsigned id = rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  return id;
 }
 
 }  // namespace incline::raycast::detail

@@ -81,25 +81,7 @@ MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
   }
   impl.scene = rtcNewScene(impl.device);
   rtcSetSceneFlags(impl.scene, RTC_SCENE_FLAG_ROBUST);
-  RTCGeometry geom = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                             RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                             mesh.triangles.size()));
-  if (v == nullptr || idx == nullptr) {
-    rtcReleaseGeometry(geom);
-    throw std::runtime_error("embree: cannot allocate the triangle buffers");
-  }
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    for (int a = 0; a < 3; ++a) v[3 * i + static_cast<std::size_t>(a)] = mesh.vertices[i][a];
-  }
-  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    for (int a = 0; a < 3; ++a) idx[3 * i + static_cast<std::size_t>(a)] = mesh.triangles[i][a];
-  }
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(impl.scene, geom);
-  rtcReleaseGeometry(geom);
+  detail::attach_triangles(impl.device, impl.scene, mesh);
   impl.arena.execute([&] { rtcCommitScene(impl.scene); });
   if (const RTCError e = rtcGetDeviceError(impl.device); e != RTC_ERROR_NONE) {
     throw std::runtime_error("embree: scene build failed: " + detail::embree_error_text(e));
