@@ -135,6 +135,13 @@ std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
   out->setClampingThresMax(tree.getClampingThresMax());
   const std::vector<bool> inside = interior_ground(grid);
   const double res = tree.getResolution();
+  // The voxel that holds the ground can start a little above the stored
+  // height: a saved elevation is quantised (an 8-bit PGM over the paper's
+  // 5.7 m of relief: 2.2 cm steps) and the highest sample of a voxel lies
+  // below the surface it samples. Kept, such a voxel stood up to 10 cm proud
+  // of the ground surface and cut 60 % of the grazing ground beams short on
+  // the paper's hills; half a voxel of tolerance removes it and no more.
+  constexpr double kGroundTolerance = 0.5;
   detail::for_each_occupied_leaf(tree, [&](const octomap::OcTreeKey& lo, int size, float value) {
     for (int dx = 0; dx < size; ++dx) {
       for (int dy = 0; dy < size; ++dy) {
@@ -149,7 +156,7 @@ std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
         }
         for (int dz = 0; dz < size; ++dz) {
           k[2] = static_cast<octomap::key_type>(lo[2] + dz);
-          if (tree.keyToCoord(k[2]) - 0.5 * res <= ground) continue;  // the surface's
+          if (tree.keyToCoord(k[2]) - 0.5 * res <= ground + kGroundTolerance * res) continue;
           out->setNodeValue(k, value, /*lazy_eval=*/true);
         }
       }

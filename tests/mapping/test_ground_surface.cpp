@@ -123,5 +123,31 @@ TEST(GroundSurface, WithoutGroundKeepsWallsAndTheRim) {
   EXPECT_EQ(voxels(*out), 110U);
 }
 
+TEST(GroundSurface, WithoutGroundToleratesAQuantisedElevation) {
+  // Ground at z = 0.01 fills the voxel layer [0, 0.1]; the saved elevation
+  // reads 0.99 cm low (an 8-bit PGM step), below that layer's bottom. A box
+  // on the ground fills [0.1, 0.2] in the middle cells.
+  octomap::OcTree tree(0.1);
+  add_box(tree, {0.0, 0.0, 0.0}, {1.0, 1.0, 0.1});
+  add_box(tree, {0.4, 0.4, 0.1}, {0.6, 0.6, 0.2});
+  finish_tree(tree);
+  ElevationGrid g = sloped_grid(10, 10);
+  for (float& z : g.elevation_m) z = -0.0099F;
+  const auto out = without_ground(tree, g);
+  const auto occupied = [&](const octomap::OcTree& t, double x, double y, double z) {
+    const octomap::OcTreeNode* n = t.search(x, y, z);
+    return n != nullptr && t.isNodeOccupied(n);
+  };
+  EXPECT_FALSE(occupied(*out, 0.25, 0.25, 0.05));  // the ground layer, though it starts above
+  EXPECT_TRUE(occupied(*out, 0.05, 0.25, 0.05));   // the rim keeps its voxels
+  EXPECT_TRUE(occupied(*out, 0.45, 0.45, 0.15));   // the box, a voxel up, stays
+  EXPECT_TRUE(occupied(*out, 0.55, 0.55, 0.15));
+  // With the elevation exact the same voxels go: the tolerance takes no more.
+  for (float& z : g.elevation_m) z = 0.01F;
+  const auto exact = without_ground(tree, g);
+  EXPECT_FALSE(occupied(*exact, 0.25, 0.25, 0.05));
+  EXPECT_TRUE(occupied(*exact, 0.45, 0.45, 0.15));
+}
+
 }  // namespace
 }  // namespace incline::mapping

@@ -28,8 +28,9 @@ namespace incline::mapping {
 
 /// A copy of `tree` without the occupied voxels the surface stands for: in
 /// the columns of interior ground cells (`interior_ground`), every voxel
-/// whose bottom is at or below the cell's elevation. Voxels above the ground
-/// (tables, roofs, walls) stay. The grid and the tree must share the frame.
+/// whose bottom is at most half a voxel above the cell's elevation (a saved
+/// elevation is quantised). Voxels above the ground (tables, roofs, walls)
+/// stay. The grid and the tree must share the frame.
 [[nodiscard]] std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
                                                               const ElevationGrid& grid);
 
