@@ -8,7 +8,9 @@
 # bench/paper_table.py OUT. Environment: RES (map resolution, default 0.1),
 # SETS=lidar to run only the 3D and 2D + 3D Embree runs, SETS=terrain to run
 # the 2D, 3D and 2D + 3D runs with the terrain caster (Embree, ground from the
-# elevation grid, faces at their voxels' mid-plane) only.
+# elevation grid, faces at their voxels' mid-plane) only; CONFIG=FILE passes a
+# localizer YAML to every run but the planar ones (default: the built-in
+# defaults).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${INCLINE_BUILD_DIR:-build}
@@ -33,13 +35,17 @@ planar: true
 correction_sources:
   laser: {type: laser}
 YAML
+config=()
+[[ -n ${CONFIG:-} ]] && config=(--config "$CONFIG")
 run() {  # name, then evaluate's arguments
   local name=$1
   shift
   [[ -f "$out/$name.json" ]] && return 0
   echo "== $name" >&2
+  local extra=("${config[@]}")
+  [[ " $* " == *" --config "* ]] && extra=()  # the planar runs bring their own
   "$incline" evaluate --world "$world" --map "$out/map/house.yaml" --seed 1 --quiet \
-    --json "$out/$name.json" --plots "$out/$name" "$@"
+    --json "$out/$name.json" --plots "$out/$name" "${extra[@]}" "$@"
 }
 if [[ $sets == terrain ]]; then
   for route in bench/routes/house_*.csv; do
