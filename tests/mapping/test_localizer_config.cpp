@@ -123,6 +123,21 @@ TEST(LocalizerConfig, ReadmeDefaultsAreTheCodesDefaults) {
   EXPECT_EQ(localizer_params_yaml(documented), localizer_params_yaml(defaults));
 }
 
+TEST(LocalizerConfig, ThePaperExperimentConfigLoads) {
+  // bench/configs/paper_house.yaml: the defaults but 300 effective readings
+  // per source, for the simulator's sensor names.
+  const LocalizerParams p =
+      load_localizer_params(std::string(INCLINE_SOURCE_DIR) + "/bench/configs/paper_house.yaml");
+  ASSERT_NE(p.source("laser"), nullptr);
+  ASSERT_NE(p.source("lidar"), nullptr);
+  EXPECT_EQ(p.source("laser")->type, SourceParams::Type::kLaser);
+  EXPECT_EQ(p.source("lidar")->type, SourceParams::Type::kPointCloud);
+  EXPECT_DOUBLE_EQ(p.source("lidar")->effective_readings, 300.0);
+  EXPECT_DOUBLE_EQ(p.init_error_x, 0.3);
+  EXPECT_DOUBLE_EQ(p.source("laser")->distance_perception_error,
+                   SourceParams{}.distance_perception_error);
+}
+
 TEST(LocalizerConfig, MissingFileIsAnError) {
   try {
     load_localizer_params("/nonexistent/cfg.yaml");
