@@ -140,7 +140,8 @@ std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,
   // 5.7 m of relief: 2.2 cm steps) and the highest sample of a voxel lies
   // below the surface it samples. Kept, such a voxel stood up to 10 cm proud
   // of the ground surface and cut 60 % of the grazing ground beams short on
-  // the paper's hills; half a voxel of tolerance removes it and no more.
+  // the paper's hills. Half a voxel of tolerance removes it; a voxel that
+  // starts higher (an obstacle on the ground) stays.
   constexpr double kGroundTolerance = 0.5;
   detail::for_each_occupied_leaf(tree, [&](const octomap::OcTreeKey& lo, int size, float value) {
     for (int dx = 0; dx < size; ++dx) {
