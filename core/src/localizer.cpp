@@ -90,6 +90,8 @@ void LocalizerParams::validate() const {
         std::pair{"reseed_rate", reseed_rate_hz}, std::pair{"max_input_age", max_input_age_s}}) {
     require(std::isfinite(v) && v > 0.0, key, "must be a finite number > 0");
   }
+  require(std::isfinite(inclination_window_s) && inclination_window_s >= 0.0, "inclination_window",
+          "must be a finite number >= 0");
   require(threads >= 0, "threads", "must be >= 0");
   require(!sources.empty(), "correction_sources", "must name at least one source");
   for (std::size_t i = 0; i < sources.size(); ++i) {
@@ -218,7 +220,18 @@ InputResult Localizer::add_inclination(const Inclination& inclination) {
     return rejected("inclination out of order: stamp " + format_s(inclination.stamp_s) +
                     " is not after the previous " + format_s(inclination_->stamp_s));
   }
-  inclination_ = inclination;
+  inclinations_.push_back(inclination);
+  while (inclinations_.front().stamp_s < inclination.stamp_s - params_.inclination_window_s) {
+    inclinations_.pop_front();
+  }
+  Inclination mean{inclination.stamp_s, 0.0, 0.0};
+  for (const Inclination& i : inclinations_) {
+    mean.roll_rad += i.roll_rad;
+    mean.pitch_rad += i.pitch_rad;
+  }
+  mean.roll_rad /= static_cast<double>(inclinations_.size());
+  mean.pitch_rad /= static_cast<double>(inclinations_.size());
+  inclination_ = mean;
   return {};
 }
 

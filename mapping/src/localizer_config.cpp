@@ -154,6 +154,7 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
       num(lp.correct_rate_hz, "correct_rate"),
       num(lp.reseed_rate_hz, "reseed_rate"),
       num(lp.max_input_age_s, "max_input_age"),
+      num(lp.inclination_window_s, "inclination_window"),
       {"planar", [&](const YAML::Node& n) { lp.terrain.planar = r.flag(n, "planar"); }},
       {"backend", [&](const YAML::Node& n) { lp.backend = r.text(n, "backend"); }},
       {"threads",
@@ -276,6 +277,7 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   kv("correct_rate", p.correct_rate_hz);
   kv("reseed_rate", p.reseed_rate_hz);
   kv("max_input_age", p.max_input_age_s);
+  kv("inclination_window", p.inclination_window_s);
   out << YAML::Key << "correction_sources" << YAML::Value << YAML::BeginMap;
   for (const SourceParams& s : p.sources) {
     out << YAML::Key << s.name << YAML::Value << YAML::BeginMap;

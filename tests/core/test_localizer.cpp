@@ -324,6 +324,45 @@ TEST(Localizer, RejectsBadAndLateInputsWithAReason) {
   EXPECT_NEAR(total, 1.0, 1e-9);
 }
 
+// Roll and pitch come from the mean of the last inclination_window seconds of
+// samples: a sample's noise averages out, and a real change is followed
+// once the window has passed it.
+TEST(Localizer, InclinationIsAveragedOverItsWindow) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  // A particle's roll and pitch after feeding `samples` at 50 Hz (odometry
+  // alongside, so each sample is recent and the particles are re-settled).
+  const auto attitude = [&](double window_s,
+                            const std::vector<std::pair<double, double>>& samples) {
+    LocalizerParams p = base_params();
+    p.inclination_window_s = window_s;
+    Localizer loc(p, *caster, world().grid);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const double t = 0.02 * static_cast<double>(k);
+      EXPECT_TRUE(loc.add_inclination({t, samples[k].first, samples[k].second}).accepted);
+      EXPECT_TRUE(
+          loc.add_odometry({t, Pose3::from_xyz_rpy(0.001 * static_cast<double>(k), 0, 0, 0, 0, 0)})
+              .accepted);
+    }
+    const Rpy r = loc.particles().poses.front().rpy();
+    return std::pair{r.roll_rad, r.pitch_rad};
+  };
+  // Noise: +-0.02 rad alternating about roll 0, pitch 0.05.
+  std::vector<std::pair<double, double>> noisy;
+  for (int k = 0; k < 51; ++k) noisy.emplace_back(k % 2 ? -0.02 : 0.02, k % 2 ? 0.03 : 0.07);
+  const auto [roll_latest, pitch_latest] = attitude(0.0, noisy);
+  EXPECT_NEAR(roll_latest, 0.02, 1e-9);  // the last sample alone
+  EXPECT_NEAR(pitch_latest, 0.07, 1e-9);
+  const auto [roll_mean, pitch_mean] = attitude(0.2, noisy);
+  EXPECT_NEAR(roll_mean, 0.0, 0.002);  // 11 samples in 0.2 s: one +-0.02 left over
+  EXPECT_NEAR(pitch_mean, 0.05, 0.002);
+  // A step to 0.1 rad, 0.3 s before the end: past the window, fully followed.
+  std::vector<std::pair<double, double>> step(36, {0.0, 0.0});
+  step.resize(51, {0.1, -0.1});
+  const auto [roll_step, pitch_step] = attitude(0.2, step);
+  EXPECT_NEAR(roll_step, 0.1, 1e-9);
+  EXPECT_NEAR(pitch_step, -0.1, 1e-9);
+}
+
 TEST(Localizer, InvalidParametersNameTheKey) {
   const auto caster = raycast::make_caster(backends().front(), *world().tree);
   LocalizerParams p = base_params();
@@ -340,6 +379,14 @@ TEST(Localizer, InvalidParametersNameTheKey) {
   p = base_params();
   p.sources.clear();
   EXPECT_THROW(Localizer(p, *caster, world().grid), std::invalid_argument);
+  p = base_params();
+  p.inclination_window_s = -0.1;
+  try {
+    Localizer loc(p, *caster, world().grid);
+    FAIL() << "accepted a negative inclination window";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("inclination_window"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   const LocalizerParams p = parse_localizer_params(
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
-      "correct_rate: 5\nplanar: true\n" +
+      "correct_rate: 5\nplanar: true\ninclination_window: 0.5\n" +
           kSources,
       "cfg.yaml");
   EXPECT_EQ(p.reseed.max_particles, 300U);
@@ -43,6 +43,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.init_error_y, LocalizerParams{}.init_error_y);
   EXPECT_EQ(p.reseed.method, ReseedParams::Method::kLowVariance);
   EXPECT_DOUBLE_EQ(p.correct_rate_hz, 5.0);
+  EXPECT_DOUBLE_EQ(p.inclination_window_s, 0.5);
   EXPECT_TRUE(p.terrain.planar);
   ASSERT_EQ(p.sources.size(), 2U);
   EXPECT_EQ(p.sources[0].name, "front_laser");

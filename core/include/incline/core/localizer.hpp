@@ -47,6 +47,14 @@ struct LocalizerParams {
   /// Scans and inclinations more than this far (s) from the latest odometry
   /// are rejected as too old (or too far ahead).
   double max_input_age_s{0.5};
+  /// Roll and pitch are the mean of the inclination samples of the last
+  /// this many seconds (0 = the latest sample alone), for an IMU whose
+  /// roll/pitch is noisy from sample to sample. Every particle takes the
+  /// same roll and pitch, so one sample's error tilts them all alike. On
+  /// the paper experiment 0.1 s halved the simulated IMU's error but did not
+  /// change the localization (8 runs: mean 0.0416 against 0.0419 m): it lags
+  /// at the tops of ramps. Hence off by default.
+  double inclination_window_s{0.0};
   std::string backend{"embree"};  ///< ray caster, for whoever builds it
   int threads{0};                 ///< caster threads, 0 = all cores
   std::uint64_t seed{1};
@@ -135,9 +143,10 @@ class Localizer {
   std::optional<Pose3> predicted_odom_;  // odometry pose the particles are at
   double predicted_stamp_s_{0.0};
   double stamp_s_{0.0};
-  std::optional<Inclination> inclination_;
-  std::vector<double> last_correct_s_;  // per source, NaN = never
-  std::vector<double> last_scan_s_;     // per source, NaN = none yet
+  std::optional<Inclination> inclination_;  // the window's mean, newest stamp
+  std::deque<Inclination> inclinations_;    // the samples in the window
+  std::vector<double> last_correct_s_;      // per source, NaN = never
+  std::vector<double> last_scan_s_;         // per source, NaN = none yet
   std::optional<double> last_reseed_s_;
   std::uint64_t predict_events_{0};
   std::uint64_t reseed_events_{0};
