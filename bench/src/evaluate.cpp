@@ -87,14 +87,18 @@ Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& 
   return r;
 }
 
-SimulationParams simulation_params(const std::string& sensors, double speed_mps,
-                                   std::uint64_t seed) {
+SimulationParams simulation_params(const std::string& sensors, double speed_mps, std::uint64_t seed,
+                                   double imu_noise_rad) {
   SimulationParams p;
   p.seed = seed;
   p.speed_mps = speed_mps;
   if (!(speed_mps > 0.0) || speed_mps > 5.0) {
     throw std::invalid_argument("speed must be in (0, 5] m/s");
   }
+  if (!(imu_noise_rad >= 0.0 && imu_noise_rad <= 0.5)) {
+    throw std::invalid_argument("imu noise must be in [0, 0.5] rad");
+  }
+  p.imu_noise_rad = imu_noise_rad;
   p.laser = p.lidar = false;
   std::string rest = sensors;
   while (!rest.empty()) {
@@ -284,7 +288,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
       o.waypoints.empty() ? load_route(o.route) : route_from_points(o.waypoints, o.route);
   report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
   Simulation sim(world, route.waypoints, route.start,
-                 simulation_params(o.sensors, o.speed_mps, o.seed));
+                 simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad));
   sim.run().world = o.world;
   mapping::Map map;
   if (o.map == "auto") {

@@ -57,6 +57,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.config = o.config;
   e.seed = o.seed;
   e.speed_mps = o.speed_mps;
+  e.imu_noise_rad = o.imu_noise_rad;
   e.settle_s = o.settle_s;
   e.plots = o.plots;
   return e;
@@ -79,7 +80,7 @@ int run_simulate(const EvalOptions& o) {
   const eval::Route route = eval::load_route(o.route);
   std::cerr << "simulating " << o.sensors << " on " << o.world << " ...\n";
   eval::Simulation sim(world, route.waypoints, route.start,
-                       eval::simulation_params(o.sensors, o.speed_mps, o.seed));
+                       eval::simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad));
   sim.run().world = o.world;
   std::cerr << "writing " << sim.run().scans.size() << " scans to " << o.out << " ...\n";
   eval::write_run(sim.run(), sim, o.out);
@@ -167,6 +168,8 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
   cmd->add_option("--sensors", o.sensors, "2d, 3d or 2d,3d")->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of every noise")->capture_default_str();
   cmd->add_option("--speed", o.speed_mps, "robot speed, m/s")->capture_default_str();
+  cmd->add_option("--imu-noise", o.imu_noise_rad, "std of the simulated IMU's roll and pitch, rad")
+      ->capture_default_str();
 }
 
 void add_eval_options(CLI::App* cmd, EvalOptions& o) {

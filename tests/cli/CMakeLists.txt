@@ -135,6 +135,8 @@ incline_cli_error(localize_missing_run "no_run/run\\.yaml: file not found"
                   localize --map ${out}/yard_map/yard.yaml --run ${out}/no_run)
 incline_cli_error(evaluate_bad_sensor "sensors: unknown sensor 'sonar'"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors sonar)
+incline_cli_error(evaluate_bad_imu_noise "imu noise must be in \\[0, 0.5\\] rad"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --imu-noise -1)
 incline_cli_error(evaluate_bad_route "bad_route\\.csv:3: expected 'x,y'"
                   evaluate --world ${out}/yard.obj --route ${out}/bad_route.csv)
 incline_cli_error(evaluate_missing_world "missing\\.obj: file not found"

@@ -3,9 +3,13 @@
 #include "incline/eval/simulator.hpp"
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "incline/eval/evaluate.hpp"
+#include "incline/eval/run.hpp"
 
 #include "test_eval_world.hpp"
 
@@ -107,6 +111,30 @@ TEST(Simulator, OdometryDriftMatchesItsParameters) {
   };
   EXPECT_NEAR(sd(scale), 0.05, 0.05 * 0.15);
   EXPECT_NEAR(sd(drift), 0.5 * M_PI / 180.0, 0.5 * M_PI / 180.0 * 0.15);
+}
+
+// The IMU's roll/pitch error has the std `simulation_params` was given
+// (evaluate's --imu-noise), and the option is range-checked.
+TEST(Simulator, ImuNoiseMatchesItsParameter) {
+  TriangleMesh world;
+  world.add_box({-5, -5, -0.5F}, {25, 5, 0});
+  for (const double sigma : {0.0, 0.003, 0.01}) {
+    SimulationParams p = simulation_params("3d", 1.0, 7, sigma);
+    const Simulation sim(world, {{15.0, 0.0}}, {0.0, 0.0, 0.0}, p);
+    const eval::Run& run = sim.run();
+    double sum2 = 0.0;
+    for (const Inclination& m : run.imu) {
+      const std::optional<Pose3> truth = interpolate(run.ground_truth, m.stamp_s);
+      ASSERT_TRUE(truth);
+      const Rpy r = truth->rpy();
+      sum2 += std::pow(m.roll_rad - r.roll_rad, 2) + std::pow(m.pitch_rad - r.pitch_rad, 2);
+    }
+    ASSERT_GT(run.imu.size(), 500U);
+    const double rms = std::sqrt(sum2 / (2.0 * static_cast<double>(run.imu.size())));
+    EXPECT_NEAR(rms, sigma, 0.1 * sigma + 1e-9) << sigma;
+  }
+  EXPECT_THROW(simulation_params("3d", 1.0, 7, -0.01), std::invalid_argument);
+  EXPECT_THROW(simulation_params("3d", 1.0, 7, std::nan("")), std::invalid_argument);
 }
 
 TEST(Simulator, RouteOffTheWorldIsAnError) {

@@ -45,10 +45,11 @@ Route load_route(const std::string& route);
 Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& name);
 
 /// Simulation parameters for `sensors` ("2d", "3d" or "2d,3d"), `speed_mps`
-/// in (0, 5] and `seed`; the rest at their defaults. Throws
-/// std::invalid_argument naming `sensors` or `speed`.
-SimulationParams simulation_params(const std::string& sensors, double speed_mps,
-                                   std::uint64_t seed);
+/// in (0, 5], `seed` and the IMU's roll/pitch noise std in [0, 0.5] rad; the
+/// rest at their defaults. Throws std::invalid_argument naming `sensors`,
+/// `speed` or `imu noise`.
+SimulationParams simulation_params(const std::string& sensors, double speed_mps, std::uint64_t seed,
+                                   double imu_noise_rad = SimulationParams{}.imu_noise_rad);
 
 /// The localizer's configuration for `run`: the YAML file `config` when not
 /// empty, else the defaults with one source per sensor of the run and init
@@ -119,6 +120,7 @@ struct EvaluateOptions {
   std::string config;  ///< localizer YAML; empty: `localizer_params_for` defaults
   std::uint64_t seed{1};
   double speed_mps{1.0};
+  double imu_noise_rad{SimulationParams{}.imu_noise_rad};  ///< simulated IMU roll/pitch std
   double settle_s{5.0};
   std::string plots;  ///< folder for the outputs and summary.json; empty: none
 };
