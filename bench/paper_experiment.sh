@@ -10,7 +10,9 @@
 # the 2D, 3D and 2D + 3D runs with the terrain caster (Embree, ground from the
 # elevation grid, faces at their voxels' mid-plane) only; CONFIG=FILE passes a
 # localizer YAML to every run but the planar ones (default: the built-in
-# defaults).
+# defaults); IMU_NOISE=RAD sets the simulated IMU's roll/pitch std (default
+# 0.01); SENSORS="2d,3d" limits the terrain set to those sensor sets (default
+# "2d 3d 2d,3d"); SEED=S (default 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${INCLINE_BUILD_DIR:-build}
@@ -37,6 +39,8 @@ correction_sources:
 YAML
 config=()
 [[ -n ${CONFIG:-} ]] && config=(--config "$CONFIG")
+sim=(--seed "${SEED:-1}")
+[[ -n ${IMU_NOISE:-} ]] && sim+=(--imu-noise "$IMU_NOISE")
 run() {  # name, then evaluate's arguments
   local name=$1
   shift
@@ -44,13 +48,13 @@ run() {  # name, then evaluate's arguments
   echo "== $name" >&2
   local extra=("${config[@]}")
   [[ " $* " == *" --config "* ]] && extra=()  # the planar runs bring their own
-  "$incline" evaluate --world "$world" --map "$out/map/house.yaml" --seed 1 --quiet \
+  "$incline" evaluate --world "$world" --map "$out/map/house.yaml" "${sim[@]}" --quiet \
     --json "$out/$name.json" --plots "$out/$name" "${extra[@]}" "$@"
 }
 if [[ $sets == terrain ]]; then
   for route in bench/routes/house_*.csv; do
     r=$(basename "$route" .csv)
-    for s in 2d 3d 2d,3d; do
+    for s in ${SENSORS:-2d 3d 2d,3d}; do
       run "${r}_${s/,/+}_terrain" --route "$route" --sensors "$s" --backend terrain
     done
   done

@@ -332,6 +332,9 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
          {"backend", o.backend},
          {"seed", o.seed},
          {"init_offset", o.init_offset},
+         {"config", o.config},
+         {"speed_mps", o.speed_mps},
+         {"imu_noise_rad", o.imu_noise_rad},
          {"settle_s", o.settle_s},
          {"replay", replay_json(r.replay)},
          {"total_s", std::chrono::duration<double>(Clock::now() - t0).count()}};

@@ -114,7 +114,8 @@ add_test(NAME cli.localize_yard_terrain
 set_tests_properties(cli.localize_yard_terrain PROPERTIES DEPENDS "cli.simulate_yard;cli.map_build_yard")
 add_test(NAME cli.evaluate_yard
   COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
-          --backend embree --seed 3 --json ${out}/evaluate.json --plots ${out}/yard_eval --quiet)
+          --backend embree --seed 3 --imu-noise 0.004 --json ${out}/evaluate.json
+          --plots ${out}/yard_eval --quiet)
 if(Python3_FOUND)
   add_test(NAME cli.localize_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/localize.json
@@ -128,7 +129,7 @@ if(Python3_FOUND)
   add_test(NAME cli.evaluate_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/evaluate.json
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
-            realtime_factor)
+            realtime_factor imu_noise_rad=0.004 seed=3)
   set_tests_properties(cli.evaluate_json_keys PROPERTIES DEPENDS cli.evaluate_yard)
 endif()
 incline_cli_error(localize_missing_run "no_run/run\\.yaml: file not found"
