@@ -90,6 +90,9 @@ void LocalizerParams::validate() const {
         std::pair{"reseed_rate", reseed_rate_hz}, std::pair{"max_input_age", max_input_age_s}}) {
     require(std::isfinite(v) && v > 0.0, key, "must be a finite number > 0");
   }
+  require(std::isfinite(tilt_search_step_rad) && tilt_search_step_rad >= 0.0 &&
+              tilt_search_step_rad <= 0.1,
+          "tilt_search_step", "must be in [0, 0.1] rad");
   require(std::isfinite(inclination_window_s) && inclination_window_s >= 0.0, "inclination_window",
           "must be a finite number >= 0");
   require(threads >= 0, "threads", "must be >= 0");
@@ -155,6 +158,46 @@ void Localizer::reset(const Pose3& pose) {
   }
 }
 
+void Localizer::search_tilt(const SourceBatch& batch) {
+  constexpr int kHalf = 2;            // offsets of -2..2 steps on each axis
+  constexpr std::size_t kStride = 4;  // every 4th reading
+  const double step = params_.tilt_search_step_rad;
+  const double prior_var = 4.0 * step * step;  // a prior std of 2 steps
+  SourceBatch sparse = batch;
+  sparse.readings = {};
+  for (std::size_t i = 0; i < batch.readings.ranges_m.size(); i += kStride) {
+    sparse.readings.directions.push_back(batch.readings.directions[i]);
+    sparse.readings.ranges_m.push_back(batch.readings.ranges_m[i]);
+  }
+  const Pose3 mean = estimate().pose;
+  std::vector<Eigen::Vector2d> offsets;
+  ParticleSet candidates;
+  for (int r = -kHalf; r <= kHalf; ++r) {
+    for (int p = -kHalf; p <= kHalf; ++p) {
+      offsets.emplace_back(r * step, p * step);
+      tilt_offset_ = offsets.back();
+      Pose3 pose = mean;
+      settle(pose);
+      candidates.poses.push_back(pose);
+    }
+  }
+  candidates.resize(candidates.poses.size());
+  candidates.set_uniform_weights();
+  corrector_.correct(candidates, std::span<const SourceBatch>(&sparse, 1), caster_);
+  std::size_t best = 0;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const double score = std::log(std::max(candidates.weights[k], 1e-300)) -
+                         offsets[k].squaredNorm() / (2.0 * prior_var);
+    if (score > best_score) {
+      best_score = score;
+      best = k;
+    }
+  }
+  tilt_offset_ = offsets[best];
+  for (Pose3& p : particles_.poses) settle(p);
+}
+
 void Localizer::settle(Pose3& pose) const {
   std::optional<Rpy> incl;
   if (inclination_ && !odometry_.empty() &&
@@ -162,6 +205,10 @@ void Localizer::settle(Pose3& pose) const {
     incl = Rpy{inclination_->roll_rad, inclination_->pitch_rad, 0.0};
   } else if (inclination_ && odometry_.empty()) {
     incl = Rpy{inclination_->roll_rad, inclination_->pitch_rad, 0.0};
+  }
+  if (incl) {
+    incl->roll_rad += tilt_offset_.x();
+    incl->pitch_rad += tilt_offset_.y();
   }
   pose = settle_on_terrain(pose, ground_, params_.terrain, incl);
 }
@@ -232,6 +279,7 @@ InputResult Localizer::add_inclination(const Inclination& inclination) {
   mean.roll_rad /= static_cast<double>(inclinations_.size());
   mean.pitch_rad /= static_cast<double>(inclinations_.size());
   inclination_ = mean;
+  tilt_offset_.setZero();  // a new sample: its error is not the last one's
   return {};
 }
 
@@ -335,6 +383,7 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
     batch.base_to_sensor = predicted_odom_->inverse() * *then * batch.base_to_sensor;
   }
   const auto t0 = Clock::now();
+  if (params_.tilt_search_step_rad > 0.0 && inclination_) search_tilt(batch);
   const CorrectionStats stats =
       corrector_.correct(particles_, std::span<const SourceBatch>(&batch, 1), caster_);
   record(times_.correct, t0);

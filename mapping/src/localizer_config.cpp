@@ -155,6 +155,7 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
       num(lp.reseed_rate_hz, "reseed_rate"),
       num(lp.max_input_age_s, "max_input_age"),
       num(lp.inclination_window_s, "inclination_window"),
+      num(lp.tilt_search_step_rad, "tilt_search_step"),
       {"planar", [&](const YAML::Node& n) { lp.terrain.planar = r.flag(n, "planar"); }},
       {"backend", [&](const YAML::Node& n) { lp.backend = r.text(n, "backend"); }},
       {"threads",
@@ -278,6 +279,7 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   kv("reseed_rate", p.reseed_rate_hz);
   kv("max_input_age", p.max_input_age_s);
   kv("inclination_window", p.inclination_window_s);
+  kv("tilt_search_step", p.tilt_search_step_rad);
   out << YAML::Key << "correction_sources" << YAML::Value << YAML::BeginMap;
   for (const SourceParams& s : p.sources) {
     out << YAML::Key << s.name << YAML::Value << YAML::BeginMap;

@@ -126,13 +126,15 @@ TEST_P(LocalizerBackend, CorrectionRanksTheTruePoseFirst) {
 struct RunResult {
   std::vector<double> errors_m;
   std::vector<double> yaw_errors_rad;
+  std::vector<double> attitude_errors_rad;  ///< max of |roll| and |pitch| error
   ParticleSet final_particles;
   std::size_t min_count{1000000}, max_count{0};
 };
 
 RunResult drive(const raycast::OctreeRayCaster& filter_caster,
                 const raycast::OctreeRayCaster& sim_caster, LocalizerParams params,
-                double duration_s, bool with_cloud, bool with_imu = false) {
+                double duration_s, bool with_cloud, bool with_imu = false,
+                double imu_bias_rad = 0.0) {
   const ElevationMap& ground = world().grid;
   const Pose3 start =
       settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), ground, {}, std::nullopt);
@@ -160,8 +162,8 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
     EXPECT_TRUE(loc.add_odometry({t, odom}).accepted);
     if (with_imu) {
       const Rpy rpy = truth.rpy();
-      loc.add_inclination(
-          {t, rpy.roll_rad + 0.01 * noise.normal(), rpy.pitch_rad + 0.01 * noise.normal()});
+      loc.add_inclination({t, rpy.roll_rad + imu_bias_rad + 0.01 * noise.normal(),
+                           rpy.pitch_rad - imu_bias_rad + 0.01 * noise.normal()});
     }
     if (k % 10 == 5) {
       InputResult r = loc.add_scan(laser_scan(sim_caster, truth, t, noise), kLaserMount);
@@ -173,6 +175,10 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
         const PoseEstimate e = loc.estimate();
         out.errors_m.push_back((e.pose.translation() - truth.translation()).norm());
         out.yaw_errors_rad.push_back(std::abs(wrap_angle(e.pose.yaw() - truth.yaw())));
+        const Rpy er = e.pose.rpy();
+        const Rpy tr = truth.rpy();
+        out.attitude_errors_rad.push_back(
+            std::max(std::abs(er.roll_rad - tr.roll_rad), std::abs(er.pitch_rad - tr.pitch_rad)));
         EXPECT_GE(e.quality, 0.0);
         EXPECT_LE(e.quality, 1.0);
       }
@@ -215,6 +221,25 @@ TEST(Localizer, LaserAndLidarWithImuConverge) {
   const RunResult r = drive(*caster, *caster, base_params(), 15.0, true, true);
   EXPECT_LT(r.errors_m.back(), 0.05);
   EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
+}
+
+// An IMU that reads roll 0.02 rad high and pitch 0.02 low (plus its 0.01 rad
+// noise): the filter takes its roll/pitch as given unless the tilt search
+// lets the scans correct them.
+TEST(Localizer, TiltSearchCorrectsABiasedInclination) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  LocalizerParams p = base_params();
+  const RunResult plain = drive(*caster, *caster, p, 10.0, true, true, 0.02);
+  p.tilt_search_step_rad = 0.01;
+  const RunResult searched = drive(*caster, *caster, p, 10.0, true, true, 0.02);
+  const double plain_att = mean_tail(plain.attitude_errors_rad, 20);
+  const double searched_att = mean_tail(searched.attitude_errors_rad, 20);
+  EXPECT_GT(plain_att, 0.015);  // the bias, as given
+  EXPECT_LT(searched_att, 0.5 * plain_att);
+  // The tilt costs the position too: seed 1 read 0.53 m mean without the
+  // search, 0.011 m with it.
+  EXPECT_LT(mean_tail(searched.errors_m, 50), 0.05);
+  EXPECT_GT(mean_tail(plain.errors_m, 50), 2.0 * mean_tail(searched.errors_m, 50));
 }
 
 // Same seed, 1 thread or 2 in the caster: bit-identical particles.
@@ -378,6 +403,9 @@ TEST(Localizer, InvalidParametersNameTheKey) {
   EXPECT_THROW(Localizer(p, *caster, world().grid), std::invalid_argument);
   p = base_params();
   p.sources.clear();
+  EXPECT_THROW(Localizer(p, *caster, world().grid), std::invalid_argument);
+  p = base_params();
+  p.tilt_search_step_rad = std::nan("");
   EXPECT_THROW(Localizer(p, *caster, world().grid), std::invalid_argument);
   p = base_params();
   p.inclination_window_s = -0.1;

@@ -30,7 +30,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   const LocalizerParams p = parse_localizer_params(
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
-      "correct_rate: 5\nplanar: true\ninclination_window: 0.5\n" +
+      "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n" +
           kSources,
       "cfg.yaml");
   EXPECT_EQ(p.reseed.max_particles, 300U);
@@ -44,6 +44,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_EQ(p.reseed.method, ReseedParams::Method::kLowVariance);
   EXPECT_DOUBLE_EQ(p.correct_rate_hz, 5.0);
   EXPECT_DOUBLE_EQ(p.inclination_window_s, 0.5);
+  EXPECT_DOUBLE_EQ(p.tilt_search_step_rad, 0.004);
   EXPECT_TRUE(p.terrain.planar);
   ASSERT_EQ(p.sources.size(), 2U);
   EXPECT_EQ(p.sources[0].name, "front_laser");
@@ -137,6 +138,12 @@ TEST(LocalizerConfig, ThePaperExperimentConfigLoads) {
   EXPECT_DOUBLE_EQ(p.init_error_x, 0.3);
   EXPECT_DOUBLE_EQ(p.source("laser")->distance_perception_error,
                    SourceParams{}.distance_perception_error);
+  EXPECT_DOUBLE_EQ(p.tilt_search_step_rad, 0.0);
+  // paper_house_tilt.yaml: the same plus the tilt search.
+  const LocalizerParams t = load_localizer_params(std::string(INCLINE_SOURCE_DIR) +
+                                                  "/bench/configs/paper_house_tilt.yaml");
+  EXPECT_DOUBLE_EQ(t.tilt_search_step_rad, 0.005);
+  EXPECT_DOUBLE_EQ(t.source("lidar")->effective_readings, 300.0);
 }
 
 TEST(LocalizerConfig, MissingFileIsAnError) {

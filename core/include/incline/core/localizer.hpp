@@ -55,6 +55,15 @@ struct LocalizerParams {
   /// change the localization (8 runs: mean 0.0416 against 0.0419 m): it lags
   /// at the tops of ramps. Hence off by default.
   double inclination_window_s{0.0};
+  /// Grid step (rad) of the tilt search; 0 = off. Before each correction
+  /// the scan (every 4th reading) is scored at the weighted mean pose with
+  /// roll and pitch = the inclination plus offsets of -2..2 steps each
+  /// (25 poses), under a Gaussian prior of 2 steps; every particle then
+  /// takes the best offset for this correction. The inclination's error
+  /// tilts all particles alike, and on open slopes a 0.01 rad error moved a
+  /// 3D-lidar scan's best pose 0.3-0.4 m across the track
+  /// (bench/reports/2026-12-14-imu-tilt). Needs the inclination input.
+  double tilt_search_step_rad{0.0};
   std::string backend{"embree"};  ///< ray caster, for whoever builds it
   int threads{0};                 ///< caster threads, 0 = all cores
   std::uint64_t seed{1};
@@ -126,6 +135,9 @@ class Localizer {
  private:
   void predict_to_latest();
   InputResult correct(SourceBatch batch, double stamp_s, std::size_t source_index);
+  /// Sets `tilt_offset_` to the offset `batch` scores best at the mean pose
+  /// (LocalizerParams::tilt_search_step_rad) and re-settles the particles.
+  void search_tilt(const SourceBatch& batch);
   void settle(Pose3& pose) const;
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
@@ -143,10 +155,11 @@ class Localizer {
   std::optional<Pose3> predicted_odom_;  // odometry pose the particles are at
   double predicted_stamp_s_{0.0};
   double stamp_s_{0.0};
-  std::optional<Inclination> inclination_;  // the window's mean, newest stamp
-  std::deque<Inclination> inclinations_;    // the samples in the window
-  std::vector<double> last_correct_s_;      // per source, NaN = never
-  std::vector<double> last_scan_s_;         // per source, NaN = none yet
+  std::optional<Inclination> inclination_;                // the window's mean, newest stamp
+  std::deque<Inclination> inclinations_;                  // the samples in the window
+  Eigen::Vector2d tilt_offset_{Eigen::Vector2d::Zero()};  // found for inclination_
+  std::vector<double> last_correct_s_;                    // per source, NaN = never
+  std::vector<double> last_scan_s_;                       // per source, NaN = none yet
   std::optional<double> last_reseed_s_;
   std::uint64_t predict_events_{0};
   std::uint64_t reseed_events_{0};
