@@ -8,10 +8,14 @@ namespace {
 /// dz per metre along (dx, dy) around (x, y): a central difference over the
 /// traversable neighbours, one-sided when only one is, 0 when neither is
 /// (walls and unknown cells say nothing about the ground's slope).
-double slope_along(const ElevationMap& map, double x, double y, double dx, double dy,
-                   float z_here) {
-  const GroundHeight ahead = map.ground_at(x + dx, y + dy);
-  const GroundHeight behind = map.ground_at(x - dx, y - dy);
+GroundHeight lookup(const ElevationMap& map, double x, double y, bool interpolate) {
+  return interpolate ? map.surface_at(x, y) : map.ground_at(x, y);
+}
+
+double slope_along(const ElevationMap& map, double x, double y, double dx, double dy, float z_here,
+                   bool interpolate) {
+  const GroundHeight ahead = lookup(map, x + dx, y + dy, interpolate);
+  const GroundHeight behind = lookup(map, x - dx, y - dy, interpolate);
   const bool a = ahead.status == GroundStatus::kTraversable;
   const bool b = behind.status == GroundStatus::kTraversable;
   const double h = std::hypot(dx, dy);
@@ -44,7 +48,7 @@ Pose3 settle_on_terrain(const Pose3& pose, const ElevationMap& map, const Terrai
   const double y = pose.y();
   const Rpy rpy = pose.rpy();
   if (params.planar) return Pose3::from_xyz_rpy(x, y, pose.z(), 0.0, 0.0, rpy.yaw_rad);
-  const GroundHeight here = map.ground_at(x, y);
+  const GroundHeight here = lookup(map, x, y, params.interpolate);
   const double z = std::isfinite(here.z_m) ? static_cast<double>(here.z_m) : pose.z();
   double roll = rpy.roll_rad;
   double pitch = rpy.pitch_rad;
@@ -54,8 +58,9 @@ Pose3 settle_on_terrain(const Pose3& pose, const ElevationMap& map, const Terrai
   } else {
     if (here.status == GroundStatus::kTraversable) {
       const double h = params.slope_half_baseline_m;
-      const Rpy a = attitude_on_slope(slope_along(map, x, y, h, 0.0, here.z_m),
-                                      slope_along(map, x, y, 0.0, h, here.z_m), rpy.yaw_rad);
+      const bool i = params.interpolate;
+      const Rpy a = attitude_on_slope(slope_along(map, x, y, h, 0.0, here.z_m, i),
+                                      slope_along(map, x, y, 0.0, h, here.z_m, i), rpy.yaw_rad);
       roll = a.roll_rad;
       pitch = a.pitch_rad;
     }

@@ -157,6 +157,8 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
       num(lp.inclination_window_s, "inclination_window"),
       num(lp.tilt_search_step_rad, "tilt_search_step"),
       {"planar", [&](const YAML::Node& n) { lp.terrain.planar = r.flag(n, "planar"); }},
+      {"interpolate_ground",
+       [&](const YAML::Node& n) { lp.terrain.interpolate = r.flag(n, "interpolate_ground"); }},
       {"backend", [&](const YAML::Node& n) { lp.backend = r.text(n, "backend"); }},
       {"threads",
        [&](const YAML::Node& n) {
@@ -262,6 +264,7 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   kv("odom_scale_walk", p.motion.odom_scale_walk);
   kv("slope_half_baseline", p.terrain.slope_half_baseline_m);
   out << YAML::Key << "planar" << YAML::Value << p.terrain.planar;
+  out << YAML::Key << "interpolate_ground" << YAML::Value << p.terrain.interpolate;
   kv("likelihood_floor", p.beam_model.likelihood_floor);
   kv("hit_threshold_sigmas", p.beam_model.hit_threshold_sigmas);
   kv("surface_offset", p.beam_model.surface_offset_m);

@@ -99,18 +99,19 @@ std::int8_t decode_occupancy(double shade, std::uint16_t raw, const MapSource& s
 
 }  // namespace
 
+Eigen::Vector2d GridGeometry::to_grid(double x_m, double y_m) const {
+  const double dx = x_m - origin_x_m;
+  const double dy = y_m - origin_y_m;
+  if (origin_yaw_rad == 0.0) return {dx, dy};
+  const double c = std::cos(origin_yaw_rad);
+  const double s = std::sin(origin_yaw_rad);
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
 bool GridGeometry::cell_of(double x_m, double y_m, int& col, int& row) const {
-  double dx = x_m - origin_x_m;
-  double dy = y_m - origin_y_m;
-  if (origin_yaw_rad != 0.0) {
-    const double c = std::cos(origin_yaw_rad);
-    const double s = std::sin(origin_yaw_rad);
-    const double gx = c * dx + s * dy;
-    dy = -s * dx + c * dy;
-    dx = gx;
-  }
-  const double fc = std::floor(dx / resolution_m);
-  const double fr = std::floor(dy / resolution_m);
+  const Eigen::Vector2d g = to_grid(x_m, y_m);
+  const double fc = std::floor(g.x() / resolution_m);
+  const double fr = std::floor(g.y() / resolution_m);
   if (!(fc >= 0.0 && fc < width && fr >= 0.0 && fr < height)) return false;
   col = static_cast<int>(fc);
   row = static_cast<int>(fr);
@@ -132,6 +133,44 @@ GroundHeight ElevationGrid::ground_at(double x_m, double y_m) const {
   const std::size_t i = index(col, row);
   return {traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
           elevation_m[i]};
+}
+
+GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
+  GroundHeight here = ground_at(x_m, y_m);
+  if (here.status != GroundStatus::kTraversable) return here;
+  // The square between cell centres (c, r) .. (c + 1, r + 1) that holds the
+  // point, and where in it the point lies (u, v in [0, 1]).
+  const Eigen::Vector2d g = geometry.to_grid(x_m, y_m) / geometry.resolution_m;
+  const double fc = std::floor(g.x() - 0.5);
+  const double fr = std::floor(g.y() - 0.5);
+  if (!(fc >= 0.0 && fc + 1.0 < geometry.width && fr >= 0.0 && fr + 1.0 < geometry.height)) {
+    return here;
+  }
+  const auto c = static_cast<int>(fc);
+  const auto r = static_cast<int>(fr);
+  const double u = g.x() - 0.5 - fc;
+  const double v = g.y() - 0.5 - fr;
+  const std::size_t ia = index(c, r);
+  const std::size_t ib = index(c + 1, r);
+  const std::size_t ie = index(c + 1, r + 1);
+  const std::size_t id = index(c, r + 1);
+  if (!traversable(ia) || !traversable(ib) || !traversable(ie) || !traversable(id)) return here;
+  // The diagonal is chosen in float, exactly as ground_surface chooses it.
+  const bool split_ae =
+      std::abs(elevation_m[ia] - elevation_m[ie]) <= std::abs(elevation_m[ib] - elevation_m[id]);
+  const double za = elevation_m[ia];
+  const double zb = elevation_m[ib];
+  const double ze = elevation_m[ie];
+  const double zd = elevation_m[id];
+  double z = 0.0;
+  if (split_ae) {
+    z = u >= v ? za + u * (zb - za) + v * (ze - zb) : za + v * (zd - za) + u * (ze - zd);
+  } else {  // split along b-d
+    z = u + v <= 1.0 ? za + u * (zb - za) + v * (zd - za)
+                     : ze + (1.0 - u) * (zd - ze) + (1.0 - v) * (zb - ze);
+  }
+  here.z_m = static_cast<float>(z);
+  return here;
 }
 
 Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {

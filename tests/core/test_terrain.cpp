@@ -1,5 +1,6 @@
 #include "incline/core/terrain.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -44,6 +45,24 @@ TEST(Terrain, ZFromAGridWhoseOriginIsNotCentred) {
   EXPECT_NEAR(s.z(), 0.01 * 37 + 12.0, 1e-5);
   EXPECT_NEAR(s.x(), p.x(), 1e-12);
   EXPECT_NEAR(s.yaw(), 0.4, 1e-12);
+}
+
+TEST(Terrain, InterpolatedZFollowsTheSlopeBetweenCells) {
+  // Nearest cell: z steps once per cell; interpolated: on the plane anywhere.
+  const mapping::ElevationGrid g = plane(0.2, -0.1, 1.0);
+  TerrainParams interpolate;
+  interpolate.interpolate = true;
+  double worst_nearest = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    const double x = 104.0 + 0.0137 * i;
+    const double y = -55.0 + 0.0071 * i;
+    const double want = 0.2 * x - 0.1 * y + 1.0;
+    const Pose3 p = Pose3::from_xyz_rpy(x, y, 0, 0, 0, 0.2);
+    EXPECT_NEAR(settle_on_terrain(p, g, interpolate, std::nullopt).z(), want, 1e-5);
+    worst_nearest =
+        std::max(worst_nearest, std::abs(settle_on_terrain(p, g, {}, std::nullopt).z() - want));
+  }
+  EXPECT_GT(worst_nearest, 0.004);  // 0.2 x 0.025 m at the most
 }
 
 TEST(Terrain, RollPitchFromTheSlope) {

@@ -1,6 +1,7 @@
 // The ground as triangles through the cell centres, and the voxels it stands
 // in for taken out of the tree.
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -72,6 +73,83 @@ TEST(GroundSurface, SkipsCellsThatAreNotGround) {
   EXPECT_EQ(m.triangles.size(), 4U);
   g.elevation_m[g.index(0, 0)] = std::nanf("");  // unknown
   EXPECT_EQ(ground_surface(g).triangles.size(), 3U);
+}
+
+/// The height of `mesh` at (x, y): the triangle whose plan view holds the
+/// point; NaN where none does.
+double mesh_height(const TriangleMesh& mesh, double x, double y) {
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[t[2]].cast<double>();
+    const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    const double l1 = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / det;
+    const double l2 = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / det;
+    constexpr double kEps = 1e-9;
+    if (l1 >= -kEps && l2 >= -kEps && l1 + l2 <= 1.0 + kEps) {
+      return a.z() + l1 * (b.z() - a.z()) + l2 * (c.z() - a.z());
+    }
+  }
+  return std::nan("");
+}
+
+TEST(GroundSurface, SurfaceLookupIsTheTriangulatedSurface) {
+  // Rough ground (heights hashed from the cell) on a rotated, offset grid,
+  // with an obstacle: wherever the four cells around a point are ground, the
+  // interpolated lookup is the height of the triangles the terrain caster
+  // traces, diagonal included.
+  ElevationGrid g = sloped_grid(9, 7);
+  g.geometry.origin_x_m = 12.3;
+  g.geometry.origin_y_m = -4.1;
+  g.geometry.origin_yaw_rad = 0.3;
+  for (int r = 0; r < 7; ++r) {
+    for (int c = 0; c < 9; ++c) {
+      g.elevation_m[g.index(c, r)] = 0.01F * static_cast<float>((c * 7 + r * 13) % 11);
+    }
+  }
+  g.occupancy[g.index(4, 3)] = kOccupied;
+  const TriangleMesh m = ground_surface(g);
+  int interpolated = 0;
+  int stepped = 0;
+  for (int i = 0; i < 400; ++i) {
+    // Points spread over the grid, in the grid's own frame.
+    const double gx = 0.9 * ((i * 37) % 400) / 400.0;
+    const double gy = 0.7 * ((i * 91) % 400) / 400.0;
+    const double c = std::cos(0.3);
+    const double s = std::sin(0.3);
+    const double x = 12.3 + c * gx - s * gy;
+    const double y = -4.1 + s * gx + c * gy;
+    const GroundHeight nearest = g.ground_at(x, y);
+    const GroundHeight surface = g.surface_at(x, y);
+    ASSERT_EQ(surface.status, nearest.status) << gx << " " << gy;
+    if (surface.status != GroundStatus::kTraversable) continue;
+    const int c0 = static_cast<int>(std::floor(gx / 0.1 - 0.5));
+    const int r0 = static_cast<int>(std::floor(gy / 0.1 - 0.5));
+    const bool inside = c0 >= 0 && c0 + 1 < 9 && r0 >= 0 && r0 + 1 < 7;
+    const bool all_ground = inside && !(c0 <= 4 && 4 <= c0 + 1 && r0 <= 3 && 3 <= r0 + 1);
+    if (all_ground) {
+      EXPECT_NEAR(surface.z_m, mesh_height(m, x, y), 2e-6) << gx << " " << gy;
+      ++interpolated;
+    } else {
+      EXPECT_EQ(surface.z_m, nearest.z_m) << gx << " " << gy;  // falls back to the cell
+      ++stepped;
+    }
+  }
+  EXPECT_GT(interpolated, 200);
+  EXPECT_GT(stepped, 20);
+}
+
+TEST(GroundSurface, SurfaceLookupFollowsASlopeBetweenCells) {
+  // On a plane the interpolated height is the plane; the nearest cell's is
+  // up to half a cell's rise off.
+  const ElevationGrid g = sloped_grid(10, 10);
+  double worst_nearest = 0.0;
+  for (const double x : {0.27, 0.31, 0.44, 0.5, 0.73}) {
+    const double y = 0.62;
+    EXPECT_NEAR(g.surface_at(x, y).z_m, 0.2 * x + 0.1 * y, 1e-6);
+    worst_nearest = std::max(worst_nearest, std::abs(g.ground_at(x, y).z_m - (0.2 * x + 0.1 * y)));
+  }
+  EXPECT_GT(worst_nearest, 0.005);
 }
 
 TEST(GroundSurface, InteriorExcludesTheRim) {

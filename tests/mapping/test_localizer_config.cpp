@@ -30,7 +30,8 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   const LocalizerParams p = parse_localizer_params(
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
-      "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n" +
+      "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n"
+      "interpolate_ground: true\n" +
           kSources,
       "cfg.yaml");
   EXPECT_EQ(p.reseed.max_particles, 300U);
@@ -46,6 +47,8 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.inclination_window_s, 0.5);
   EXPECT_DOUBLE_EQ(p.tilt_search_step_rad, 0.004);
   EXPECT_TRUE(p.terrain.planar);
+  EXPECT_TRUE(p.terrain.interpolate);
+  EXPECT_FALSE(LocalizerParams{}.terrain.interpolate);
   ASSERT_EQ(p.sources.size(), 2U);
   EXPECT_EQ(p.sources[0].name, "front_laser");
   EXPECT_EQ(p.sources[0].type, SourceParams::Type::kLaser);

@@ -26,6 +26,12 @@ class ElevationMap {
   virtual ~ElevationMap() = default;
   /// The ground at (x_m, y_m). Const and thread-safe.
   [[nodiscard]] virtual GroundHeight ground_at(double x_m, double y_m) const = 0;
+  /// The ground at (x_m, y_m) with the height interpolated between cells, a
+  /// continuous surface instead of one step per cell. The status is
+  /// `ground_at`'s; a map that cannot interpolate answers `ground_at`.
+  [[nodiscard]] virtual GroundHeight surface_at(double x_m, double y_m) const {
+    return ground_at(x_m, y_m);
+  }
 };
 
 }  // namespace incline

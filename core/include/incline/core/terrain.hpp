@@ -18,14 +18,18 @@ struct TerrainParams {
   /// Assume flat ground: z stays at the initial pose's z and roll = pitch =
   /// 0, what a planar 2D localizer assumes (the paper's Nav2 AMCL baseline).
   bool planar{false};
+  /// z from the ground interpolated between cell centres
+  /// (`ElevationMap::surface_at`) instead of the nearest cell's height.
+  bool interpolate{false};
 };
 
 /// The roll and pitch (rad) that align a robot heading `yaw_rad` with the
 /// ground plane of slope (dz/dx, dz/dy).
 Rpy attitude_on_slope(double dz_dx, double dz_dy, double yaw_rad);
 
-/// Puts `pose` on the ground: z = elevation at (x, y) when the cell has a
-/// finite height (B7 of reference/mh_amcl_upstream.md: any map origin
+/// Puts `pose` on the ground: z = elevation at (x, y) (the nearest cell's,
+/// or interpolated with `params.interpolate`) when the cell has a finite
+/// height (B7 of reference/mh_amcl_upstream.md: any map origin
 /// works); roll/pitch = `inclination` when given, else from the slope
 /// around (x, y) when all four neighbours have a height. What cannot be
 /// looked up keeps the pose's own value. x, y and yaw never change.

@@ -33,6 +33,9 @@ struct GridGeometry {
   /// The cell (col, row) containing (x, y), row 0 at the lowest y (the image's
   /// bottom row); false when (x, y) is off the grid. Any origin works.
   [[nodiscard]] bool cell_of(double x_m, double y_m, int& col, int& row) const;
+  /// (x, y) in the grid's own frame: metres from the origin along its rows
+  /// and columns.
+  [[nodiscard]] Eigen::Vector2d to_grid(double x_m, double y_m) const;
   /// Centre of cell (col, row) in the map frame.
   [[nodiscard]] Eigen::Vector2d cell_centre(int col, int row) const;
   [[nodiscard]] std::size_t cells() const {
@@ -63,6 +66,11 @@ class ElevationGrid final : public ElevationMap {
     return occupancy[i] >= 0 && occupancy[i] < 50 && elevation_m[i] == elevation_m[i];
   }
   [[nodiscard]] GroundHeight ground_at(double x_m, double y_m) const override;
+  /// The nearest cell's status; the height on the surface `ground_surface`
+  /// triangulates (between the four cell centres around (x, y), split along
+  /// the same diagonal), where those four cells are traversable; elsewhere
+  /// the nearest cell's height.
+  [[nodiscard]] GroundHeight surface_at(double x_m, double y_m) const override;
 };
 
 /// What a map YAML said, kept so that a map saves back as it came.
