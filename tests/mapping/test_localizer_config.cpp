@@ -147,6 +147,14 @@ TEST(LocalizerConfig, ThePaperExperimentConfigLoads) {
                                                   "/bench/configs/paper_house_tilt.yaml");
   EXPECT_DOUBLE_EQ(t.tilt_search_step_rad, 0.005);
   EXPECT_DOUBLE_EQ(t.source("lidar")->effective_readings, 300.0);
+  // paper_house_interp.yaml: the tilt config plus the interpolated ground, a
+  // weaker laser and a longer lidar range.
+  const LocalizerParams i = load_localizer_params(std::string(INCLINE_SOURCE_DIR) +
+                                                  "/bench/configs/paper_house_interp.yaml");
+  EXPECT_TRUE(i.terrain.interpolate);
+  EXPECT_DOUBLE_EQ(i.tilt_search_step_rad, 0.005);
+  EXPECT_DOUBLE_EQ(i.source("laser")->effective_readings, 100.0);
+  EXPECT_DOUBLE_EQ(i.source("lidar")->max_perception_distance, 20.0);
 }
 
 TEST(LocalizerConfig, MissingFileIsAnError) {

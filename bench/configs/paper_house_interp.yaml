@@ -1,0 +1,20 @@
+# Localizer settings for the paper experiment on simple_uneven_house with the
+# terrain caster and a 0.05 m map (report bench/reports/2026-12-14-ground-interp).
+# bench/configs/paper_house_tilt.yaml (the defaults, 0.3 m / 0.1 rad start,
+# the tilt search) with three changes, each aimed at the cross-track
+# excursions on the open slopes west of the house:
+# - interpolate_ground: particles stand on the surface the terrain caster
+#   traces, not on the nearest cell's height;
+# - the 2D laser counts as 100 independent readings instead of 300: on a
+#   slope its plane cuts the ground at grazing angles and its likelihood
+#   jumps by hundreds from one 5 cm pose to the next;
+# - the VLP-16 is used out to 20 m instead of 10 m: the west slope is the
+#   same along y for 9 m, and the house, which pins y, is 9-15 m away.
+init_error_x: 0.3
+init_error_y: 0.3
+init_error_yaw: 0.1
+correction_sources:
+  laser: {type: laser, effective_readings: 100}
+  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0}
+tilt_search_step: 0.005
+interpolate_ground: true
