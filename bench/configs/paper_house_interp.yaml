@@ -8,8 +8,9 @@
 # - the 2D laser counts as 100 independent readings instead of 300: on a
 #   slope its plane cuts the ground at grazing angles and its likelihood
 #   jumps by hundreds from one 5 cm pose to the next;
-# - the VLP-16 is used out to 20 m instead of 10 m: the west slope is the
-#   same along y for 9 m, and the house, which pins y, is 9-15 m away.
+# - the VLP-16 is used out to 20 m instead of the default 30 m: its farthest
+#   returns fall on the hills at grazing angles, where the same jumps happen
+#   (readings beyond 20 m count as "no return within 20 m").
 init_error_x: 0.3
 init_error_y: 0.3
 init_error_yaw: 0.1
