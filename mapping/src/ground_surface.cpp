@@ -111,9 +111,8 @@ TriangleMesh ground_surface(const ElevationGrid& grid) {
         mesh.triangles.push_back(t);
         continue;
       }
-      const float z_ae = std::abs(mesh.vertices[a].z() - mesh.vertices[e].z());
-      const float z_bd = std::abs(mesh.vertices[b].z() - mesh.vertices[d].z());
-      if (z_ae <= z_bd) {
+      if (splits_along_ae(mesh.vertices[a].z(), mesh.vertices[b].z(), mesh.vertices[e].z(),
+                          mesh.vertices[d].z())) {
         mesh.triangles.push_back(Tri(a, b, e));
         mesh.triangles.push_back(Tri(a, e, d));
       } else {

@@ -136,11 +136,18 @@ GroundHeight ElevationGrid::ground_at(double x_m, double y_m) const {
 }
 
 GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
-  GroundHeight here = ground_at(x_m, y_m);
-  if (here.status != GroundStatus::kTraversable) return here;
+  // The nearest cell, as ground_at finds it, from the one grid transform.
+  const Eigen::Vector2d g = geometry.to_grid(x_m, y_m) / geometry.resolution_m;
+  const double nc = std::floor(g.x());
+  const double nr = std::floor(g.y());
+  if (!(nc >= 0.0 && nc < geometry.width && nr >= 0.0 && nr < geometry.height)) {
+    return {GroundStatus::kOffMap, kNaN};
+  }
+  const std::size_t n = index(static_cast<int>(nc), static_cast<int>(nr));
+  if (!traversable(n)) return {GroundStatus::kNotTraversable, elevation_m[n]};
+  GroundHeight here{GroundStatus::kTraversable, elevation_m[n]};
   // The square between cell centres (c, r) .. (c + 1, r + 1) that holds the
   // point, and where in it the point lies (u, v in [0, 1]).
-  const Eigen::Vector2d g = geometry.to_grid(x_m, y_m) / geometry.resolution_m;
   const double fc = std::floor(g.x() - 0.5);
   const double fr = std::floor(g.y() - 0.5);
   if (!(fc >= 0.0 && fc + 1.0 < geometry.width && fr >= 0.0 && fr + 1.0 < geometry.height)) {
@@ -155,9 +162,8 @@ GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
   const std::size_t ie = index(c + 1, r + 1);
   const std::size_t id = index(c, r + 1);
   if (!traversable(ia) || !traversable(ib) || !traversable(ie) || !traversable(id)) return here;
-  // The diagonal is chosen in float, exactly as ground_surface chooses it.
   const bool split_ae =
-      std::abs(elevation_m[ia] - elevation_m[ie]) <= std::abs(elevation_m[ib] - elevation_m[id]);
+      splits_along_ae(elevation_m[ia], elevation_m[ib], elevation_m[ie], elevation_m[id]);
   const double za = elevation_m[ia];
   const double zb = elevation_m[ib];
   const double ze = elevation_m[ie];

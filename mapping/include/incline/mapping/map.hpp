@@ -5,6 +5,7 @@
 /// extended_map_server format (a Nav2 map YAML with `elevation_image`,
 /// `min_height`, `max_height`, `octomap_file` and `binary`).
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -72,6 +73,14 @@ class ElevationGrid final : public ElevationMap {
   /// the nearest cell's height.
   [[nodiscard]] GroundHeight surface_at(double x_m, double y_m) const override;
 };
+
+/// How a square of four ground cell centres a (c, r), b (c + 1, r),
+/// e (c + 1, r + 1), d (c, r + 1) is cut into two triangles: along a-e when
+/// that diagonal rises less than b-d, else along b-d. `ground_surface` and
+/// `ElevationGrid::surface_at` both follow it.
+[[nodiscard]] inline bool splits_along_ae(float za, float zb, float ze, float zd) {
+  return std::abs(za - ze) <= std::abs(zb - zd);
+}
 
 /// What a map YAML said, kept so that a map saves back as it came.
 struct MapSource {
