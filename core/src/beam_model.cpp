@@ -54,6 +54,10 @@ BeamLikelihood::BeamLikelihood(const BeamModelParams& params)
     : hit_sigmas_(static_cast<float>(params.hit_threshold_sigmas)),
       surface_offset_(static_cast<float>(params.surface_offset_m)),
       floor_(params.likelihood_floor) {
+  position_var_ =
+      static_cast<float>(params.incidence_position_sigma_m * params.incidence_position_sigma_m);
+  tilt_var_ = static_cast<float>(params.incidence_tilt_sigma_rad * params.incidence_tilt_sigma_rad);
+  widens_ = position_var_ > 0.0F || tilt_var_ > 0.0F;
   log_floor_ = static_cast<float>(std::log(floor_));
   for (std::size_t i = 0; i < table_.size(); ++i) {
     table_[i] = static_cast<float>(exact(static_cast<double>(i) / kSteps));

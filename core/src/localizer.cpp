@@ -62,7 +62,9 @@ void LocalizerParams::validate() const {
         std::pair{"odom_scale_error", motion.odom_scale_error},
         std::pair{"odom_scale_walk", motion.odom_scale_walk},
         std::pair{"reseed_noise_xy", reseed.noise_xy_m},
-        std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad}}) {
+        std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad},
+        std::pair{"incidence_position_sigma", beam_model.incidence_position_sigma_m},
+        std::pair{"incidence_tilt_sigma", beam_model.incidence_tilt_sigma_rad}}) {
     require(std::isfinite(v) && v >= 0.0, key, "must be a finite number >= 0");
   }
   require(terrain.slope_half_baseline_m > 0.0 && std::isfinite(terrain.slope_half_baseline_m),

@@ -140,6 +140,8 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
       num(lp.beam_model.likelihood_floor, "likelihood_floor"),
       num(lp.beam_model.hit_threshold_sigmas, "hit_threshold_sigmas"),
       num(lp.beam_model.surface_offset_m, "surface_offset"),
+      num(lp.beam_model.incidence_position_sigma_m, "incidence_position_sigma"),
+      num(lp.beam_model.incidence_tilt_sigma_rad, "incidence_tilt_sigma"),
       num(lp.reseed.percentage_losers, "reseed_percentage_losers"),
       num(lp.reseed.percentage_winners, "reseed_percentage_winners"),
       num(lp.reseed.noise_xy_m, "reseed_noise_xy"),
@@ -268,6 +270,8 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   kv("likelihood_floor", p.beam_model.likelihood_floor);
   kv("hit_threshold_sigmas", p.beam_model.hit_threshold_sigmas);
   kv("surface_offset", p.beam_model.surface_offset_m);
+  kv("incidence_position_sigma", p.beam_model.incidence_position_sigma_m);
+  kv("incidence_tilt_sigma", p.beam_model.incidence_tilt_sigma_rad);
   out << YAML::Key << "reseed_method" << YAML::Value
       << (p.reseed.method == ReseedParams::Method::kReseed ? "reseed" : "low_variance");
   kv("reseed_percentage_losers", p.reseed.percentage_losers);

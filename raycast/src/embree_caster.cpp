@@ -222,11 +222,12 @@ struct EmbreeCaster::Impl {
     }
   }
 
-  /// Turns Embree's hit on primitive `prim` of geometry `geom` into a
-  /// result: dispatches to the voxel resolution or, for a surface triangle,
-  /// the hit point itself.
+  /// Turns Embree's hit on primitive `prim` of geometry `geom`, with
+  /// Embree's (unnormalised) geometric normal `ng`, into a result:
+  /// dispatches to the voxel resolution or, for a surface triangle, the hit
+  /// point itself.
   void resolve_hit(const Ray& ray, const Eigen::Vector3f& dir, unsigned geom, unsigned prim,
-                   float tfar, RayResult& out) const {
+                   float tfar, const Eigen::Vector3f& ng, RayResult& out) const {
     if (geom == voxel_geom && face_inset == 0.0) return resolve(ray, dir, prim, tfar, out);
     // A surface triangle or an inset face: the range is Embree's distance,
     // the "voxel" the one the hit point lies in, the max-range rule on the
@@ -237,6 +238,8 @@ struct EmbreeCaster::Impl {
     out.status = RayStatus::kHit;
     out.range_m = tfar;
     out.voxel_centre = frame.key_of(hit, key) ? frame.centre(key).cast<float>() : hit.cast<float>();
+    const float n = ng.norm();
+    out.incidence_cos = n > 0.0F ? std::min(1.0F, std::abs(ng.dot(dir)) / n) : detail::kNaN;
   }
 
   /// Turns Embree's hit on primitive `prim` (a quad or a leaf box) into a
@@ -303,13 +306,16 @@ struct EmbreeCaster::Impl {
     // full box entry.
     const bool leaving = (d[A] > 0.0) == (f.sign > 0);
     double entry = std::max(0.0, t_plane);
+    auto incidence = static_cast<float>(std::abs(d[A]));
     if (clamped || leaving) {
       const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * res);
       entry = detail::box_entry(o, d, centre - half, centre + half);
+      incidence = detail::entry_cos(o, d, centre - half, centre + half);
     }
     out.status = RayStatus::kHit;
     out.range_m = static_cast<float>(entry);
     out.voxel_centre = centre_f;
+    out.incidence_cos = incidence;
   }
 
   /// The finest voxel of leaf `b` the ray enters at `tfar`: on the entry
@@ -348,7 +354,8 @@ struct EmbreeCaster::Impl {
       return detail::set_no_hit(out, ray.max_range_m);
     }
     const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * frame.resolution);
-    detail::set_hit(out, frame, key, detail::box_entry(o, d, centre - half, centre + half));
+    detail::set_hit(out, frame, key, detail::box_entry(o, d, centre - half, centre + half),
+                    detail::entry_cos(o, d, centre - half, centre + half));
   }
 
   /// The last origin seen, and what it was: beams of one particle share it.
@@ -422,7 +429,8 @@ struct EmbreeCaster::Impl {
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         detail::set_no_hit(results[i], rays[i].max_range_m);
       } else {
-        resolve_hit(rays[i], dir, rh.hit.geomID, rh.hit.primID, rh.ray.tfar, results[i]);
+        resolve_hit(rays[i], dir, rh.hit.geomID, rh.hit.primID, rh.ray.tfar,
+                    Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), results[i]);
       }
     }
   }
@@ -469,7 +477,7 @@ struct EmbreeCaster::Impl {
           detail::set_no_hit(results[i], rays[i].max_range_m);
         } else {
           resolve_hit(rays[i], dirs[l], rh.hit.geomID[l], rh.hit.primID[l], rh.ray.tfar[l],
-                      results[i]);
+                      Eigen::Vector3f(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]), results[i]);
         }
       }
     }

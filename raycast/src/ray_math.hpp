@@ -2,6 +2,7 @@
 // Per-ray arithmetic shared by the backends, written once so that both round
 // the same way.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -72,6 +73,24 @@ inline double box_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   return t_enter;
 }
 
+/// |d| along the axis of the face through which the unit ray (o, d) enters
+/// the axis-aligned box [lo, hi] (the slab entered last): the cosine of the
+/// angle between the ray and that face's normal.
+inline float entry_cos(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                       const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  double t_enter = -std::numeric_limits<double>::infinity();
+  int axis = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) continue;
+    const double t = std::min((lo[a] - o[a]) / d[a], (hi[a] - o[a]) / d[a]);
+    if (t > t_enter) {
+      t_enter = t;
+      axis = a;
+    }
+  }
+  return static_cast<float>(std::abs(d[axis]));
+}
+
 /// Interval [t_in, t_out] of the unit ray (o, d) inside [lo, hi]; false if it
 /// misses the box or the box lies behind the origin.
 inline bool box_interval(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
@@ -94,28 +113,34 @@ inline bool box_interval(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 }
 
 /// Fills a hit result for voxel `key` entered at distance `range_m`.
-inline void set_hit(RayResult& r, const KeyFrame& frame, const VoxelKey& key, double range_m) {
+/// `incidence_cos` as RayResult documents it.
+inline void set_hit(RayResult& r, const KeyFrame& frame, const VoxelKey& key, double range_m,
+                    float incidence_cos) {
   r.status = RayStatus::kHit;
   r.range_m = static_cast<float>(range_m);
   r.voxel_centre = frame.centre(key).cast<float>();
+  r.incidence_cos = incidence_cos;
 }
 
 inline void set_no_hit(RayResult& r, float max_range_m) {
   r.status = RayStatus::kNoHit;
   r.range_m = max_range_m;
   r.voxel_centre.setConstant(kNaN);
+  r.incidence_cos = kNaN;
 }
 
 inline void set_origin_occupied(RayResult& r, const KeyFrame& frame, const VoxelKey& key) {
   r.status = RayStatus::kOriginOccupied;
   r.range_m = 0.0F;
   r.voxel_centre = frame.centre(key).cast<float>();
+  r.incidence_cos = kNaN;
 }
 
 inline void set_failed(RayResult& r, RayStatus status) {
   r.status = status;
   r.range_m = kNaN;
   r.voxel_centre.setConstant(kNaN);
+  r.incidence_cos = kNaN;
 }
 
 }  // namespace incline::raycast::detail

@@ -64,6 +64,47 @@ TEST(BeamLikelihood, FloorHitsAndNoReturns) {
   }
 }
 
+// sigma^2 = s^2 + (p^2 + (r t sin)^2) / cos^2 with p = 0.02 m, t = 0.005 rad.
+TEST(BeamLikelihood, GrazingReadingsAreScoredWithTheWidenedSigma) {
+  BeamModelParams params;
+  params.incidence_position_sigma_m = 0.02;
+  params.incidence_tilt_sigma_rad = 0.005;
+  const BeamLikelihood model(params);
+  const BeamLikelihood plain;
+  const float inv_sigma = 20.0F;  // s = 0.05 m
+  const auto at = [](float range, float incidence) {
+    RayResult r = hit_at(range);
+    r.incidence_cos = incidence;
+    return r;
+  };
+  const auto expected = [](double range, double c, double error) {
+    const double var =
+        0.05 * 0.05 + (0.02 * 0.02 + std::pow(range * 0.005, 2) * (1 - c * c)) / (c * c);
+    return error / std::sqrt(var);
+  };
+  for (const float c : {1.0F, 0.5F, 0.1F, 0.03F}) {
+    for (const float e : {0.0F, 0.05F, 0.2F, 1.0F}) {
+      const auto s = model.score(10.0F + e, at(10.0F, c), inv_sigma);
+      EXPECT_NEAR(s.log_p, model.exact(expected(10.0, c, e)), 2e-4) << c << " " << e;
+      // The hit test keeps the source's own sigma.
+      EXPECT_EQ(s.hit, e < 2.0F * 0.05F) << c << " " << e;
+    }
+  }
+  // A reading 0.2 m off at 3 degrees scores almost perfectly; head-on it
+  // costs what the plain sigma says, a little less.
+  EXPECT_GT(model.score(10.2F, at(10.0F, 0.05F), inv_sigma).log_p, -0.05F);
+  EXPECT_LT(model.score(10.2F, at(10.0F, 1.0F), inv_sigma).log_p, -1.5F);
+  // Unknown incidence, or both parameters 0: the plain score.
+  EXPECT_EQ(model.score(10.2F, hit_at(10.0F), inv_sigma).log_p,
+            plain.score(10.2F, hit_at(10.0F), inv_sigma).log_p);
+  EXPECT_EQ(plain.score(10.2F, at(10.0F, 0.05F), inv_sigma).log_p,
+            plain.score(10.2F, hit_at(10.0F), inv_sigma).log_p);
+  // Incidence 0 (a ray along the surface) is clamped: finite, near 0.
+  const auto flat = model.score(10.5F, at(10.0F, 0.0F), inv_sigma);
+  EXPECT_TRUE(std::isfinite(flat.log_p));
+  EXPECT_GT(flat.log_p, -0.01F);
+}
+
 TEST(SelectReadings, ScanSkipsNaNAndNearAndMarksNoReturns) {
   Scan2D scan;
   scan.angle_min_rad = -1.0;

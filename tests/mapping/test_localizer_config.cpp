@@ -31,7 +31,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
       "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n"
-      "interpolate_ground: true\n" +
+      "interpolate_ground: true\nincidence_position_sigma: 0.01\nincidence_tilt_sigma: 0.002\n" +
           kSources,
       "cfg.yaml");
   EXPECT_EQ(p.reseed.max_particles, 300U);
@@ -49,6 +49,8 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_TRUE(p.terrain.planar);
   EXPECT_TRUE(p.terrain.interpolate);
   EXPECT_FALSE(LocalizerParams{}.terrain.interpolate);
+  EXPECT_DOUBLE_EQ(p.beam_model.incidence_position_sigma_m, 0.01);
+  EXPECT_DOUBLE_EQ(p.beam_model.incidence_tilt_sigma_rad, 0.002);
   ASSERT_EQ(p.sources.size(), 2U);
   EXPECT_EQ(p.sources[0].name, "front_laser");
   EXPECT_EQ(p.sources[0].type, SourceParams::Type::kLaser);
@@ -84,6 +86,7 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
   expect_error(kSources + "init_error_x: [1, 2]\n", "'init_error_x' must be a number");
   expect_error(kSources + "init_error_x: .nan\n", "'init_error_x' must be finite");
   expect_error(kSources + "init_error_x: -0.1\n", "'init_error_x'");
+  expect_error(kSources + "incidence_tilt_sigma: -0.01\n", "'incidence_tilt_sigma'");
   expect_error(kSources + "min_particles: 500\n", "'max_particles' must be >= min_particles");
   expect_error(kSources + "reseed_percentage_losers: 1.5\n", "reseed_percentage_losers");
   expect_error(kSources + "init_pose: {x: 1, yaww: 2}\n", "unknown key 'init_pose.yaww'");

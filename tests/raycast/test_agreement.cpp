@@ -75,6 +75,23 @@ TEST_P(RandomAgreement, BackendsAgreeRayForRay) {
     EXPECT_GE(rep.same_voxel, 0.9999);
     EXPECT_EQ(rep.categories.count("other"), 0U);
     EXPECT_LT(rep.range_diff_max_m, 1e-4);
+    // Where both enter the same voxel at the same range they enter it through
+    // the same face: the same incidence (a ray through an edge may name
+    // either face; at most a few in 100,000).
+    std::size_t same = 0;
+    std::size_t other_face = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      if (a[i].status != RayStatus::kHit || b[i].status != RayStatus::kHit ||
+          a[i].voxel_centre != b[i].voxel_centre) {
+        continue;
+      }
+      ASSERT_GE(a[i].incidence_cos, 0.0F) << i;
+      ASSERT_LE(a[i].incidence_cos, 1.0F) << i;
+      ++same;
+      other_face += std::abs(a[i].incidence_cos - b[i].incidence_cos) > 1e-5F ? 1 : 0;
+    }
+    EXPECT_GT(same, 30000U);
+    EXPECT_LE(other_face, same / 10000) << other_face << " of " << same;
   }
 }
 

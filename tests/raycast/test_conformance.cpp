@@ -91,12 +91,14 @@ TYPED_TEST(CasterConformance, WallAtKnownDistanceGivesExactRangeAndVoxel) {
   EXPECT_NEAR(r.voxel_centre.x(), 2.05F, 1e-5F);
   EXPECT_NEAR(r.voxel_centre.y(), 0.05F, 1e-5F);
   EXPECT_NEAR(r.voxel_centre.z(), 0.05F, 1e-5F);
+  EXPECT_NEAR(r.incidence_cos, 1.0F, 1e-6F);  // head-on
   // Seen from the other side, at an angle: enters the face x = 2.2.
   const RayResult back =
       this->cast_one(*caster, Ray{{4.0F, 0.0F, 0.0F}, Eigen::Vector3f(-1.0F, 0.5F, 0.0F), 10.0F});
   ASSERT_EQ(back.status, RayStatus::kHit);
   EXPECT_NEAR(back.range_m, 1.8F * std::sqrt(1.25F), 1e-4F);
   EXPECT_NEAR(back.voxel_centre.x(), 2.15F, 1e-5F);
+  EXPECT_NEAR(back.incidence_cos, 1.0F / std::sqrt(1.25F), 1e-5F);  // the face's normal is x
 }
 
 TYPED_TEST(CasterConformance, DirectionNeedNotBeUnit) {
@@ -120,6 +122,7 @@ TYPED_TEST(CasterConformance, FloorSeenByInclinedSensor) {
   EXPECT_NEAR(r.range_m, 2.0F, 1e-5F);  // 1 m / sin(30 deg)
   EXPECT_NEAR(r.voxel_centre.z(), -0.05F, 1e-5F);
   EXPECT_NEAR(r.voxel_centre.x(), 1.75F, 1e-5F);  // 0.05 + 2 cos(30 deg) = 1.782
+  EXPECT_NEAR(r.incidence_cos, 0.5F, 1e-5F);      // cos(60 deg) to the floor's normal
 }
 
 TYPED_TEST(CasterConformance, RayParallelToFacesHitsOnlyWhatIsAhead) {
@@ -166,6 +169,7 @@ TYPED_TEST(CasterConformance, RayThroughACornerEntersTheCornerVoxel) {
   EXPECT_NEAR(r.voxel_centre.x(), 1.05F, 1e-5F);
   EXPECT_NEAR(r.voxel_centre.y(), 1.05F, 1e-5F);
   EXPECT_NEAR(r.voxel_centre.z(), 1.05F, 1e-5F);
+  EXPECT_NEAR(r.incidence_cos, 1.0F / std::sqrt(3.0F), 1e-5F);  // any of the three faces
 }
 
 TYPED_TEST(CasterConformance, OriginInsideOccupiedVoxel) {
@@ -556,6 +560,9 @@ TYPED_TEST(CastBeams, SameAnswersAsCastOnTheSameRays) {
         ++hits;
         ASSERT_EQ(got[i].range_m, expected[i].range_m) << i;
         ASSERT_EQ(got[i].voxel_centre, expected[i].voxel_centre) << i;
+        ASSERT_EQ(got[i].incidence_cos, expected[i].incidence_cos) << i;
+      } else {
+        ASSERT_TRUE(std::isnan(got[i].incidence_cos)) << i;
       }
     }
     EXPECT_GT(hits, rays.size() / 3);

@@ -10,6 +10,7 @@
 #include <octomap/OcTree.h>
 
 #include "incline/raycast/embree_caster.hpp"
+#include "incline/raycast/mesh_caster.hpp"
 #include "test_maps.hpp"
 
 namespace incline::raycast {
@@ -47,8 +48,23 @@ TEST(EmbreeSurface, RangeToTheTriangles) {
   // The voxel the hit point lies in: x = 1/1.1 = 0.909, z = 0.0909.
   EXPECT_NEAR(slant.voxel_centre.x(), 0.95F, 1e-5F);
   EXPECT_NEAR(slant.voxel_centre.z(), 0.05F, 1e-5F);
+  // Incidence against the plane's normal (-0.1, 0, 1) / sqrt(1.01).
+  EXPECT_NEAR(down.incidence_cos, 1.0F / std::sqrt(1.01F), 1e-5F);
+  EXPECT_NEAR(slant.incidence_cos, 1.1F / (std::sqrt(2.0F) * std::sqrt(1.01F)), 1e-5F);
   EXPECT_EQ(caster.build_info().primitives, 2U);
   EXPECT_NE(caster.build_info().representation.find("+surface"), std::string::npos);
+}
+
+TEST(MeshCaster, RangeAndIncidenceOnATiltedPlane) {
+  const MeshCaster caster(tilted_plane(), 1);
+  const Ray rays[] = {{V(0, 0, 1), V(1, 0, -1), 10.0F}, {V(0, 0, 1), V(0, 0, 1), 10.0F}};
+  RayResult r[2];
+  caster.cast(rays, r);
+  ASSERT_EQ(r[0].status, RayStatus::kHit);
+  EXPECT_NEAR(r[0].range_m, std::sqrt(2.0F) / 1.1F, 1e-5F);
+  EXPECT_NEAR(r[0].incidence_cos, 1.1F / (std::sqrt(2.0F) * std::sqrt(1.01F)), 1e-5F);
+  EXPECT_EQ(r[1].status, RayStatus::kNoHit);
+  EXPECT_TRUE(std::isnan(r[1].incidence_cos));
 }
 
 TEST(EmbreeSurface, TheNearerOfVoxelAndTriangleWins) {

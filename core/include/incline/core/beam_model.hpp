@@ -4,6 +4,7 @@
 /// which readings a scan contributes, and how one reading scores against the
 /// range the map predicts.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -56,6 +57,19 @@ struct BeamModelParams {
   /// cut the small-world evaluation's mean error by only 7 %
   /// (tests/eval/test_evaluate.cpp), so the default leaves ranges as cast.
   double surface_offset_m{0.0};
+  /// How uncertain the particle's pose is along the normal of the surface a
+  /// beam hits (m), and in its tilt (rad): a particle's z and roll/pitch come
+  /// from the map and the IMU, not from the scan, and are a few mm and a few
+  /// mrad off. Along a beam that meets its surface at incidence theta
+  /// (RayResult::incidence_cos), that shifts the expected range r by
+  /// position / cos(theta) and by r * tilt * tan(theta), so the reading is
+  /// scored with sigma^2 = s^2 + (position^2 + (r tilt sin theta)^2) /
+  /// cos^2 theta (s = the source's distance_perception_error). A lidar's far
+  /// ground returns meet the ground at 2-5 degrees: with the plain sigma a
+  /// 5 mm change of z moves them by 2-3 sigma, and their scores, not the
+  /// features, decide between particles. 0 and 0 (the default): sigma = s.
+  double incidence_position_sigma_m{0.0};
+  double incidence_tilt_sigma_rad{0.0};
 };
 
 /// The usable readings of a scan under `source`: NaN and too-near ranges
@@ -80,8 +94,10 @@ class BeamLikelihood {
   };
 
   /// `measured_m` is +inf for "no return"; `result` is the cast from the
-  /// particle. `inv_sigma` = 1 / distance_perception_error. A particle whose
-  /// sensor is outside the map, or an invalid cast, scores the floor.
+  /// particle. `inv_sigma` = 1 / distance_perception_error; the score widens
+  /// it at grazing incidence (BeamModelParams::incidence_position_sigma_m),
+  /// the hit test does not. A particle whose sensor is outside the map, or an
+  /// invalid cast, scores the floor.
   [[nodiscard]] Score score(float measured_m, const RayResult& result, float inv_sigma) const {
     float expected = result.range_m + surface_offset_;
     switch (result.status) {
@@ -96,7 +112,14 @@ class BeamLikelihood {
     }
     if (std::isinf(measured_m)) return {log_floor_, false};
     const float u = std::abs(measured_m - expected) * inv_sigma;
-    return {lookup(u), u < hit_sigmas_};
+    if (!widens_ || !(result.incidence_cos >= 0.0F)) return {lookup(u), u < hit_sigmas_};
+    // sigma^2 = s^2 + extra: u_eff = u / sqrt(1 + extra / s^2).
+    const float c = std::max(result.incidence_cos, kMinIncidenceCos);
+    const float c2 = c * c;
+    const float r = result.range_m;
+    const float extra = (position_var_ + r * r * tilt_var_ * (1.0F - c2)) / c2;
+    const float u_eff = u / std::sqrt(1.0F + extra * inv_sigma * inv_sigma);
+    return {lookup(u_eff), u < hit_sigmas_};
   }
 
   /// log((1 - f) exp(-u^2 / 2) + f) at normalised error u (exact, no table).
@@ -114,7 +137,12 @@ class BeamLikelihood {
     return table_[static_cast<std::size_t>(i)] +
            t * (table_[static_cast<std::size_t>(i) + 1] - table_[static_cast<std::size_t>(i)]);
   }
+  /// Incidences below this count as this: the widening stays finite.
+  static constexpr float kMinIncidenceCos = 0.01F;
   std::array<float, kSteps * kSigmas + 1> table_{};
+  float position_var_{0.0F};
+  float tilt_var_{0.0F};
+  bool widens_{false};
   float log_floor_;
   float hit_sigmas_;
   float surface_offset_{0.0F};

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -43,6 +44,11 @@ struct RayResult {
   /// kHit and kOriginOccupied: centre of that voxel at the map's finest
   /// resolution (what OctoMap's castRay returns as `end`). Otherwise NaN.
   Eigen::Vector3f voxel_centre{0.0F, 0.0F, 0.0F};
+  /// kHit: |cos| of the angle between the ray and the normal of the surface
+  /// where it enters the hit (the voxel face it crosses, or a mesh's
+  /// triangle): 1 head-on, towards 0 grazing. NaN for the other statuses.
+  /// The beam model uses it to trust grazing readings less.
+  float incidence_cos{std::numeric_limits<float>::quiet_NaN()};
 };
 
 /// Where a sensor is in the map frame: its beams start at `position` and a
