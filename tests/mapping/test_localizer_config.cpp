@@ -151,13 +151,24 @@ TEST(LocalizerConfig, ThePaperExperimentConfigLoads) {
   EXPECT_DOUBLE_EQ(t.tilt_search_step_rad, 0.005);
   EXPECT_DOUBLE_EQ(t.source("lidar")->effective_readings, 300.0);
   // paper_house_interp.yaml: the tilt config plus the interpolated ground, a
-  // weaker laser and a longer lidar range.
+  // weaker laser and a shorter lidar range.
   const LocalizerParams i = load_localizer_params(std::string(INCLINE_SOURCE_DIR) +
                                                   "/bench/configs/paper_house_interp.yaml");
   EXPECT_TRUE(i.terrain.interpolate);
   EXPECT_DOUBLE_EQ(i.tilt_search_step_rad, 0.005);
   EXPECT_DOUBLE_EQ(i.source("laser")->effective_readings, 100.0);
   EXPECT_DOUBLE_EQ(i.source("lidar")->max_perception_distance, 20.0);
+  EXPECT_DOUBLE_EQ(i.beam_model.incidence_position_sigma_m, 0.0);
+  // paper_house_incidence.yaml: the interp config plus the incidence-aware
+  // beam model.
+  const LocalizerParams c = load_localizer_params(std::string(INCLINE_SOURCE_DIR) +
+                                                  "/bench/configs/paper_house_incidence.yaml");
+  EXPECT_TRUE(c.terrain.interpolate);
+  EXPECT_DOUBLE_EQ(c.tilt_search_step_rad, 0.005);
+  EXPECT_DOUBLE_EQ(c.source("laser")->effective_readings, 100.0);
+  EXPECT_DOUBLE_EQ(c.source("lidar")->max_perception_distance, 20.0);
+  EXPECT_DOUBLE_EQ(c.beam_model.incidence_position_sigma_m, 0.03);
+  EXPECT_DOUBLE_EQ(c.beam_model.incidence_tilt_sigma_rad, 0.02);
 }
 
 TEST(LocalizerConfig, MissingFileIsAnError) {
