@@ -238,8 +238,7 @@ struct EmbreeCaster::Impl {
     out.status = RayStatus::kHit;
     out.range_m = tfar;
     out.voxel_centre = frame.key_of(hit, key) ? frame.centre(key).cast<float>() : hit.cast<float>();
-    const float n = ng.norm();
-    out.incidence_cos = n > 0.0F ? std::min(1.0F, std::abs(ng.dot(dir)) / n) : detail::kNaN;
+    out.incidence_cos = detail::incidence_cos(ng, dir);
   }
 
   /// Turns Embree's hit on primitive `prim` (a quad or a leaf box) into a

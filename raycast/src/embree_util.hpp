@@ -1,7 +1,10 @@
 #pragma once
 // Small helpers every Embree scene in this module needs.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -72,6 +75,14 @@ inline unsigned attach_triangles(RTCDevice device, RTCScene scene, const Triangl
   const unsigned id = rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
   return id;
+}
+
+/// RayResult::incidence_cos from Embree's (unnormalised) geometric normal
+/// `ng` and the ray's unit direction; NaN for a degenerate normal.
+inline float incidence_cos(const Eigen::Vector3f& ng, const Eigen::Vector3f& dir) {
+  const float n = ng.norm();
+  return n > 0.0F ? std::min(1.0F, std::abs(ng.dot(dir)) / n)
+                  : std::numeric_limits<float>::quiet_NaN();
 }
 
 }  // namespace incline::raycast::detail

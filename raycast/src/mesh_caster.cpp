@@ -1,6 +1,5 @@
 #include "incline/raycast/mesh_caster.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -60,10 +59,8 @@ struct MeshCaster::Impl {
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         out = {RayStatus::kNoHit, ray.max_range_m, Eigen::Vector3f::Constant(kNaN)};
       } else {
-        const Eigen::Vector3f ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-        const float n = ng.norm();
         out = {RayStatus::kHit, rh.ray.tfar, ray.origin + rh.ray.tfar * dir,
-               n > 0.0F ? std::min(1.0F, std::abs(ng.dot(dir)) / n) : kNaN};
+               detail::incidence_cos(Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), dir)};
       }
     }
   }
