@@ -308,8 +308,9 @@ struct EmbreeCaster::Impl {
     auto incidence = static_cast<float>(std::abs(d[A]));
     if (clamped || leaving) {
       const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * res);
-      entry = detail::box_entry(o, d, centre - half, centre + half);
-      incidence = detail::entry_cos(o, d, centre - half, centre + half);
+      const detail::BoxEntry box = detail::box_entry(o, d, centre - half, centre + half);
+      entry = box.range_m;
+      incidence = box.incidence_cos;
     }
     out.status = RayStatus::kHit;
     out.range_m = static_cast<float>(entry);
@@ -353,8 +354,7 @@ struct EmbreeCaster::Impl {
       return detail::set_no_hit(out, ray.max_range_m);
     }
     const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * frame.resolution);
-    detail::set_hit(out, frame, key, detail::box_entry(o, d, centre - half, centre + half),
-                    detail::entry_cos(o, d, centre - half, centre + half));
+    detail::set_hit(out, frame, key, detail::box_entry(o, d, centre - half, centre + half));
   }
 
   /// The last origin seen, and what it was: beams of one particle share it.

@@ -62,10 +62,7 @@ struct OctomapCaster::Impl {
     (void)frame.key_of(Eigen::Vector3d(end.x(), end.y(), end.z()), key);
     const Eigen::Vector3d c = frame.centre(key);
     const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * frame.resolution);
-    const Eigen::Vector3d lo = c - half;
-    const Eigen::Vector3d hi = c + half;
-    detail::set_hit(out, frame, key, detail::box_entry(o, d, lo, hi),
-                    detail::entry_cos(o, d, lo, hi));
+    detail::set_hit(out, frame, key, detail::box_entry(o, d, c - half, c + half));
   }
 };
 

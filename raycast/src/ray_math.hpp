@@ -59,25 +59,16 @@ inline bool centre_within_range(const Eigen::Vector3f& centre, const Eigen::Vect
   return !(d2 > r * r);
 }
 
-/// Distance along the unit ray (o, d) to where it enters the axis-aligned box
-/// [lo, hi]; 0 when o is inside; clamped to >= 0.
-inline double box_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                        const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  double t_enter = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] == 0.0) continue;
-    const double t1 = (lo[a] - o[a]) / d[a];
-    const double t2 = (hi[a] - o[a]) / d[a];
-    t_enter = std::max(t_enter, std::min(t1, t2));
-  }
-  return t_enter;
-}
-
-/// |d| along the axis of the face through which the unit ray (o, d) enters
-/// the axis-aligned box [lo, hi] (the slab entered last): the cosine of the
+/// Where the unit ray (o, d) enters the axis-aligned box [lo, hi]: the
+/// distance (0 when o is inside; clamped to >= 0) and |d| along the axis of
+/// the face it enters through (the slab entered last), the cosine of the
 /// angle between the ray and that face's normal.
-inline float entry_cos(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                       const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+struct BoxEntry {
+  double range_m;
+  float incidence_cos;
+};
+inline BoxEntry box_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                          const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   double t_enter = -std::numeric_limits<double>::infinity();
   int axis = 0;
   for (int a = 0; a < 3; ++a) {
@@ -88,7 +79,7 @@ inline float entry_cos(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
       axis = a;
     }
   }
-  return static_cast<float>(std::abs(d[axis]));
+  return {std::max(0.0, t_enter), static_cast<float>(std::abs(d[axis]))};
 }
 
 /// Interval [t_in, t_out] of the unit ray (o, d) inside [lo, hi]; false if it
@@ -114,12 +105,12 @@ inline bool box_interval(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 
 /// Fills a hit result for voxel `key` entered at distance `range_m`.
 /// `incidence_cos` as RayResult documents it.
-inline void set_hit(RayResult& r, const KeyFrame& frame, const VoxelKey& key, double range_m,
-                    float incidence_cos) {
+inline void set_hit(RayResult& r, const KeyFrame& frame, const VoxelKey& key,
+                    const BoxEntry& entry) {
   r.status = RayStatus::kHit;
-  r.range_m = static_cast<float>(range_m);
+  r.range_m = static_cast<float>(entry.range_m);
   r.voxel_centre = frame.centre(key).cast<float>();
-  r.incidence_cos = incidence_cos;
+  r.incidence_cos = entry.incidence_cos;
 }
 
 inline void set_no_hit(RayResult& r, float max_range_m) {
