@@ -11,3 +11,11 @@ if(INCLINE_WITH_EMBREE)
   target_link_libraries(incline_raycast PRIVATE embree)
   target_compile_definitions(incline_raycast PRIVATE INCLINE_HAVE_EMBREE)
 endif()
+if(INCLINE_WITH_EMBREE)
+  # The Embree backend's lane-parallel hit resolution (resolve_quad_hits):
+  # never fuse a multiply and an add, so that every instruction set rounds
+  # as the scalar path and OctoMap do; and let branch-free selects over
+  # divisions and square roots vectorise (errno and FP traps are never read).
+  set_source_files_properties(src/embree_caster.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+endif()

@@ -162,6 +162,8 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
       b.params.geometry = raycast::CasterParams::Geometry::kLeafBoxes;
     } else if (b.backend == "embree" && opt == "high") {
       b.params.high_quality_bvh = true;
+    } else if (b.backend == "embree" && opt == "lane-by-lane") {
+      b.params.lane_parallel = false;
     } else if (b.backend == "embree" && opt == "no-robust") {
       b.params.robust = false;
     } else if (b.backend == "embree" && opt.rfind("packet", 0) == 0) {

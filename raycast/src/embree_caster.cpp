@@ -117,12 +117,154 @@ std::vector<LeafBox> leaf_boxes(const octomap::OcTree& tree, const KeyFrame& fra
   return boxes;
 }
 
+/// A voxel quad as the lane-parallel hit resolution reads it: the finest
+/// keys it covers on each axis, offset by KeyFrame::kTreeMaxVal (on the face
+/// axis: the layer of the voxels it bounds, twice), its face axis, and
+/// whether it is those voxels' upper face on that axis.
+struct QuadKeys {
+  std::int32_t lo[3];
+  std::int32_t hi[3];
+  std::int32_t axis;
+  std::int32_t upper;
+};
+
+QuadKeys keys_of(const detail::FaceQuad& f) {
+  constexpr int kOff = KeyFrame::kTreeMaxVal;
+  QuadKeys k{};
+  const int a = f.axis;
+  const int u = (a + 1) % 3;
+  const int w = (a + 2) % 3;
+  k.lo[a] = k.hi[a] = f.layer - kOff;
+  k.lo[u] = f.u0 - kOff;
+  k.hi[u] = f.u1 - kOff;
+  k.lo[w] = f.w0 - kOff;
+  k.hi[w] = f.w1 - kOff;
+  k.axis = a;
+  k.upper = f.sign > 0 ? 1 : 0;
+  return k;
+}
+
+constexpr int kLanes = 16;  // the packet width the lane-parallel path serves
+
+/// What resolve_quad_hits finds for each lane of a 16-wide packet.
+struct QuadHits {
+  alignas(64) float centre[3][kLanes];
+  alignas(64) float range[kLanes];
+  alignas(64) float incidence[kLanes];
+  alignas(64) std::int32_t done[kLanes];  // 1: resolved here; 0: needs the scalar path
+};
+
+/// The constants of one scene that resolve_quad_hits needs.
+struct QuadScene {
+  const QuadKeys* quads;
+  unsigned voxel_geom;
+  double resolution;
+  double inv_resolution;
+  float res_f;
+};
+
+/// Resolves every lane of packet `rh` that hit a voxel quad: the finest voxel
+/// under the hit point, its centre, the exact distance to the face's plane
+/// and |d| along the face's axis. This is EmbreeCaster::Impl::resolve_on's
+/// arithmetic, op for op (so the results are the same bits), written without
+/// branches so that it runs on all lanes at once; built for three instruction
+/// sets, picked when the program loads. A lane is left to the scalar path
+/// (done = 0) where resolve_on takes a branch this does not: the hit point
+/// off its quad (the ray grazed an edge), a ray leaving the voxel through the
+/// face, a hit near max range (castRay's exact centre test), or a hit on
+/// anything but a voxel quad.
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] void resolve_quad_hits(
+    const RTCRayHit16& __restrict rh, const int* __restrict valid,
+    const float* __restrict max_range, const QuadScene& scene, QuadHits& __restrict out) {
+  const QuadKeys* __restrict quads = scene.quads;
+  const unsigned voxel_geom = scene.voxel_geom;
+  const double resolution = scene.resolution;
+  const double inv_resolution = scene.inv_resolution;
+  const float res_f = scene.res_f;
+  for (int l = 0; l < kLanes; ++l) {
+    // A mask, not a branch or a select, picks quad 0 for the other lanes:
+    // that is what lets the compiler gather the quads' fields.
+    const int is_quad =
+        static_cast<int>(valid[l] != 0) & static_cast<int>(rh.hit.geomID[l] == voxel_geom);
+    const QuadKeys& q = quads[rh.hit.primID[l] & static_cast<unsigned>(-is_quad)];
+    // The other lanes compute on zeros: an untraced lane may hold NaNs.
+    const auto lane = [is_quad](float v) { return static_cast<double>(is_quad != 0 ? v : 0.0F); };
+    const float tfar = is_quad != 0 ? rh.ray.tfar[l] : 0.0F;
+    const double t = tfar;
+    const double o[3] = {lane(rh.ray.org_x[l]), lane(rh.ray.org_y[l]), lane(rh.ray.org_z[l])};
+    const double d[3] = {lane(rh.ray.dir_x[l]), lane(rh.ray.dir_y[l]), lane(rh.ray.dir_z[l])};
+    int off_quad = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double raw = (o[a] + t * d[a]) * inv_resolution;
+      const double x =
+          std::min(std::max(raw, static_cast<double>(q.lo[a])), static_cast<double>(q.hi[a]) + 1.0);
+      const int k = KeyFrame::floor_to_int(x);
+      off_quad |= static_cast<int>(a != q.axis) &
+                  (static_cast<int>(raw != x) | static_cast<int>(k > q.hi[a]));
+      out.centre[a][l] =
+          static_cast<float>((static_cast<double>(std::min(k, q.hi[a])) + 0.5) * resolution);
+    }
+    const double o_a = q.axis == 0 ? o[0] : (q.axis == 1 ? o[1] : o[2]);
+    const double d_a = q.axis == 0 ? d[0] : (q.axis == 1 ? d[1] : d[2]);
+    const int layer = q.axis == 0 ? q.lo[0] : (q.axis == 1 ? q.lo[1] : q.lo[2]);
+    const double plane = static_cast<double>(layer + q.upper) * resolution;
+    const bool parallel = d_a == 0.0;
+    const double t_plane = (parallel ? t : plane - o_a) / (parallel ? 1.0 : d_a);
+    out.range[l] = static_cast<float>(std::max(0.0, t_plane));
+    out.incidence[l] = static_cast<float>(std::abs(d_a));
+    const bool leaving = (d_a > 0.0) == (q.upper != 0);
+    const bool near_max = !(tfar + res_f < max_range[l]);
+    out.done[l] = is_quad & static_cast<int>(off_quad == 0) & static_cast<int>(!leaving) &
+                  static_cast<int>(!near_max);
+  }
+}
+
+/// Finishes loading a full 16-wide packet whose origins and raw directions
+/// are already in `rh` and max ranges in `max_range`: a lane is traced
+/// (valid = -1) when its origin is `origin` and that origin is free
+/// (`origin_free`), its direction is finite and non-zero and its max range
+/// positive; its direction is then made unit exactly as
+/// detail::unit_direction does and Embree's far distance set to max range +
+/// `trace_extra`. Returns the number of lanes left for the scalar checks.
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] int load_lanes(
+    const float* __restrict origin, bool origin_free, float trace_extra,
+    const float* __restrict max_range, RTCRayHit16& __restrict rh, int* __restrict valid) {
+  const float ox = origin[0];
+  const float oy = origin[1];
+  const float oz = origin[2];
+  const int free = static_cast<int>(origin_free);
+  const float inf = std::numeric_limits<float>::infinity();
+  int left = 0;
+  for (int l = 0; l < kLanes; ++l) {
+    const float dx = rh.ray.dir_x[l];
+    const float dy = rh.ray.dir_y[l];
+    const float dz = rh.ray.dir_z[l];
+    const float n2 = dx * dx + (dy * dy + dz * dz);  // Eigen's squaredNorm, same order
+    const float mr = max_range[l];
+    const int ok = free & static_cast<int>(rh.ray.org_x[l] == ox) &
+                   static_cast<int>(rh.ray.org_y[l] == oy) &
+                   static_cast<int>(rh.ray.org_z[l] == oz) & static_cast<int>(n2 > 0.0F) &
+                   static_cast<int>(n2 < inf) & static_cast<int>(mr > 0.0F);
+    const float inv = 1.0F / std::sqrt(ok != 0 ? n2 : 1.0F);
+    rh.ray.dir_x[l] = dx * inv;
+    rh.ray.dir_y[l] = dy * inv;
+    rh.ray.dir_z[l] = dz * inv;
+    rh.ray.tfar[l] = mr == inf ? mr : mr + trace_extra;
+    rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    valid[l] = -ok;
+    left += 1 - ok;
+  }
+  return left;
+}
+
 }  // namespace
 
 struct EmbreeCaster::Impl {
   VoxelGrid grid;
   KeyFrame frame;
   std::vector<detail::FaceQuad> quads;  // kMergedQuads, kUnitQuads
+  std::vector<QuadKeys> quad_keys;      // the same quads, for resolve_quad_hits
   std::vector<LeafBox> boxes;           // kLeafBoxes
   TriangleMesh surface;                 // extra triangles traced with the voxels
   unsigned voxel_geom{RTC_INVALID_GEOMETRY_ID};
@@ -131,7 +273,8 @@ struct EmbreeCaster::Impl {
   std::atomic<long long> embree_bytes{0};  // what Embree holds, from its memory monitor
   mutable tbb::task_arena arena;
   int packet_width;
-  double face_inset;  // CasterParams::face_inset_voxels
+  bool lane_parallel_enabled;  // CasterParams::lane_parallel
+  double face_inset;           // CasterParams::face_inset_voxels
   double inv_resolution;
   float res_f;  // the resolution, rounded up to a float
   BuildInfo info;
@@ -141,6 +284,7 @@ struct EmbreeCaster::Impl {
         frame(grid.frame()),
         arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic),
         packet_width(params.packet_width),
+        lane_parallel_enabled(params.lane_parallel),
         face_inset(params.face_inset_voxels),
         inv_resolution(1.0 / frame.resolution),
         res_f(std::nextafter(static_cast<float>(frame.resolution),
@@ -214,6 +358,8 @@ struct EmbreeCaster::Impl {
       rtcCommitGeometry(geom);
       voxel_geom = rtcAttachGeometry(scene, geom);
       rtcReleaseGeometry(geom);
+      quad_keys.reserve(quads.size());
+      for (const detail::FaceQuad& f : quads) quad_keys.push_back(keys_of(f));
     }
     if (!surface.triangles.empty()) detail::attach_triangles(device, scene, surface);
     arena.execute([&] { rtcCommitScene(scene); });
@@ -364,20 +510,24 @@ struct EmbreeCaster::Impl {
     VoxelKey key{0, 0, 0};
   };
 
-  /// Checks one ray. Returns true when it must be traced (with `dir` its unit
-  /// direction); otherwise writes its final result.
-  bool prepare(const Ray& ray, RayResult& out, Eigen::Vector3f& dir, OriginCache& cache) const {
-    if (!(ray.origin == cache.origin)) {
-      cache.origin = ray.origin;
-      if (!ray.origin.allFinite()) {
-        cache.status = RayStatus::kInvalidRay;
-      } else if (!frame.key_of(ray.origin.cast<double>(), cache.key)) {
-        cache.status = RayStatus::kOriginOutsideMap;
-      } else {
-        cache.status = grid.occupied(cache.key) ? RayStatus::kOriginOccupied : RayStatus::kHit;
-      }
+  /// Makes `cache` describe `origin`.
+  void refresh(OriginCache& cache, const Eigen::Vector3f& origin) const {
+    if (origin == cache.origin) return;
+    cache.origin = origin;
+    if (!origin.allFinite()) {
+      cache.status = RayStatus::kInvalidRay;
+    } else if (!frame.key_of(origin.cast<double>(), cache.key)) {
+      cache.status = RayStatus::kOriginOutsideMap;
+    } else {
+      cache.status = grid.occupied(cache.key) ? RayStatus::kOriginOccupied : RayStatus::kHit;
     }
-    const float n2 = ray.direction.squaredNorm();
+  }
+
+  /// Checks one ray. Returns true when it must be traced, with `n2` its
+  /// direction's squared norm; otherwise writes its final result.
+  bool check(const Ray& ray, RayResult& out, float& n2, OriginCache& cache) const {
+    refresh(cache, ray.origin);
+    n2 = ray.direction.squaredNorm();
     if (!(n2 > 0.0F) || !std::isfinite(n2) || !(ray.max_range_m > 0.0F) ||
         cache.status == RayStatus::kInvalidRay) {
       detail::set_failed(out, RayStatus::kInvalidRay);
@@ -391,7 +541,14 @@ struct EmbreeCaster::Impl {
       }
       return false;
     }
-    dir = ray.direction * (1.0F / std::sqrt(n2));  // as detail::unit_direction
+    return true;
+  }
+
+  /// `check`, then the unit direction as detail::unit_direction computes it.
+  bool prepare(const Ray& ray, RayResult& out, Eigen::Vector3f& dir, OriginCache& cache) const {
+    float n2 = 0.0F;
+    if (!check(ray, out, n2, cache)) return false;
+    dir = ray.direction * (1.0F / std::sqrt(n2));
     return true;
   }
 
@@ -434,49 +591,124 @@ struct EmbreeCaster::Impl {
     }
   }
 
+  /// Loads lane `l` of packet `rh` with `ray` when `check` says it is to be
+  /// traced; otherwise writes its result and leaves the lane invalid.
+  template <class RayHitN>
+  bool load_lane(const Ray& ray, RayResult& out, OriginCache& cache, RayHitN& rh, int l, int* valid,
+                 float* max_range) const {
+    valid[l] = 0;
+    Eigen::Vector3f dir;
+    if (!prepare(ray, out, dir, cache)) return false;
+    rh.ray.org_x[l] = ray.origin.x();
+    rh.ray.org_y[l] = ray.origin.y();
+    rh.ray.org_z[l] = ray.origin.z();
+    rh.ray.dir_x[l] = dir.x();
+    rh.ray.dir_y[l] = dir.y();
+    rh.ray.dir_z[l] = dir.z();
+    rh.ray.tfar[l] = trace_far(ray);
+    rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    max_range[l] = ray.max_range_m;
+    valid[l] = -1;
+    return true;
+  }
+
+  /// Loads the first `n` rays of `batch` one lane at a time; false when none
+  /// is to be traced.
+  template <int N, class RayHitN>
+  bool load_packet(const Ray* batch, int n, RayResult* out, OriginCache& cache, RayHitN& rh,
+                   int* valid, float* max_range) const {
+    bool any = false;
+    for (int l = 0; l < N; ++l) {
+      valid[l] = 0;
+      if (l < n) any |= load_lane(batch[l], out[l], cache, rh, l, valid, max_range);
+    }
+    return any;
+  }
+
+  /// Loads 16 rays: copies them into the packet, lets load_lanes check and
+  /// normalise all lanes at once against the first ray's origin, and hands
+  /// the lanes it leaves (another origin, a bad direction or range) to
+  /// load_lane.
+  bool load_full_packet(const Ray* batch, RayResult* out, OriginCache& cache, RTCRayHit16& rh,
+                        int* valid, float* max_range) const {
+    for (int l = 0; l < kLanes; ++l) {
+      const Ray& ray = batch[l];
+      rh.ray.org_x[l] = ray.origin.x();
+      rh.ray.org_y[l] = ray.origin.y();
+      rh.ray.org_z[l] = ray.origin.z();
+      rh.ray.dir_x[l] = ray.direction.x();
+      rh.ray.dir_y[l] = ray.direction.y();
+      rh.ray.dir_z[l] = ray.direction.z();
+      max_range[l] = ray.max_range_m;
+    }
+    refresh(cache, batch[0].origin);
+    const float origin[3] = {cache.origin.x(), cache.origin.y(), cache.origin.z()};
+    const auto extra = static_cast<float>(2.0 * frame.resolution);  // as trace_far
+    if (load_lanes(origin, cache.status == RayStatus::kHit, extra, max_range, rh, valid) == 0) {
+      return true;
+    }
+    bool any = false;
+    for (int l = 0; l < kLanes; ++l) {
+      any |= valid[l] != 0 || load_lane(batch[l], out[l], cache, rh, l, valid, max_range);
+    }
+    return any;
+  }
+
   template <int N, class RayHitN>
   void trace_packets(std::span<const Ray> rays, std::span<RayResult> results) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     OriginCache cache;
-    alignas(64) RayHitN rh;
+    alignas(64) RayHitN rh{};
     alignas(64) int valid[N];
-    Eigen::Vector3f dirs[N];
+    alignas(64) float max_range[N];
+    // 16-wide packets of plain voxel quads resolve their hits lane-parallel;
+    // everything else (leaf boxes, inset faces, surface triangles, the rare
+    // lanes that kernel hands back) takes resolve_hit.
+    constexpr bool kLaneParallel = N == kLanes;
+    const bool lane_parallel =
+        kLaneParallel && lane_parallel_enabled && !quad_keys.empty() && face_inset == 0.0;
+    const QuadScene quad_scene{quad_keys.data(), voxel_geom, frame.resolution, inv_resolution,
+                               res_f};
+    QuadHits hits;
+    // The fields Embree reads and never writes: set once for every packet.
+    for (int l = 0; l < N; ++l) {
+      rh.ray.mask[l] = 0xFFFFFFFFU;  // Debian's Embree has ray masks enabled
+      rh.ray.id[l] = static_cast<unsigned>(l);
+    }
     for (std::size_t g = 0; g < rays.size(); g += N) {
+      const int n = static_cast<int>(std::min<std::size_t>(N, rays.size() - g));
+      const Ray* batch = rays.data() + g;
+      RayResult* out = results.data() + g;
       bool any = false;
-      for (int l = 0; l < N; ++l) {
-        const std::size_t i = g + static_cast<std::size_t>(l);
-        valid[l] = 0;
-        if (i >= rays.size() || !prepare(rays[i], results[i], dirs[l], cache)) continue;
-        const Ray& ray = rays[i];
-        rh.ray.org_x[l] = ray.origin.x();
-        rh.ray.org_y[l] = ray.origin.y();
-        rh.ray.org_z[l] = ray.origin.z();
-        rh.ray.dir_x[l] = dirs[l].x();
-        rh.ray.dir_y[l] = dirs[l].y();
-        rh.ray.dir_z[l] = dirs[l].z();
-        rh.ray.tnear[l] = 0.0F;
-        rh.ray.tfar[l] = trace_far(ray);
-        rh.ray.mask[l] = 0xFFFFFFFFU;
-        rh.ray.flags[l] = 0;
-        rh.ray.time[l] = 0.0F;
-        rh.ray.id[l] = static_cast<unsigned>(l);
-        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
-        valid[l] = -1;
-        any = true;
+      if constexpr (kLaneParallel) {
+        any = lane_parallel_enabled && n == N
+                  ? load_full_packet(batch, out, cache, rh, valid, max_range)
+                  : load_packet<N>(batch, n, out, cache, rh, valid, max_range);
+      } else {
+        any = load_packet<N>(batch, n, out, cache, rh, valid, max_range);
       }
       if (!any) continue;
       intersect(valid, scene, &ctx, &rh);
-      for (int l = 0; l < N; ++l) {
+      if constexpr (kLaneParallel) {
+        if (lane_parallel) resolve_quad_hits(rh, valid, max_range, quad_scene, hits);
+      }
+      for (int l = 0; l < n; ++l) {
         if (valid[l] == 0) continue;
-        const std::size_t i = g + static_cast<std::size_t>(l);
+        RayResult& r = out[l];
         if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) {
-          detail::set_no_hit(results[i], rays[i].max_range_m);
+          detail::set_no_hit(r, max_range[l]);
+        } else if (kLaneParallel && lane_parallel && hits.done[l] != 0) {
+          r.status = RayStatus::kHit;
+          r.range_m = hits.range[l];
+          r.voxel_centre = {hits.centre[0][l], hits.centre[1][l], hits.centre[2][l]};
+          r.incidence_cos = hits.incidence[l];
         } else {
-          resolve_hit(rays[i], dirs[l], rh.hit.geomID[l], rh.hit.primID[l], rh.ray.tfar[l],
-                      Eigen::Vector3f(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]), results[i]);
+          resolve_hit(batch[l], Eigen::Vector3f(rh.ray.dir_x[l], rh.ray.dir_y[l], rh.ray.dir_z[l]),
+                      rh.hit.geomID[l], rh.hit.primID[l], rh.ray.tfar[l],
+                      Eigen::Vector3f(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]), r);
         }
       }
     }
@@ -558,6 +790,7 @@ EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, TriangleMesh surface,
   info.primitives = impl_->quads.size() + impl_->boxes.size() + surface_triangles;
   info.memory_bytes = static_cast<std::size_t>(std::max(0LL, impl_->embree_bytes.load())) +
                       impl_->quads.capacity() * sizeof(detail::FaceQuad) +
+                      impl_->quad_keys.capacity() * sizeof(QuadKeys) +
                       impl_->boxes.capacity() * sizeof(LeafBox) + impl_->grid.memory_bytes();
 }
 

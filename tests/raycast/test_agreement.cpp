@@ -1,5 +1,10 @@
 // The two backends against each other on random maps and rays.
 
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -96,6 +101,120 @@ TEST_P(RandomAgreement, BackendsAgreeRayForRay) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomAgreement, ::testing::Values(1, 2, 3, 4));
+
+/// Sensor-like batches: runs of beams sharing an origin (what the
+/// lane-parallel loading and hit resolution of 16-wide packets serve), with
+/// the cases they hand to the scalar path mixed in at random lanes: another
+/// origin mid-run, an origin inside an obstacle or outside the map, zero,
+/// NaN and non-unit directions, bad max ranges, beams along voxel
+/// boundaries that graze faces and edges, and hits near max range.
+std::vector<Ray> sensor_like_rays(std::uint64_t seed) {
+  Rng rng(seed, 7);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<Ray> rays;
+  for (int pose = 0; pose < 60; ++pose) {
+    const Eigen::Vector3f origin =
+        Eigen::Vector3d(rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(0, 3.5)).cast<float>();
+    const auto range = static_cast<float>(rng.uniform(1.0, 12.0));
+    for (int beam = 0; beam < 997; ++beam) {  // not a multiple of 16
+      Ray ray{origin, Eigen::Vector3d(rng.normal(), rng.normal(), 0.3 * rng.normal()).cast<float>(),
+              range};
+      switch (static_cast<int>(rng.uniform(0.0, 40.0))) {
+        case 0:
+          ray.origin = Eigen::Vector3d(rng.uniform(-6, 6), rng.uniform(-6, 6), 1.0).cast<float>();
+          break;
+        case 1:
+          ray.direction.setZero();
+          break;
+        case 2:
+          ray.direction.x() = nan;
+          break;
+        case 3:
+          ray.max_range_m = beam % 2 == 0 ? 0.0F : nan;
+          break;
+        case 4:
+          ray.max_range_m = inf;
+          break;
+        case 5:  // along an axis from a voxel boundary: grazes faces and edges
+          ray.origin = (origin * 10.0F).array().round().matrix() / 10.0F;
+          ray.direction = Eigen::Vector3f::Unit(beam % 3) * (beam % 2 == 0 ? 1.0F : -1.0F);
+          break;
+        case 6:
+          ray.origin = Eigen::Vector3f(0.05F, 0.05F, -0.15F);  // inside the floor
+          break;
+        case 7:
+          ray.origin = Eigen::Vector3f(0.0F, 0.0F, 5000.0F);  // outside the map
+          break;
+        case 9:
+          ray.origin.y() = nan;
+          break;
+        case 8:
+          ray.direction *= 1e-3F;  // not unit
+          break;
+        default:
+          break;
+      }
+      rays.push_back(ray);
+    }
+  }
+  return rays;
+}
+
+bool same_bits(float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+std::string describe(const RayResult& r) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "status " << static_cast<int>(r.status) << " range " << r.range_m << " centre ("
+    << r.voxel_centre.transpose() << ") incidence " << r.incidence_cos;
+  return s.str();
+}
+
+// 16-wide packets of quads are loaded and their hits resolved lane-parallel
+// (vector code, built for several instruction sets); that must give exactly
+// what loading and resolving the same packets lane by lane gives: the same
+// status and the same bits for range, voxel centre and incidence, ray for
+// ray. (Against one-ray tracing the bits can differ where a ray runs exactly
+// along a voxel edge: Embree's packet and single-ray traversals may then
+// report different, equally valid, faces.)
+TEST_P(RandomAgreement, LaneParallelPacketsGiveTheBitsOfLaneByLane) {
+  const auto tree = random_map(GetParam());
+  const auto rays = sensor_like_rays(GetParam());
+  for (const auto geometry :
+       {CasterParams::Geometry::kMergedQuads, CasterParams::Geometry::kUnitQuads,
+        CasterParams::Geometry::kLeafBoxes}) {
+    CasterParams params;
+    params.geometry = geometry;
+    const auto packets = make_caster("embree", *tree, params);
+    params.lane_parallel = false;
+    const auto single = make_caster("embree", *tree, params);
+    SCOPED_TRACE(packets->build_info().representation);
+    std::vector<RayResult> a(rays.size());
+    std::vector<RayResult> b(rays.size());
+    packets->cast(rays, a);
+    single->cast(rays, b);
+    std::size_t hits = 0;
+    std::size_t near_max = 0;
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      hits += a[i].status == RayStatus::kHit ? 1 : 0;
+      near_max += a[i].status == RayStatus::kHit && a[i].range_m > rays[i].max_range_m - 0.1F;
+      const bool same = a[i].status == b[i].status && same_bits(a[i].range_m, b[i].range_m) &&
+                        same_bits(a[i].incidence_cos, b[i].incidence_cos) &&
+                        same_bits(a[i].voxel_centre.x(), b[i].voxel_centre.x()) &&
+                        same_bits(a[i].voxel_centre.y(), b[i].voxel_centre.y()) &&
+                        same_bits(a[i].voxel_centre.z(), b[i].voxel_centre.z());
+      if (!same && ++mismatches <= 5) {
+        ADD_FAILURE() << "ray " << i << ": " << describe(a[i]) << " lane-parallel, "
+                      << describe(b[i]) << " lane by lane";
+      }
+    }
+    EXPECT_EQ(mismatches, 0U);
+    EXPECT_GT(hits, 10000U);
+    EXPECT_GT(near_max, 50U);
+  }
+}
 
 #endif
 

@@ -49,6 +49,13 @@ struct CasterParams {
   bool robust{true};
   /// Embree only: build the BVH at RTC_BUILD_QUALITY_HIGH (slower build).
   bool high_quality_bvh{false};
+  /// Embree, 16-wide packets: check and normalise all 16 rays at once and,
+  /// on voxel quads without inset, resolve their hits at once (vector code
+  /// for the CPU found at load time) instead of one lane after another. Same
+  /// answers, bit for bit (test
+  /// `RandomAgreement.LaneParallelPacketsGiveTheBitsOfLaneByLane`); off only
+  /// to measure it (`incline raycast bench --backends embree,embree:lane-by-lane`).
+  bool lane_parallel{true};
   /// Embree quads only: move every exposed face this many voxels into its
   /// voxel (0.5 = the voxel's mid-plane). A voxel only says that a surface
   /// lies somewhere inside it; its face is on average half a voxel in front
