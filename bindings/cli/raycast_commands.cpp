@@ -135,7 +135,7 @@ int run_verify(const RaycastOptions& o) {
 
 /// A backend with options: "embree", "embree:unit-quads+packet1",
 /// "octomap:unclipped". Options: merged-quads, unit-quads, leaf-boxes, no-robust, high (BVH
-/// quality), packet1/4/8/16 (Embree), unclipped (OctoMap), threadsN (either).
+/// quality), packet1/4/8/16, lane-by-lane (Embree), unclipped (OctoMap), threadsN (either).
 struct BackendSpec {
   std::string label;
   std::string backend;
@@ -298,7 +298,8 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
       ->add_option("--backends", o.backends,
                    "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
                    "leaf-boxes, "
-                   "no-robust, high, packet1/4/8/16; octomap: unclipped; both: threadsN)")
+                   "no-robust, high, packet1/4/8/16, lane-by-lane; octomap: unclipped; both: "
+                   "threadsN)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")

@@ -117,6 +117,15 @@ std::vector<LeafBox> leaf_boxes(const octomap::OcTree& tree, const KeyFrame& fra
   return boxes;
 }
 
+// The lane-parallel functions below are built for AVX-512, AVX2 and plain
+// x86-64; the loader picks one for the CPU it runs on (GCC's ifunc). Other
+// compilers and CPUs get the plain build.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define INCLINE_LANE_CLONES [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#else
+#define INCLINE_LANE_CLONES
+#endif
+
 /// A voxel quad as the lane-parallel hit resolution reads it: the finest
 /// keys it covers on each axis, offset by KeyFrame::kTreeMaxVal (on the face
 /// axis: the layer of the voxels it bounds, twice), its face axis, and
@@ -173,9 +182,10 @@ struct QuadScene {
 /// off its quad (the ray grazed an edge), a ray leaving the voxel through the
 /// face, a hit near max range (castRay's exact centre test), or a hit on
 /// anything but a voxel quad.
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] void resolve_quad_hits(
-    const RTCRayHit16& __restrict rh, const int* __restrict valid,
-    const float* __restrict max_range, const QuadScene& scene, QuadHits& __restrict out) {
+INCLINE_LANE_CLONES void resolve_quad_hits(const RTCRayHit16& __restrict rh,
+                                           const int* __restrict valid,
+                                           const float* __restrict max_range,
+                                           const QuadScene& scene, QuadHits& __restrict out) {
   const QuadKeys* __restrict quads = scene.quads;
   const unsigned voxel_geom = scene.voxel_geom;
   const double resolution = scene.resolution;
@@ -226,9 +236,9 @@ struct QuadScene {
 /// positive; its direction is then made unit exactly as
 /// detail::unit_direction does and Embree's far distance set to max range +
 /// `trace_extra`. Returns the number of lanes left for the scalar checks.
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]] int load_lanes(
-    const float* __restrict origin, bool origin_free, float trace_extra,
-    const float* __restrict max_range, RTCRayHit16& __restrict rh, int* __restrict valid) {
+INCLINE_LANE_CLONES int load_lanes(const float* __restrict origin, bool origin_free,
+                                   float trace_extra, const float* __restrict max_range,
+                                   RTCRayHit16& __restrict rh, int* __restrict valid) {
   const float ox = origin[0];
   const float oy = origin[1];
   const float oz = origin[2];

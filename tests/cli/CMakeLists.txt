@@ -11,6 +11,9 @@ add_test(NAME cli.verify_builtin
 add_test(NAME cli.bench_builtin
   COMMAND ${cli} raycast bench --map builtin --particles 2 --repeats 1 --sensor hokuyo-ut
           --json ${out}/bench.json)
+add_test(NAME cli.bench_variants_builtin
+  COMMAND ${cli} raycast bench --map builtin --particles 2 --repeats 1
+          --backends embree,embree:lane-by-lane,embree:packet1 --json ${out}/bench_variants.json)
 add_test(NAME cli.bench_correction_builtin
   COMMAND ${cli} bench correction --map builtin --particles 5 --sensor hokuyo-ut --repeats 1
           --json ${out}/correction.json)
@@ -29,6 +32,11 @@ if(Python3_FOUND)
             rays threads speedup backends.embree.rays_per_s backends.embree.build_s
             backends.embree.memory_mb backends.embree.primitives backends.octomap.rays_per_s)
   set_tests_properties(cli.bench_json_keys PROPERTIES DEPENDS cli.bench_builtin)
+  add_test(NAME cli.bench_variants_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py
+            ${out}/bench_variants.json backends.embree.rays_per_s
+            backends.embree:lane-by-lane.rays_per_s backends.embree:packet1.rays_per_s)
+  set_tests_properties(cli.bench_variants_json_keys PROPERTIES DEPENDS cli.bench_variants_builtin)
 endif()
 
 get_filename_component(shared_maps "${PROJECT_SOURCE_DIR}/../shared/data/maps" ABSOLUTE)
@@ -57,6 +65,8 @@ incline_cli_error(yaml_without_octomap "no_octomap\\.yaml: missing key 'octomap_
 incline_cli_error(garbage_map "garbage\\.ot: not an OctoMap file" raycast bench --map ${out}/garbage.ot)
 incline_cli_error(unknown_sensor "unknown sensor 'lidar9000'" raycast verify --map builtin --sensor lidar9000)
 incline_cli_error(unknown_backend "unknown backend 'optix'" raycast bench --map builtin --backends optix)
+incline_cli_error(unknown_backend_option "unknown option 'lanes' for embree"
+                  raycast bench --map builtin --backends embree:lanes)
 incline_cli_error(map_info_bad_yaml "no_octomap\\.yaml: missing key 'origin'" map info ${out}/no_octomap.yaml)
 file(WRITE ${out}/floor.obj "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\nf 1 2 3 4\n")
 add_test(NAME cli.map_build_floor
