@@ -191,6 +191,16 @@ INCLINE_LANE_CLONES void resolve_quad_hits(const RTCRayHit16& __restrict rh,
   const double resolution = scene.resolution;
   const double inv_resolution = scene.inv_resolution;
   const float res_f = scene.res_f;
+  // Packets that hit no quad at all (beams into the sky, out of the map)
+  // are common: nothing to resolve.
+  int any_quad = 0;
+  for (int l = 0; l < kLanes; ++l) {
+    any_quad |= static_cast<int>(valid[l] != 0) & static_cast<int>(rh.hit.geomID[l] == voxel_geom);
+  }
+  if (any_quad == 0) {
+    for (int l = 0; l < kLanes; ++l) out.done[l] = 0;
+    return;
+  }
   for (int l = 0; l < kLanes; ++l) {
     // A mask, not a branch or a select, picks quad 0 for the other lanes:
     // that is what lets the compiler gather the quads' fields.
