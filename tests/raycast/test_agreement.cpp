@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -181,15 +182,19 @@ std::string describe(const RayResult& r) {
 TEST_P(RandomAgreement, LaneParallelPacketsGiveTheBitsOfLaneByLane) {
   const auto tree = random_map(GetParam());
   const auto rays = sensor_like_rays(GetParam());
-  for (const auto geometry :
-       {CasterParams::Geometry::kMergedQuads, CasterParams::Geometry::kUnitQuads,
-        CasterParams::Geometry::kLeafBoxes}) {
+  // Merged and unit quads take the lane-parallel resolution; leaf boxes and
+  // inset faces (the terrain caster's) only the lane-parallel loading.
+  for (const auto& [geometry, inset] : {std::pair{CasterParams::Geometry::kMergedQuads, 0.0},
+                                        std::pair{CasterParams::Geometry::kUnitQuads, 0.0},
+                                        std::pair{CasterParams::Geometry::kLeafBoxes, 0.0},
+                                        std::pair{CasterParams::Geometry::kMergedQuads, 0.5}}) {
     CasterParams params;
     params.geometry = geometry;
+    params.face_inset_voxels = inset;
     const auto packets = make_caster("embree", *tree, params);
     params.lane_parallel = false;
     const auto single = make_caster("embree", *tree, params);
-    SCOPED_TRACE(packets->build_info().representation);
+    SCOPED_TRACE(packets->build_info().representation + " inset " + std::to_string(inset));
     std::vector<RayResult> a(rays.size());
     std::vector<RayResult> b(rays.size());
     packets->cast(rays, a);
