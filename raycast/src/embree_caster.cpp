@@ -297,6 +297,10 @@ struct EmbreeCaster::Impl {
   double face_inset;           // CasterParams::face_inset_voxels
   double inv_resolution;
   float res_f;  // the resolution, rounded up to a float
+  // How far past max range a ray is traced: a voxel whose centre is within
+  // max range is entered before max range plus half its diagonal; trace a
+  // little farther and apply castRay's centre rule.
+  float trace_extra;
   BuildInfo info;
 
   Impl(const octomap::OcTree& tree, const CasterParams& params)
@@ -308,7 +312,8 @@ struct EmbreeCaster::Impl {
         face_inset(params.face_inset_voxels),
         inv_resolution(1.0 / frame.resolution),
         res_f(std::nextafter(static_cast<float>(frame.resolution),
-                             std::numeric_limits<float>::infinity())) {}
+                             std::numeric_limits<float>::infinity())),
+        trace_extra(static_cast<float>(2.0 * frame.resolution)) {}
 
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
@@ -573,11 +578,7 @@ struct EmbreeCaster::Impl {
   }
 
   [[nodiscard]] float trace_far(const Ray& ray) const {
-    // A voxel whose centre is within max range is entered before max range
-    // plus half its diagonal; trace a little farther and apply the centre rule.
-    return std::isinf(ray.max_range_m)
-               ? ray.max_range_m
-               : ray.max_range_m + static_cast<float>(2.0 * frame.resolution);
+    return std::isinf(ray.max_range_m) ? ray.max_range_m : ray.max_range_m + trace_extra;
   }
 
   void trace_single(std::span<const Ray> rays, std::span<RayResult> results) const {
@@ -664,8 +665,8 @@ struct EmbreeCaster::Impl {
     }
     refresh(cache, batch[0].origin);
     const float origin[3] = {cache.origin.x(), cache.origin.y(), cache.origin.z()};
-    const auto extra = static_cast<float>(2.0 * frame.resolution);  // as trace_far
-    if (load_lanes(origin, cache.status == RayStatus::kHit, extra, max_range, rh, valid) == 0) {
+    if (load_lanes(origin, cache.status == RayStatus::kHit, trace_extra, max_range, rh, valid) ==
+        0) {
       return true;
     }
     bool any = false;
@@ -688,7 +689,7 @@ struct EmbreeCaster::Impl {
     // everything else (leaf boxes, inset faces, surface triangles, the rare
     // lanes that kernel hands back) takes resolve_hit.
     constexpr bool kLaneParallel = N == kLanes;
-    const bool lane_parallel =
+    const bool resolve_lanes =
         kLaneParallel && lane_parallel_enabled && !quad_keys.empty() && face_inset == 0.0;
     const QuadScene quad_scene{quad_keys.data(), voxel_geom, frame.resolution, inv_resolution,
                                res_f};
@@ -713,14 +714,14 @@ struct EmbreeCaster::Impl {
       if (!any) continue;
       intersect(valid, scene, &ctx, &rh);
       if constexpr (kLaneParallel) {
-        if (lane_parallel) resolve_quad_hits(rh, valid, max_range, quad_scene, hits);
+        if (resolve_lanes) resolve_quad_hits(rh, valid, max_range, quad_scene, hits);
       }
       for (int l = 0; l < n; ++l) {
         if (valid[l] == 0) continue;
         RayResult& r = out[l];
         if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) {
           detail::set_no_hit(r, max_range[l]);
-        } else if (kLaneParallel && lane_parallel && hits.done[l] != 0) {
+        } else if (kLaneParallel && resolve_lanes && hits.done[l] != 0) {
           r.status = RayStatus::kHit;
           r.range_m = hits.range[l];
           r.voxel_centre = {hits.centre[0][l], hits.centre[1][l], hits.centre[2][l]};
