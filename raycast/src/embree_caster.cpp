@@ -612,6 +612,18 @@ struct EmbreeCaster::Impl {
     }
   }
 
+  /// Writes an origin and a direction into lane `l` of packet `rh`.
+  template <class RayHitN>
+  static void put_ray(RayHitN& rh, int l, const Eigen::Vector3f& origin,
+                      const Eigen::Vector3f& dir) {
+    rh.ray.org_x[l] = origin.x();
+    rh.ray.org_y[l] = origin.y();
+    rh.ray.org_z[l] = origin.z();
+    rh.ray.dir_x[l] = dir.x();
+    rh.ray.dir_y[l] = dir.y();
+    rh.ray.dir_z[l] = dir.z();
+  }
+
   /// Loads lane `l` of packet `rh` with `ray` when `check` says it is to be
   /// traced; otherwise writes its result and leaves the lane invalid.
   template <class RayHitN>
@@ -620,12 +632,7 @@ struct EmbreeCaster::Impl {
     valid[l] = 0;
     Eigen::Vector3f dir;
     if (!prepare(ray, out, dir, cache)) return false;
-    rh.ray.org_x[l] = ray.origin.x();
-    rh.ray.org_y[l] = ray.origin.y();
-    rh.ray.org_z[l] = ray.origin.z();
-    rh.ray.dir_x[l] = dir.x();
-    rh.ray.dir_y[l] = dir.y();
-    rh.ray.dir_z[l] = dir.z();
+    put_ray(rh, l, ray.origin, dir);
     rh.ray.tfar[l] = trace_far(ray);
     rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
@@ -654,14 +661,8 @@ struct EmbreeCaster::Impl {
   bool load_full_packet(const Ray* batch, RayResult* out, OriginCache& cache, RTCRayHit16& rh,
                         int* valid, float* max_range) const {
     for (int l = 0; l < kLanes; ++l) {
-      const Ray& ray = batch[l];
-      rh.ray.org_x[l] = ray.origin.x();
-      rh.ray.org_y[l] = ray.origin.y();
-      rh.ray.org_z[l] = ray.origin.z();
-      rh.ray.dir_x[l] = ray.direction.x();
-      rh.ray.dir_y[l] = ray.direction.y();
-      rh.ray.dir_z[l] = ray.direction.z();
-      max_range[l] = ray.max_range_m;
+      put_ray(rh, l, batch[l].origin, batch[l].direction);
+      max_range[l] = batch[l].max_range_m;
     }
     refresh(cache, batch[0].origin);
     const float origin[3] = {cache.origin.x(), cache.origin.y(), cache.origin.z()};
@@ -721,7 +722,7 @@ struct EmbreeCaster::Impl {
         RayResult& r = out[l];
         if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) {
           detail::set_no_hit(r, max_range[l]);
-        } else if (kLaneParallel && resolve_lanes && hits.done[l] != 0) {
+        } else if (resolve_lanes && hits.done[l] != 0) {
           r.status = RayStatus::kHit;
           r.range_m = hits.range[l];
           r.voxel_centre = {hits.centre[0][l], hits.centre[1][l], hits.centre[2][l]};
