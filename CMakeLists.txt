@@ -51,7 +51,9 @@ find_package(octomap REQUIRED)
 find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(assimp REQUIRED)
-find_package(PNG REQUIRED)
+# The evaluation's pictures are drawn with Cairo (fonts: fonts-dejavu-core).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
 # Debian 12's PCL pulls in VTK, whose targets need MPI::MPI_C: find MPI first
 # (see debian12_build_notes.md in the shared reference folder).
 find_package(MPI REQUIRED COMPONENTS C)
@@ -72,7 +74,7 @@ set_target_properties(incline_octomap PROPERTIES EXPORT_NAME octomap)
 add_subdirectory(core)
 add_subdirectory(raycast)
 add_subdirectory(mapping)
-add_subdirectory(bench)  # the evaluation harness library; benchmarks behind the option
+add_subdirectory(bench)  # the evaluation library (bench/eval); benchmarks behind the option
 add_subdirectory(bindings)  # the CLI and the Python module, each behind its option
 if(INCLINE_BUILD_TESTS)
   enable_testing()

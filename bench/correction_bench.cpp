@@ -20,8 +20,8 @@
 #include "incline/core/beam_pattern.hpp"
 #include "incline/core/correction.hpp"
 #include "incline/mapping/octree_io.hpp"
-#include "incline/raycast/caster.hpp"
-#include "incline/raycast/workload.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
+#include "incline/eval/workload.hpp"
 
 namespace {
 
@@ -47,12 +47,12 @@ const raycast::OctreeRayCaster& caster(const std::string& backend) {
 
 /// One workload per (particles, sensor), its readings cast with Embree when
 /// compiled in, so both backends score the same readings.
-const raycast::CorrectionWorkload& workload(std::size_t particles, int sensor) {
-  static std::map<std::pair<std::size_t, int>, std::unique_ptr<raycast::CorrectionWorkload>> cache;
+const eval::CorrectionWorkload& workload(std::size_t particles, int sensor) {
+  static std::map<std::pair<std::size_t, int>, std::unique_ptr<eval::CorrectionWorkload>> cache;
   auto& w = cache[{particles, sensor}];
   if (!w) {
     const BeamPattern pattern = beam_pattern(sensor == 0 ? "hokuyo-ut" : "vlp16");
-    w = raycast::make_correction_workload(raycast::VoxelGrid(*tree()),
+    w = eval::make_correction_workload(raycast::VoxelGrid(*tree()),
                                           caster(raycast::caster_backends().front()), pattern,
                                           particles, sensor == 1 ? 4 : 1, 10.0F, 1);
   }
@@ -64,7 +64,7 @@ void correction(benchmark::State& state, const std::string& backend) {
     state.SkipWithError((std::string("shared data absent: ") + kMap).c_str());
     return;
   }
-  const raycast::CorrectionWorkload& w =
+  const eval::CorrectionWorkload& w =
       workload(static_cast<std::size_t>(state.range(0)), static_cast<int>(state.range(1)));
   const RayCaster& c = caster(backend);
   Corrector corrector;

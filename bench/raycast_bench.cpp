@@ -15,10 +15,10 @@
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
-#include "incline/mapping/builtin_map.hpp"
+#include "incline/eval/world.hpp"
 #include "incline/mapping/octree_io.hpp"
-#include "incline/raycast/caster.hpp"
-#include "incline/raycast/workload.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
+#include "incline/eval/workload.hpp"
 
 namespace {
 
@@ -36,16 +36,16 @@ const Input* input(const std::string& map) {
   if (auto it = cache.find(map); it != cache.end()) return it->second.get();
   auto in = std::make_unique<Input>();
   if (map == "builtin") {
-    in->tree = mapping::make_builtin_octree();
+    in->tree = eval::make_builtin_octree();
   } else {
     const fs::path path = fs::path(INCLINE_SHARED_DATA_DIR) / map;
     if (!fs::exists(path)) return cache.emplace(map, nullptr).first->second.get();
     in->tree = mapping::load_octree(path);
   }
   const raycast::VoxelGrid grid(*in->tree);
-  raycast::PoseSamplingParams sampling;
+  eval::PoseSamplingParams sampling;
   sampling.count = 20;
-  in->rays = raycast::make_rays(raycast::sample_sensor_poses(grid, sampling), beam_pattern("vlp16"),
+  in->rays = eval::make_rays(eval::sample_sensor_poses(grid, sampling), beam_pattern("vlp16"),
                                 10.0F);
   return cache.emplace(map, std::move(in)).first->second.get();
 }

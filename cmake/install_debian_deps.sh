@@ -11,7 +11,7 @@ packages=(
   libtbb-dev           # raycast: batch parallelism
   libyaml-cpp-dev      # mapping: map YAML files
   libassimp-dev        # mapping: meshes (DAE, OBJ, STL, PLY) to build maps from
-  libpng-dev           # mapping: map pictures
+  libcairo2-dev fonts-dejavu-core   # eval: pictures (plots, map renders) and their font
   libpcl-dev           # mapping: PCD point clouds (about 3 minutes to install)
   libcli11-dev         # bindings: the incline CLI
   nlohmann-json3-dev   # bindings: JSON reports

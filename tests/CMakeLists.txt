@@ -5,9 +5,13 @@ include(GoogleTest)
 # need it skip with a message when it is absent.
 get_filename_component(INCLINE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
+# incline_add_test(NAME LINK targets... SOURCES files...): one GoogleTest
+# executable that links only the layer it tests (and what that layer
+# brings), so that a test reaching a layer above fails to build.
 function(incline_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE incline::raycast incline::mapping incline::eval GTest::gtest_main
+  cmake_parse_arguments(T "" "" "LINK;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest_main
                         $<BUILD_INTERFACE:incline_warnings>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -17,22 +21,24 @@ function(incline_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-incline_add_test(test_core core/test_beam_pattern.cpp core/test_random.cpp core/test_pose.cpp
-  core/test_motion_model.cpp core/test_terrain.cpp core/test_resampling.cpp
-  core/test_beam_model.cpp)
-incline_add_test(test_localizer core/test_localizer.cpp)
-incline_add_test(test_raycast
-  raycast/test_conformance.cpp
-  raycast/test_voxel_grid.cpp
-  raycast/test_agreement.cpp
-  raycast/test_workload.cpp
+incline_add_test(test_core LINK incline::core SOURCES
+  core/test_beam_pattern.cpp core/test_random.cpp core/test_pose.cpp core/test_motion_model.cpp
+  core/test_resampling.cpp core/test_beam_model.cpp)
+# OctoMap directly: the casters' tests lay out their OcTrees in code.
+incline_add_test(test_raycast LINK incline::raycast incline::octomap SOURCES
+  raycast/test_conformance.cpp raycast/test_voxel_grid.cpp raycast/test_agreement.cpp
   raycast/test_surface.cpp)
-incline_add_test(test_mapping mapping/test_octree_io.cpp mapping/test_map.cpp
-  mapping/test_elevation_builder.cpp mapping/test_localizer_config.cpp
-  mapping/test_ground_surface.cpp)
-incline_add_test(test_shared_maps raycast/test_shared_maps.cpp)
+incline_add_test(test_mapping LINK incline::mapping incline::octomap SOURCES
+  mapping/test_octree_io.cpp mapping/test_map.cpp mapping/test_elevation_builder.cpp
+  mapping/test_localizer_config.cpp mapping/test_ground_surface.cpp
+  mapping/test_terrain_on_grid.cpp mapping/test_map_localizer.cpp)
+incline_add_test(test_localizer LINK incline::mapping incline::octomap SOURCES
+  mapping/test_localizer.cpp)
+incline_add_test(test_eval_maps LINK incline::eval incline::octomap SOURCES
+  eval/test_workload.cpp eval/test_shared_map_agreement.cpp eval/test_render.cpp)
 if(INCLINE_WITH_EMBREE)  # the simulator casts with Embree
-  incline_add_test(test_eval eval/test_run.cpp eval/test_simulator.cpp eval/test_evaluate.cpp)
+  incline_add_test(test_eval LINK incline::eval SOURCES
+    eval/test_run.cpp eval/test_simulator.cpp eval/test_evaluate.cpp)
 endif()
 
 add_subdirectory(cli)

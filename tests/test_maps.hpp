@@ -5,7 +5,7 @@
 
 #include <octomap/OcTree.h>
 
-#include "incline/mapping/builtin_map.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 
 namespace incline::testing {
 
@@ -19,7 +19,7 @@ template <class F>
 std::unique_ptr<octomap::OcTree> tree_with(F&& add, double res = 0.1) {
   auto tree = empty_tree(res);
   add(*tree);
-  mapping::finish_tree(*tree);
+  raycast::finish_tree(*tree);
   return tree;
 }
 

@@ -12,7 +12,7 @@
 
 #include "incline/core/ray_caster.hpp"
 #include "incline/core/sensor_data.hpp"
-#include "incline/mapping/builtin_map.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 #include "incline/mapping/map.hpp"
 
 namespace incline::testing {
@@ -38,24 +38,24 @@ inline RampWorld make_ramp_world(double res = 0.1) {
   octomap::OcTree& t = *w.tree;
   for (double x = RampWorld::kX0; x < RampWorld::kX1 - 1e-9; x += res) {
     const double top = RampWorld::floor_top(x + 0.5 * res, res);
-    mapping::add_box(t, {x, RampWorld::kY0, top - 0.3}, {x + res, RampWorld::kY1, top});
+    raycast::add_box(t, {x, RampWorld::kY0, top - 0.3}, {x + res, RampWorld::kY1, top});
     // Side walls, 2.5 m above the local floor.
-    mapping::add_box(t, {x, RampWorld::kY0 - 0.2, top - 0.3}, {x + res, RampWorld::kY0, top + 2.5});
-    mapping::add_box(t, {x, RampWorld::kY1, top - 0.3}, {x + res, RampWorld::kY1 + 0.2, top + 2.5});
+    raycast::add_box(t, {x, RampWorld::kY0 - 0.2, top - 0.3}, {x + res, RampWorld::kY0, top + 2.5});
+    raycast::add_box(t, {x, RampWorld::kY1, top - 0.3}, {x + res, RampWorld::kY1 + 0.2, top + 2.5});
   }
-  mapping::add_box(t, {RampWorld::kX0 - 0.2, RampWorld::kY0, -0.3},
+  raycast::add_box(t, {RampWorld::kX0 - 0.2, RampWorld::kY0, -0.3},
                    {RampWorld::kX0, RampWorld::kY1, 2.5});
-  mapping::add_box(t, {RampWorld::kX1, RampWorld::kY0, 1.7},
+  raycast::add_box(t, {RampWorld::kX1, RampWorld::kY0, 1.7},
                    {RampWorld::kX1 + 0.2, RampWorld::kY1, 4.5});
   const double pillars[][2] = {{-6.0, 3.0}, {-3.0, -4.0}, {2.0, 4.5},  {5.0, -3.5},
                                {9.0, 2.5},  {12.0, -5.0}, {15.0, 4.0}, {17.0, -1.0}};
   for (const auto& p : pillars) {
     const double top = RampWorld::floor_top(p[0], res);
-    mapping::add_box(t, {p[0] - 0.2, p[1] - 0.2, top - 0.3}, {p[0] + 0.2, p[1] + 0.2, top + 2.0});
+    raycast::add_box(t, {p[0] - 0.2, p[1] - 0.2, top - 0.3}, {p[0] + 0.2, p[1] + 0.2, top + 2.0});
   }
   // A low wall along the ramp: its top edge changes the 3D picture.
-  mapping::add_box(t, {1.0, -1.5, 0.0}, {6.0, -1.3, 2.0});
-  mapping::finish_tree(t);
+  raycast::add_box(t, {1.0, -1.5, 0.0}, {6.0, -1.3, 2.0});
+  raycast::finish_tree(t);
 
   mapping::GridGeometry& g = w.grid.geometry;
   g.resolution_m = res;

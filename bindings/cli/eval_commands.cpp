@@ -10,8 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "incline/mapping/map_casters.hpp"
 #include "incline/eval/evaluate.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "json_report.hpp"
 
 namespace incline::cli {
@@ -207,7 +208,7 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   loc->add_option("--run", o.run, "run folder")->required();
   loc->add_option("--config", o.config, "localizer YAML (default: built-in defaults)");
   loc->add_option("--backend", o.run_backend, "embree, octomap or terrain (default: the config's)")
-      ->check(CLI::IsMember(eval::map_backends()));
+      ->check(CLI::IsMember(mapping::map_backends()));
   loc->add_option("--out", o.out, "folder for trajectory.tum, steps.csv, summary.json");
   loc->add_option("--json", o.json_out, "write the summary as JSON to this file");
   loc->add_flag("--quiet", o.quiet, "no progress bar");

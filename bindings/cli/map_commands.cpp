@@ -15,8 +15,9 @@
 #include "incline/mapping/map.hpp"
 #include "incline/mapping/map_compare.hpp"
 #include "incline/mapping/point_source.hpp"
-#include "incline/mapping/render.hpp"
-#include "incline/mapping/world.hpp"
+#include "incline/eval/render.hpp"
+#include "incline/eval/world.hpp"
+#include "incline/mapping/point_source.hpp"
 #include "json_report.hpp"
 
 namespace incline::cli {
@@ -60,7 +61,7 @@ int run_build(const MapOptions& o) {
   std::cerr << "[1/3] reading " << o.input << " ...\n";
   const auto points =
       o.input == "builtin"
-          ? mapping::sample_triangles(mapping::make_builtin_world(), o.resolution_m / 3.0)
+          ? mapping::sample_triangles(eval::make_builtin_world(), o.resolution_m / 3.0)
           : mapping::load_points(o.input, o.resolution_m);
   std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
   std::cerr << "[2/3] voxelising at " << o.resolution_m
@@ -95,7 +96,7 @@ int run_compare(const MapOptions& o) {
   options.reference_border_cells = o.ignore_border;
   const mapping::MapComparison c = mapping::compare_maps(built.grid, reference.grid, options);
   if (!o.png.empty()) {
-    mapping::render_comparison(built.grid, reference.grid, o.png, options);
+    eval::render_comparison(built.grid, reference.grid, o.png, options);
     std::cerr << "wrote " << o.png << "\n";
   }
   const json j{{"map", o.map},
@@ -125,9 +126,9 @@ int run_render(const MapOptions& o) {
   mapping::MapLoadOptions no_octomap;
   no_octomap.octomap = false;
   const mapping::Map m = mapping::load_map(o.map, no_octomap);
-  mapping::RenderOptions options;
+  eval::RenderOptions options;
   options.pixels_per_cell = o.pixels_per_cell;
-  mapping::render_map(m.grid, o.out, options);
+  eval::render_map(m.grid, o.out, options);
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

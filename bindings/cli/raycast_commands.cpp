@@ -12,12 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "incline/core/beam_pattern.hpp"
-#include "incline/mapping/builtin_map.hpp"
+#include "incline/eval/world.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/raycast/agreement.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "incline/raycast/voxel_grid.hpp"
-#include "incline/raycast/workload.hpp"
+#include "incline/eval/workload.hpp"
 #include "json_report.hpp"
 
 namespace incline::cli {
@@ -48,11 +48,11 @@ Workload make_workload(const RaycastOptions& o) {
   const raycast::VoxelGrid grid(*w.tree);
   if (grid.empty()) throw std::runtime_error(o.map + ": the map has no occupied voxels");
   w.occupied_voxels = grid.occupied_count();
-  raycast::PoseSamplingParams sampling;
+  eval::PoseSamplingParams sampling;
   sampling.count = o.particles;
   sampling.seed = o.seed;
-  const auto poses = raycast::sample_sensor_poses(grid, sampling);
-  w.rays = raycast::make_rays(poses, pattern, o.max_range_m);
+  const auto poses = eval::sample_sensor_poses(grid, sampling);
+  w.rays = eval::make_rays(poses, pattern, o.max_range_m);
   std::cerr << o.particles << " particles x " << pattern.directions.size() << " beams (" << o.sensor
             << ") = " << w.rays.size() << " rays, max range " << o.max_range_m << " m\n";
   return w;
@@ -275,7 +275,7 @@ void add_common(CLI::App* cmd, RaycastOptions& o) {
 }  // namespace
 
 std::unique_ptr<octomap::OcTree> load_octree_arg(const std::string& map) {
-  if (map == "builtin") return mapping::make_builtin_octree();
+  if (map == "builtin") return eval::make_builtin_octree();
   return mapping::load_octree(map);
 }
 

@@ -15,7 +15,7 @@ class OcTree;
 namespace incline::cli {
 
 /// The OcTree a `--map` argument names: a map YAML (its `octomap_file`), an
-/// .ot/.bt file, or "builtin" (mapping::make_builtin_octree).
+/// .ot/.bt file, or "builtin" (eval::make_builtin_octree).
 std::unique_ptr<octomap::OcTree> load_octree_arg(const std::string& map);
 
 /// Options both raycast commands take.

@@ -9,6 +9,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "incline/mapping/point_source.hpp"
 #include "occupied_leaves.hpp"
 
 namespace incline::mapping {
@@ -281,6 +282,15 @@ Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
   map.source.has_elevation = true;
   map.octree = std::move(tree);
   return map;
+}
+
+
+Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double seed_x_m,
+                        double seed_y_m) {
+  ElevationBuildParams params;
+  params.seed_x_m = seed_x_m;
+  params.seed_y_m = seed_y_m;
+  return build_map(sample_triangles(mesh, resolution_m / 3.0), resolution_m, params);
 }
 
 }  // namespace incline::mapping

@@ -8,7 +8,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "incline/mapping/octree_io.hpp"
 
 namespace incline::mapping {
 namespace {
@@ -21,7 +20,7 @@ class Reader {
   explicit Reader(std::string origin) : origin_(std::move(origin)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw MapError(origin_, "key '" + key + "' " + what);
+    throw ConfigError(origin_, "key '" + key + "' " + what);
   }
 
   double number(const YAML::Node& n, const std::string& key) const {
@@ -60,7 +59,7 @@ class Reader {
       if (it == setters.end()) {
         std::string known;
         for (const auto& [k, s] : setters) known += (known.empty() ? "" : ", ") + k;
-        throw MapError(origin_, "unknown key '" + prefix + key + "' (known: " + known + ")");
+        throw ConfigError(origin_, "unknown key '" + prefix + key + "' (known: " + known + ")");
       }
       it->second(kv.second);
     }
@@ -210,7 +209,7 @@ LocalizerParams read(const Reader& r, const YAML::Node& root) {
   try {
     lp.validate();
   } catch (const std::invalid_argument& e) {
-    throw MapError(r.origin(), e.what());
+    throw ConfigError(r.origin(), e.what());
   }
   return lp;
 }
@@ -222,7 +221,7 @@ LocalizerParams parse_localizer_params(const std::string& yaml, const std::strin
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw MapError(origin, std::string("invalid YAML: ") + e.what());
+    throw ConfigError(origin, std::string("invalid YAML: ") + e.what());
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
   return read(Reader(origin), root);
@@ -230,7 +229,7 @@ LocalizerParams parse_localizer_params(const std::string& yaml, const std::strin
 
 LocalizerParams load_localizer_params(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw MapError(path, "file not found or unreadable");
+  if (!in) throw ConfigError(path, "file not found or unreadable");
   std::ostringstream text;
   text << in.rdbuf();
   return parse_localizer_params(text.str(), path.string());

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <vector>
 
-#include "incline/mapping/canvas.hpp"
 
 namespace incline::mapping {
 namespace {
@@ -88,49 +87,34 @@ MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& refe
   return out;
 }
 
-void render_comparison(const ElevationGrid& built, const ElevationGrid& reference,
-                       const std::filesystem::path& png_path, const CompareOptions& options) {
+CellComparison compare_cells(const ElevationGrid& built, const ElevationGrid& reference,
+                             const CompareOptions& options) {
   const GridGeometry& g = reference.geometry;
-  constexpr int kLegend = 30;
-  Canvas canvas(std::max(g.width, 420), g.height + kLegend);
-  const Rgb both_free{225, 225, 225};
-  const Rgb both_occupied{20, 150, 40};
-  const Rgb only_reference{220, 30, 30};
-  const Rgb only_built{30, 60, 220};
+  CellComparison out;
+  out.cells.assign(g.cells(), CellAgreement::kNeither);
+  out.left_out.assign(g.cells(), false);
   const int border = std::max(0, options.reference_border_cells);
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
       const std::size_t i = reference.index(c, r);
       const Eigen::Vector2d xy = g.cell_centre(c, r);
       const bool ref_occ = reference.occupancy[i] >= 50;
-      const bool built_occ = occupied_at(built, xy.x(), xy.y());
-      Rgb colour = kWhite;
+      CellAgreement& a = out.cells[i];
       if (ref_occ && occupied_near(built, xy.x(), xy.y())) {
-        colour = both_occupied;
+        a = CellAgreement::kBothOccupied;
       } else if (ref_occ) {
-        colour = only_reference;
-      } else if (built_occ) {
-        colour = occupied_near(reference, xy.x(), xy.y()) ? both_occupied : only_built;
+        a = CellAgreement::kOnlyReference;
+      } else if (occupied_at(built, xy.x(), xy.y())) {
+        a = occupied_near(reference, xy.x(), xy.y()) ? CellAgreement::kBothOccupied
+                                                     : CellAgreement::kOnlyBuilt;
       } else if (reference.traversable(i) &&
                  built.ground_at(xy.x(), xy.y()).status == GroundStatus::kTraversable) {
-        colour = both_free;
+        a = CellAgreement::kBothFree;
       }
-      if (!inside(reference, xy.x(), xy.y(), border)) {  // left out: dimmed
-        for (std::uint8_t& channel : colour) {
-          channel = static_cast<std::uint8_t>(channel / 2 + 64);
-        }
-      }
-      canvas.set(c, g.height - 1 - r, colour);
+      out.left_out[i] = !inside(reference, xy.x(), xy.y(), border);
     }
   }
-  const int y = g.height + 8;
-  canvas.fill(4, y, 16, y + 12, both_occupied);
-  canvas.text(20, y + 2, "both", 2);
-  canvas.fill(80, y, 92, y + 12, only_reference);
-  canvas.text(96, y + 2, "reference only", 2);
-  canvas.fill(270, y, 282, y + 12, only_built);
-  canvas.text(286, y + 2, "built only", 2);
-  canvas.save(png_path);
+  return out;
 }
 
 }  // namespace incline::mapping

@@ -6,11 +6,6 @@
 #include <string>
 
 #include <embree3/rtcore.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
-#include "beam_blocks.hpp"
 #include "embree_util.hpp"
 
 namespace incline::raycast {
@@ -18,9 +13,8 @@ namespace incline::raycast {
 struct MeshCaster::Impl {
   RTCDevice device{nullptr};
   RTCScene scene{nullptr};
-  mutable tbb::task_arena arena;
 
-  explicit Impl(int threads) : arena(threads > 0 ? threads : tbb::task_arena::automatic) {}
+  Impl() = default;
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
     if (device != nullptr) rtcReleaseDevice(device);
@@ -67,7 +61,7 @@ struct MeshCaster::Impl {
 };
 
 MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
-    : impl_(std::make_unique<Impl>(threads)) {
+    : BatchedCaster(threads), impl_(std::make_unique<Impl>()) {
   if (mesh.triangles.empty()) throw std::invalid_argument("mesh caster: the mesh has no triangles");
   for (const auto& t : mesh.triangles) {
     if (t.maxCoeff() >= mesh.vertices.size()) {
@@ -83,7 +77,7 @@ MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
   impl.scene = rtcNewScene(impl.device);
   rtcSetSceneFlags(impl.scene, RTC_SCENE_FLAG_ROBUST);
   detail::attach_triangles(impl.device, impl.scene, mesh);
-  impl.arena.execute([&] { rtcCommitScene(impl.scene); });
+  run_in_arena([&] { rtcCommitScene(impl.scene); });
   if (const RTCError e = rtcGetDeviceError(impl.device); e != RTC_ERROR_NONE) {
     throw std::runtime_error("embree: scene build failed: " + detail::embree_error_text(e));
   }
@@ -91,27 +85,8 @@ MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
 
 MeshCaster::~MeshCaster() = default;
 
-void MeshCaster::cast(std::span<const Ray> rays, std::span<RayResult> results) const {
-  const Impl& impl = *impl_;
-  detail::cast_chunked(
-      impl.arena, rays, results,
-      [&](std::span<const Ray> r, std::span<RayResult> out) { impl.trace(r, out); });
-}
-
-void MeshCaster::cast_beams(std::span<const SensorFrame> frames,
-                            std::span<const Eigen::Vector3f> directions, float max_range_m,
-                            const BeamSink& sink) const {
-  const Impl& impl = *impl_;
-  detail::cast_beams_blocked(
-      impl.arena, frames, directions, max_range_m, sink,
-      [&](std::span<const Ray> rays, std::span<RayResult> results) { impl.trace(rays, results); });
-}
-
-void MeshCaster::cast_columns(const RayColumns& rays, const ResultColumns& results) const {
-  const Impl& impl = *impl_;
-  detail::cast_columns_blocked(
-      impl.arena, rays, results,
-      [&](std::span<const Ray> r, std::span<RayResult> out) { impl.trace(r, out); });
+void MeshCaster::trace(std::span<const Ray> rays, std::span<RayResult> results) const {
+  impl_->trace(rays, results);
 }
 
 }  // namespace incline::raycast

@@ -4,28 +4,20 @@
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
-#include "beam_blocks.hpp"
 #include "ray_math.hpp"
 
 namespace incline::raycast {
 
 struct OctomapCaster::Impl {
   const octomap::OcTree& tree;
-  KeyFrame frame;
+  KeySpace frame;
   bool empty{true};
   Eigen::Vector3d box_lo, box_hi;  // bounding box of the occupied voxels
   bool clip_to_map;
-  mutable tbb::task_arena arena;  // tbb::task_arena::execute is thread-safe
   BuildInfo info;
 
   Impl(const octomap::OcTree& t, const CasterParams& params)
-      : tree(t),
-        clip_to_map(params.clip_to_map),
-        arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic) {}
+      : tree(t), clip_to_map(params.clip_to_map) {}
 
   void cast_one(const Ray& ray, RayResult& out) const {
     const detail::PreparedRay p = detail::prepare(ray, frame);
@@ -67,7 +59,7 @@ struct OctomapCaster::Impl {
 };
 
 OctomapCaster::OctomapCaster(const octomap::OcTree& tree, const CasterParams& params)
-    : impl_(std::make_unique<Impl>(tree, params)) {
+    : OctreeRayCaster(params.threads), impl_(std::make_unique<Impl>(tree, params)) {
   const auto t0 = std::chrono::steady_clock::now();
   impl_->frame.resolution = tree.getResolution();
   if (tree.getTreeDepth() != 16)
@@ -97,41 +89,8 @@ OctomapCaster::OctomapCaster(const octomap::OcTree& tree, const CasterParams& pa
 
 OctomapCaster::~OctomapCaster() = default;
 
-void OctomapCaster::cast(std::span<const Ray> rays, std::span<RayResult> results) const {
-  if (rays.size() != results.size()) {
-    throw std::invalid_argument("cast: rays and results differ in length");
-  }
-  const Impl& impl = *impl_;
-  impl.arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          impl.cast_one(rays[i], results[i]);
-                        }
-                      });
-  });
-}
-
-void OctomapCaster::cast_beams(std::span<const SensorFrame> frames,
-                               std::span<const Eigen::Vector3f> directions, float max_range_m,
-                               const BeamSink& sink) const {
-  const Impl& impl = *impl_;
-  detail::cast_beams_blocked(impl.arena, frames, directions, max_range_m, sink,
-                             [&](std::span<const Ray> rays, std::span<RayResult> results) {
-                               for (std::size_t i = 0; i < rays.size(); ++i) {
-                                 impl.cast_one(rays[i], results[i]);
-                               }
-                             });
-}
-
-void OctomapCaster::cast_columns(const RayColumns& rays, const ResultColumns& results) const {
-  const Impl& impl = *impl_;
-  detail::cast_columns_blocked(impl.arena, rays, results,
-                               [&](std::span<const Ray> r, std::span<RayResult> out) {
-                                 for (std::size_t i = 0; i < r.size(); ++i) {
-                                   impl.cast_one(r[i], out[i]);
-                                 }
-                               });
+void OctomapCaster::trace(std::span<const Ray> rays, std::span<RayResult> results) const {
+  for (std::size_t i = 0; i < rays.size(); ++i) impl_->cast_one(rays[i], results[i]);
 }
 
 const BuildInfo& OctomapCaster::build_info() const { return impl_->info; }

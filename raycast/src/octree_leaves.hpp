@@ -13,7 +13,7 @@ namespace incline::raycast::detail {
 /// Calls `f(lo, size)` for every occupied leaf of `tree`: the leaf covers the
 /// finest-level keys [lo[a], lo[a] + size) on each axis.
 template <class F>
-void for_each_occupied_leaf(const octomap::OcTree& tree, const KeyFrame& frame, F&& f) {
+void for_each_occupied_leaf(const octomap::OcTree& tree, const KeySpace& frame, F&& f) {
   const int depth = static_cast<int>(tree.getTreeDepth());
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;

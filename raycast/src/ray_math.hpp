@@ -31,7 +31,7 @@ struct PreparedRay {
 
 /// Validates `ray` and finds its origin's key. Leaves status kHit for a ray
 /// that must be traced, or the final status (invalid, outside map) otherwise.
-inline PreparedRay prepare(const Ray& ray, const KeyFrame& frame) {
+inline PreparedRay prepare(const Ray& ray, const KeySpace& frame) {
   PreparedRay p;
   if (!ray.origin.allFinite() || !ray.direction.allFinite() || !(ray.max_range_m > 0.0F)) {
     return p;
@@ -105,7 +105,7 @@ inline bool box_interval(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 
 /// Fills a hit result for voxel `key` entered at distance `range_m`.
 /// `incidence_cos` as RayResult documents it.
-inline void set_hit(RayResult& r, const KeyFrame& frame, const VoxelKey& key,
+inline void set_hit(RayResult& r, const KeySpace& frame, const VoxelKey& key,
                     const BoxEntry& entry) {
   r.status = RayStatus::kHit;
   r.range_m = static_cast<float>(entry.range_m);
@@ -120,7 +120,7 @@ inline void set_no_hit(RayResult& r, float max_range_m) {
   r.incidence_cos = kNaN;
 }
 
-inline void set_origin_occupied(RayResult& r, const KeyFrame& frame, const VoxelKey& key) {
+inline void set_origin_occupied(RayResult& r, const KeySpace& frame, const VoxelKey& key) {
   r.status = RayStatus::kOriginOccupied;
   r.range_m = 0.0F;
   r.voxel_centre = frame.centre(key).cast<float>();

@@ -5,7 +5,7 @@
 
 #include <octomap/OcTree.h>
 
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 int main() {
   octomap::OcTree tree(0.1);

@@ -6,8 +6,10 @@
 #include "incline/eval/evaluate.hpp"
 #include "incline/eval/replay.hpp"
 #include "incline/eval/simulator.hpp"
-#include "incline/mapping/world.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/eval/world.hpp"
+#include "incline/mapping/elevation_builder.hpp"
+#include "incline/mapping/map_casters.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "incline/raycast/mesh_caster.hpp"
 #include "test_eval_world.hpp"
 
@@ -36,7 +38,7 @@ TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
       Pose3::from_xyz_rpy(start.x() + 0.21, start.y() + 0.21, 0, 0, 0, start.yaw() + 0.1);
   params.init_error_x = params.init_error_y = 0.3;
   params.init_error_yaw = 0.1;
-  const auto caster = make_map_caster(GetParam(), map, {});
+  const auto caster = mapping::make_map_caster(GetParam(), map, {});
   const Replay r = replay(sim.run(), sim, *caster, map.grid, params);
   const Metrics m = score(r, sim.run().ground_truth, 5.0);
   ASSERT_GT(m.samples, 150U);
@@ -47,7 +49,7 @@ TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
   EXPECT_GT(m.realtime_factor, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(map_backends()),
+INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(mapping::map_backends()),
                          [](const auto& param_info) { return param_info.param; });
 
 // The terrain caster reads the ramp's slope and the walls closer to the
@@ -57,8 +59,8 @@ TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
   const TriangleMesh world = testing::small_world();
   const mapping::Map map = mapping::build_map_from_mesh(world, 0.1, -6.0, -5.0);
   const raycast::MeshCaster exact(world);
-  const auto voxels = make_map_caster("embree", map, {});
-  const auto terrain = make_map_caster("terrain", map, {});
+  const auto voxels = mapping::make_map_caster("embree", map, {});
+  const auto terrain = mapping::make_map_caster("terrain", map, {});
   EXPECT_NE(terrain->build_info().representation.find("+surface"), std::string::npos);
   std::vector<Ray> rays;
   for (double x = -8.0; x <= 6.0; x += 0.37) {

@@ -16,6 +16,9 @@
 #include "test_maps.hpp"
 
 namespace incline::mapping {
+
+using raycast::add_box;
+using raycast::finish_tree;
 namespace {
 
 using incline::testing::tree_with;

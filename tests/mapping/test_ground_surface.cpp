@@ -8,10 +8,13 @@
 #include <octomap/OcTree.h>
 #include <Eigen/Geometry>
 
-#include "incline/mapping/builtin_map.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 #include "incline/mapping/ground_surface.hpp"
 
 namespace incline::mapping {
+
+using raycast::add_box;
+using raycast::finish_tree;
 namespace {
 
 /// A w x h grid at 0.1 m from (0, 0), every cell free ground on the plane

@@ -16,11 +16,11 @@ const std::string kSources =
     "  front_laser: {type: laser, distance_perception_error: 0.15}\n"
     "  pc_0: {type: pointcloud, max_perception_distance: 12.5, point_step: 4}\n";
 
-/// The message of the MapError that parsing `yaml` throws ("" if none).
+/// The message of the ConfigError that parsing `yaml` throws ("" if none).
 std::string error_of(const std::string& yaml) {
   try {
     parse_localizer_params(yaml, "cfg.yaml");
-  } catch (const MapError& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
@@ -175,7 +175,7 @@ TEST(LocalizerConfig, MissingFileIsAnError) {
   try {
     load_localizer_params("/nonexistent/cfg.yaml");
     FAIL();
-  } catch (const MapError& e) {
+  } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/cfg.yaml"), std::string::npos);
   }
 }

@@ -14,6 +14,9 @@
 #include "test_maps.hpp"
 
 namespace incline::mapping {
+
+using raycast::add_box;
+using raycast::finish_tree;
 namespace {
 
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 
 #include "incline/core/random.hpp"
 #include "incline/raycast/agreement.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "test_maps.hpp"
 
 namespace incline::raycast {
@@ -23,12 +23,12 @@ namespace {
 std::unique_ptr<octomap::OcTree> random_map(std::uint64_t seed) {
   return incline::testing::tree_with([seed](octomap::OcTree& t) {
     Rng rng(seed);
-    mapping::add_box(t, {-6, -6, -0.3}, {6, 6, 0});
+    raycast::add_box(t, {-6, -6, -0.3}, {6, 6, 0});
     for (int i = 0; i < 40; ++i) {
       const Eigen::Vector3d lo(rng.uniform(-6, 5), rng.uniform(-6, 5), rng.uniform(0, 3));
       const Eigen::Vector3d size(rng.uniform(0.1, 1.5), rng.uniform(0.1, 1.5),
                                  rng.uniform(0.1, 1.5));
-      mapping::add_box(t, lo, lo + size);
+      raycast::add_box(t, lo, lo + size);
     }
   });
 }

@@ -11,7 +11,7 @@
 #include <octomap/OcTree.h>
 #include <Eigen/Geometry>
 
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "test_maps.hpp"
 
 namespace incline::raycast {
@@ -19,7 +19,7 @@ namespace {
 
 using incline::testing::empty_tree;
 using incline::testing::tree_with;
-using mapping::add_box;
+using raycast::add_box;
 
 struct EmbreeBackend {
   static constexpr const char* kName = "embree";
@@ -220,7 +220,7 @@ TYPED_TEST(CasterConformance, UnknownAndFreeSpaceAreBothTraversed) {
     tree->updateNode(octomap::point3d(x, 0.05F, 0.05F), false);
   }
   add_box(*tree, {2.0, -1.0, -1.0}, {2.2, 1.0, 1.0});
-  mapping::finish_tree(*tree);
+  raycast::finish_tree(*tree);
   const auto caster = this->make(*tree);
   const RayResult r = this->cast_one(*caster, Ray{{0.05F, 0.05F, 0.05F}, {1, 0, 0}, 10.0F});
   ASSERT_EQ(r.status, RayStatus::kHit);
@@ -333,7 +333,7 @@ TYPED_TEST(CasterConformance, CastRayMatchesOctomapCastRay) {
 
 TYPED_TEST(CasterConformance, ManyThreadsGiveTheSameResultsAsOne) {
   const auto tree = tree_with([](octomap::OcTree& t) {
-    mapping::add_box(t, {-4, -4, -0.2}, {4, 4, 0});
+    raycast::add_box(t, {-4, -4, -0.2}, {4, 4, 0});
     add_box(t, {1.0, -2.0, 0.0}, {1.3, 2.0, 1.5});
     add_box(t, {-2.0, 1.0, 0.0}, {-1.0, 1.5, 3.0});
   });

@@ -18,7 +18,7 @@ namespace {
 
 using incline::testing::empty_tree;
 using incline::testing::tree_with;
-using mapping::add_box;
+using raycast::add_box;
 using V = Eigen::Vector3f;
 
 /// The plane z = 0.1 x over [-5, 5]^2 as two triangles.

@@ -11,8 +11,8 @@ using incline::testing::tree_with;
 
 TEST(VoxelGrid, MatchesOctreeOccupancyIncludingPrunedLeaves) {
   const auto tree = tree_with([](octomap::OcTree& t) {
-    mapping::add_box(t, {1.6, 1.6, 1.6}, {3.2, 3.2, 3.2});   // prunes to one coarse leaf
-    mapping::add_box(t, {-0.3, 0.0, 0.0}, {0.2, 0.1, 0.4});  // a small irregular box
+    raycast::add_box(t, {1.6, 1.6, 1.6}, {3.2, 3.2, 3.2});   // prunes to one coarse leaf
+    raycast::add_box(t, {-0.3, 0.0, 0.0}, {0.2, 0.1, 0.4});  // a small irregular box
   });
   const VoxelGrid grid(*tree);
   EXPECT_EQ(grid.occupied_count(), 16U * 16U * 16U + 5U * 1U * 4U);
@@ -40,7 +40,7 @@ TEST(VoxelGrid, MatchesOctreeOccupancyIncludingPrunedLeaves) {
 
 TEST(VoxelGrid, ForEachVisitsEveryOccupiedVoxelOnce) {
   const auto tree = tree_with([](octomap::OcTree& t) {
-    mapping::add_box(t, {0.0, 0.0, 0.0}, {1.0, 0.3, 0.2});
+    raycast::add_box(t, {0.0, 0.0, 0.0}, {1.0, 0.3, 0.2});
   });
   const VoxelGrid grid(*tree);
   std::size_t n = 0;
@@ -52,9 +52,9 @@ TEST(VoxelGrid, ForEachVisitsEveryOccupiedVoxelOnce) {
   EXPECT_EQ(n, grid.occupied_count());
 }
 
-TEST(VoxelGrid, KeyFrameRoundsLikeOctomap) {
+TEST(VoxelGrid, KeySpaceRoundsLikeOctomap) {
   const octomap::OcTree tree(0.1);
-  KeyFrame frame;
+  KeySpace frame;
   frame.resolution = 0.1;
   for (const double x : {-3276.7, -12.34, -0.1, -0.05, -1e-9, 0.0, 0.05, 0.1, 0.15, 7.77, 3276.7}) {
     octomap::OcTreeKey okey;

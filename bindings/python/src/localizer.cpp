@@ -5,10 +5,11 @@
 #include <octomap/OcTree.h>
 
 #include "convert.hpp"
+#include "incline/mapping/map_casters.hpp"
 #include "incline/eval/evaluate.hpp"
 #include "incline/core/localizer.hpp"
 #include "incline/mapping/localizer_config.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::python {
 namespace {
@@ -42,7 +43,7 @@ std::unique_ptr<LocalizerHandle> make(const MapPtr& map, const py::object& confi
   if (!backend.is_none()) params.backend = backend.cast<std::string>();
   if (!threads.is_none()) params.threads = threads.cast<int>();
   if (!seed.is_none()) params.seed = seed.cast<std::uint64_t>();
-  const auto known = eval::map_backends();
+  const auto known = mapping::map_backends();
   if (std::find(known.begin(), known.end(), params.backend) == known.end()) {
     bad_argument("backend", "unknown backend '" + params.backend + "'");
   }
@@ -55,7 +56,7 @@ std::unique_ptr<LocalizerHandle> make(const MapPtr& map, const py::object& confi
   raycast::CasterParams cp;
   cp.threads = params.threads;
   py::gil_scoped_release release;
-  h->caster = eval::make_map_caster(params.backend, map->map, cp);
+  h->caster = mapping::make_map_caster(params.backend, map->map, cp);
   h->filter = std::make_unique<Localizer>(params, *h->caster, map->map.grid);
   return h;
 }

@@ -6,8 +6,9 @@
 #include "incline/eval/evaluate.hpp"
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/point_source.hpp"
-#include "incline/mapping/render.hpp"
-#include "incline/mapping/world.hpp"
+#include "incline/eval/render.hpp"
+#include "incline/eval/world.hpp"
+#include "incline/mapping/point_source.hpp"
 
 namespace incline::python {
 namespace {
@@ -51,7 +52,7 @@ MapPtr build(const py::object& source, double resolution, const py::object& seed
   auto handle = std::make_shared<MapHandle>();
   py::gil_scoped_release release;
   if (file == "builtin") {
-    points = mapping::sample_triangles(mapping::make_builtin_world(), resolution / 3.0);
+    points = mapping::sample_triangles(eval::make_builtin_world(), resolution / 3.0);
   } else if (!file.empty()) {
     points = mapping::load_points(file, resolution);
   }
@@ -134,11 +135,11 @@ bottom row of the map's images); cell (row, col) spans
             if (pixels_per_cell < 1 || pixels_per_cell > 16) {
               bad_argument("pixels_per_cell", "must be in [1, 16]");
             }
-            mapping::RenderOptions options;
+            eval::RenderOptions options;
             options.pixels_per_cell = pixels_per_cell;
             const std::string p = path_string(path);
             py::gil_scoped_release release;
-            mapping::render_map(h.map.grid, p, options);
+            eval::render_map(h.map.grid, p, options);
           },
           py::arg("path"), py::arg("pixels_per_cell") = 2,
           "Renders the elevation with a legend, obstacles and unknown cells to a PNG.")

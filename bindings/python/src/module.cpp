@@ -3,6 +3,7 @@
 
 #include "convert.hpp"
 #include "incline/eval/run.hpp"
+#include "incline/mapping/localizer_config.hpp"
 #include "incline/mapping/octree_io.hpp"
 
 PYBIND11_MODULE(_incline, m) {
@@ -11,7 +12,10 @@ PYBIND11_MODULE(_incline, m) {
   m.doc() = "incline: 6-DoF localization on non-planar terrain (compiled module)";
   m.attr("__version__") = INCLINE_VERSION;
   // Bad files and bad content are ValueErrors that name the file (and key or line).
-  py::register_exception<incline::mapping::MapError>(m, "MapError", PyExc_ValueError);
+  const auto map_error =
+      py::register_exception<incline::mapping::MapError>(m, "MapError", PyExc_ValueError);
+  // A bad localizer config: a MapError too, as it was before it had a type of its own.
+  py::register_exception<incline::mapping::ConfigError>(m, "ConfigError", map_error.ptr());
   py::register_exception<incline::eval::RunError>(m, "RunError", PyExc_ValueError);
   bind_maps(m);
   bind_raycast(m);

@@ -6,8 +6,9 @@
 #include <octomap/OcTree.h>
 
 #include "convert.hpp"
+#include "incline/mapping/map_casters.hpp"
 #include "incline/eval/evaluate.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::python {
 namespace {
@@ -26,7 +27,7 @@ std::unique_ptr<CasterHandle> make(const MapPtr& map, const std::string& backend
     bad_argument("map", "has no OctoMap (load it with octomap=True, or build it)");
   }
   if (threads < 0) bad_argument("threads", "must be >= 0 (0: all cores)");
-  const auto known = eval::map_backends();
+  const auto known = mapping::map_backends();
   if (std::find(known.begin(), known.end(), backend) == known.end()) {
     std::string list;
     for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
@@ -38,7 +39,7 @@ std::unique_ptr<CasterHandle> make(const MapPtr& map, const std::string& backend
   raycast::CasterParams params;
   params.threads = threads;
   py::gil_scoped_release release;
-  h->caster = eval::make_map_caster(backend, map->map, params);
+  h->caster = mapping::make_map_caster(backend, map->map, params);
   return h;
 }
 

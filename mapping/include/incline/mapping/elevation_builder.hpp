@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "incline/core/mesh.hpp"
 #include "incline/mapping/map.hpp"
 
 namespace octomap {
@@ -88,5 +89,12 @@ ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildP
 /// `octree_from_points` and `build_elevation` throw.
 Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
               const ElevationBuildParams& params);
+
+/// Builds a map (OctoMap + elevation grid) from `mesh` as `incline map build`
+/// does: triangles sampled at a third of `resolution_m`, voxelised, the
+/// elevation flood-filled from (seed_x, seed_y). Throws MapError /
+/// std::invalid_argument as those steps do.
+Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double seed_x_m,
+                        double seed_y_m);
 
 }  // namespace incline::mapping

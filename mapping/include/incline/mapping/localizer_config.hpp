@@ -22,14 +22,28 @@
 /// ```
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "incline/core/localizer.hpp"
 
 namespace incline::mapping {
 
-/// Reads a configuration file. Throws MapError naming the file and the key
-/// for unknown keys, wrong types and out-of-range values.
+/// A configuration that cannot be used: the file (or the text's name) and
+/// the key at fault are in the message.
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::filesystem::path& file, const std::string& what)
+      : std::runtime_error(file.string() + ": " + what), file_(file) {}
+  /// The file at fault (or the name given to `parse_localizer_params`).
+  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+
+ private:
+  std::filesystem::path file_;
+};
+
+/// Reads a configuration file. Throws ConfigError naming the file and the
+/// key for unknown keys, wrong types and out-of-range values.
 LocalizerParams load_localizer_params(const std::filesystem::path& path);
 
 /// The same from YAML text; `origin` names it in error messages.

@@ -4,7 +4,9 @@
 /// the paper's world against the paper's own map).
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "incline/mapping/map.hpp"
 
@@ -36,11 +38,25 @@ struct CompareOptions {
 MapComparison compare_maps(const ElevationGrid& built, const ElevationGrid& reference,
                            const CompareOptions& options = {});
 
-/// A picture of the comparison, one pixel per reference cell (north up):
-/// light grey traversable in both, green occupied in both (within one cell),
-/// red occupied only in the reference, blue only in `built`, the left-out
-/// border frame dimmed. Throws MapError when the PNG cannot be written.
-void render_comparison(const ElevationGrid& built, const ElevationGrid& reference,
-                       const std::filesystem::path& png_path, const CompareOptions& options = {});
+/// How one reference cell compares (the picture `incline map compare --png`
+/// draws): traversable in both, occupied in both (within one cell),
+/// occupied only in the reference or only in `built`, or none of these.
+enum class CellAgreement : std::uint8_t {
+  kNeither,
+  kBothFree,
+  kBothOccupied,
+  kOnlyReference,
+  kOnlyBuilt,
+};
+
+/// Per reference cell (indexed as `reference.index`): how it compares, and
+/// whether it lies in the border frame the scores leave out.
+struct CellComparison {
+  std::vector<CellAgreement> cells;
+  std::vector<bool> left_out;
+};
+
+CellComparison compare_cells(const ElevationGrid& built, const ElevationGrid& reference,
+                             const CompareOptions& options = {});
 
 }  // namespace incline::mapping

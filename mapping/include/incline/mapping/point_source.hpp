@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include "incline/core/mesh.hpp"
+
 namespace incline::mapping {
 
 /// Points on the surface of the mesh in `path`, no farther than `spacing_m`
@@ -22,5 +24,14 @@ std::vector<Eigen::Vector3f> sample_mesh(const std::filesystem::path& path, doub
 /// sampled at a third of the resolution. Throws MapError naming the file for
 /// an unsupported type, a file it cannot read, or a cloud with no finite point.
 std::vector<Eigen::Vector3f> load_points(const std::filesystem::path& path, double resolution_m);
+
+/// The triangles of the mesh in `path` (DAE, OBJ, STL, PLY; node transforms
+/// applied, COLLADA's Z up kept). Throws MapError naming the file when it is
+/// missing, unreadable, or holds no triangle.
+TriangleMesh load_mesh(const std::filesystem::path& path);
+
+/// Points on the triangles of `mesh`, no farther than `spacing_m` apart along
+/// any edge.
+std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double spacing_m);
 
 }  // namespace incline::mapping

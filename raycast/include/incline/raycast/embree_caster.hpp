@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "incline/core/mesh.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::raycast {
 
@@ -32,16 +32,15 @@ class EmbreeCaster final : public OctreeRayCaster {
   EmbreeCaster(const EmbreeCaster&) = delete;
   EmbreeCaster& operator=(const EmbreeCaster&) = delete;
 
-  void cast(std::span<const Ray> rays, std::span<RayResult> results) const override;
-  void cast_beams(std::span<const SensorFrame> frames, std::span<const Eigen::Vector3f> directions,
-                  float max_range_m, const BeamSink& sink) const override;
-  void cast_columns(const RayColumns& rays, const ResultColumns& results) const override;
   [[nodiscard]] std::string_view name() const override { return "embree"; }
   [[nodiscard]] const BuildInfo& build_info() const override;
   [[nodiscard]] double resolution() const override;
 
+ protected:
+  void trace(std::span<const Ray> rays, std::span<RayResult> results) const override;
+
  private:
-  struct Impl;  // Embree and TBB types live here only
+  struct Impl;  // Embree types live here only
   std::unique_ptr<Impl> impl_;
 };
 

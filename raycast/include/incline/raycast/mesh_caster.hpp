@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "incline/core/mesh.hpp"
-#include "incline/core/ray_caster.hpp"
+#include "incline/raycast/batched_caster.hpp"
 
 namespace incline::raycast {
 
@@ -16,7 +16,7 @@ namespace incline::raycast {
 /// NaN directions and max ranges not > 0 (no origin is ever "occupied" or
 /// "outside": a mesh has no inside). Self-contained: the mesh may be
 /// destroyed after construction. Const and thread-safe.
-class MeshCaster final : public RayCaster {
+class MeshCaster final : public BatchedCaster {
  public:
   /// Throws std::invalid_argument for an empty mesh or an index out of
   /// range, std::runtime_error when Embree fails. `threads` 0 = all cores.
@@ -25,11 +25,10 @@ class MeshCaster final : public RayCaster {
   MeshCaster(const MeshCaster&) = delete;
   MeshCaster& operator=(const MeshCaster&) = delete;
 
-  void cast(std::span<const Ray> rays, std::span<RayResult> results) const override;
-  void cast_beams(std::span<const SensorFrame> frames, std::span<const Eigen::Vector3f> directions,
-                  float max_range_m, const BeamSink& sink) const override;
-  void cast_columns(const RayColumns& rays, const ResultColumns& results) const override;
   [[nodiscard]] std::string_view name() const override { return "mesh"; }
+
+ protected:
+  void trace(std::span<const Ray> rays, std::span<RayResult> results) const override;
 
  private:
   struct Impl;

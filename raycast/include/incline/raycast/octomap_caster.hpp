@@ -1,11 +1,11 @@
 #pragma once
 /// \file
 /// The reference backend: OctoMap's own `castRay`, one call per ray, a batch
-/// spread over threads with TBB.
+/// spread over the caster's threads (BatchedCaster).
 
 #include <memory>
 
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::raycast {
 
@@ -22,15 +22,12 @@ class OctomapCaster final : public OctreeRayCaster {
   OctomapCaster(const OctomapCaster&) = delete;
   OctomapCaster& operator=(const OctomapCaster&) = delete;
 
-  void cast(std::span<const Ray> rays, std::span<RayResult> results) const override;
-  void cast_beams(std::span<const SensorFrame> frames, std::span<const Eigen::Vector3f> directions,
-                  float max_range_m, const BeamSink& sink) const override;
-  void cast_columns(const RayColumns& rays, const ResultColumns& results) const override;
   [[nodiscard]] std::string_view name() const override { return "octomap"; }
   [[nodiscard]] const BuildInfo& build_info() const override;
   [[nodiscard]] double resolution() const override;
 
  protected:
+  void trace(std::span<const Ray> rays, std::span<RayResult> results) const override;
   bool cast_ray_stop_at_unknown(const octomap::point3d& origin, const octomap::point3d& direction,
                                 octomap::point3d& end, double maxRange) const override;
 

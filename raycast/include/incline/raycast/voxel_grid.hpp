@@ -23,7 +23,7 @@ using VoxelKey = std::array<int, 3>;
 
 /// OctoMap's mapping between metric coordinates and finest-level keys,
 /// written out so that every backend rounds exactly as `OcTree::coordToKey`.
-struct KeyFrame {
+struct KeySpace {
   static constexpr int kTreeMaxVal = 32768;  ///< octomap's tree_max_val at depth 16
   double resolution{0.1};
 
@@ -66,7 +66,7 @@ class VoxelGrid {
   /// Copies the occupied leaves of `tree` (`isNodeOccupied`).
   explicit VoxelGrid(const octomap::OcTree& tree);
 
-  [[nodiscard]] const KeyFrame& frame() const { return frame_; }
+  [[nodiscard]] const KeySpace& key_space() const { return frame_; }
   [[nodiscard]] double resolution() const { return frame_.resolution; }
   [[nodiscard]] bool empty() const { return occupied_count_ == 0; }
   /// Number of occupied finest-level voxels.
@@ -122,7 +122,7 @@ class VoxelGrid {
  private:
   void set(int kx, int ky, int kz);
 
-  KeyFrame frame_;
+  KeySpace frame_;
   VoxelKey min_{0, 0, 0};
   VoxelKey max_{-1, -1, -1};
   std::array<unsigned, 3> dims_{0, 0, 0};

@@ -1,3 +1,6 @@
+// core's terrain settling (core/terrain.hpp) on the map's ElevationGrid: the
+// grid lookups the filter runs on, any origin, interpolated or not.
+
 #include "incline/core/terrain.hpp"
 
 #include <algorithm>

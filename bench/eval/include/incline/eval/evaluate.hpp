@@ -23,13 +23,10 @@
 #include "incline/eval/replay.hpp"
 #include "incline/eval/run.hpp"
 #include "incline/eval/simulator.hpp"
+#include "incline/eval/world.hpp"
 #include "incline/mapping/map.hpp"
-#include "incline/raycast/caster.hpp"
 
 namespace incline::eval {
-
-/// "builtin" (the procedural world) or a mesh file read with Assimp.
-TriangleMesh load_world(const std::string& world);
 
 /// Waypoints and the robot's start (x, y, yaw).
 struct Route {
@@ -64,19 +61,6 @@ struct Outcome {
   Metrics metrics;
   bool scored{false};
 };
-
-/// The ray caster `backend` names over `map`: a `raycast::make_caster`
-/// backend over the map's OctoMap, or "terrain": Embree over the voxels
-/// with the ground of the elevation grid as a smooth surface in place of
-/// its voxel steps (mapping/ground_surface.hpp). Throws for a map without
-/// an OctoMap or an unknown backend.
-/// The backends `make_map_caster` knows: `raycast::caster_backends()` and,
-/// with Embree, "terrain".
-std::vector<std::string> map_backends();
-
-std::unique_ptr<raycast::OctreeRayCaster> make_map_caster(const std::string& backend,
-                                                          const mapping::Map& map,
-                                                          const raycast::CasterParams& params);
 
 /// Replays `run` on `map` with the backend `backend` (empty: the params'),
 /// then scores it, leaving out the first `settle_s` seconds. Throws
@@ -125,7 +109,7 @@ struct EvaluateOptions {
   std::string plots;  ///< folder for the outputs and summary.json; empty: none
 };
 
-/// The backends `evaluate` takes: the map casters' and "mesh".
+/// The backends `evaluate` takes: mapping::map_backends() and "mesh".
 std::vector<std::string> evaluate_backends();
 
 /// Progress reports of a long evaluation.

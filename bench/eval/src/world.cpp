@@ -1,13 +1,14 @@
-#include "incline/mapping/world.hpp"
+#include "incline/eval/world.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <octomap/OcTree.h>
 
-#include "incline/mapping/elevation_builder.hpp"
+#include "incline/mapping/point_source.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 
-namespace incline::mapping {
+namespace incline::eval {
 namespace {
 
 using V = Eigen::Vector3f;
@@ -121,31 +122,48 @@ std::vector<Eigen::Vector2d> builtin_route() {
 
 Eigen::Vector3d builtin_route_start() { return {-4.0, -13.0, 1.5707963267948966}; }
 
-std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double spacing_m) {
-  std::vector<Eigen::Vector3f> points;
-  for (const auto& t : mesh.triangles) {
-    const V& a = mesh.vertices[t[0]];
-    const V& b = mesh.vertices[t[1]];
-    const V& c = mesh.vertices[t[2]];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int steps = std::max(1, static_cast<int>(std::ceil(longest / spacing_m)));
-    for (int i = 0; i <= steps; ++i) {
-      for (int j = 0; j <= steps - i; ++j) {
-        const float u = static_cast<float>(i) / static_cast<float>(steps);
-        const float v = static_cast<float>(j) / static_cast<float>(steps);
-        points.push_back(a + u * (b - a) + v * (c - a));
-      }
+TriangleMesh load_world(const std::string& world) {
+  return world == "builtin" ? make_builtin_world() : mapping::load_mesh(world);
+}
+
+std::unique_ptr<octomap::OcTree> make_builtin_octree(double resolution_m) {
+  auto tree = std::make_unique<octomap::OcTree>(resolution_m);
+  const double r = resolution_m;
+  auto terrain = [](double x, double y) { return 0.8 * std::sin(x / 6.0) * std::cos(y / 7.0); };
+  // Rolling ground, two voxels thick, outside the building's footprint.
+  for (double x = -20.0; x < 20.0; x += r) {
+    for (double y = -20.0; y < 20.0; y += r) {
+      const bool in_building = x >= 4.0 && x < 16.0 && y >= 4.0 && y < 14.0;
+      const double top = in_building ? 0.0 : std::floor(terrain(x, y) / r) * r;
+      raycast::add_box(*tree, {x, y, top - 2 * r}, {x + r, y + r, top});
     }
   }
-  return points;
+  // A ramp rising 1 m over 6 m to a 4 x 4 m platform.
+  for (double x = -16.0; x < -10.0; x += r) {
+    const double top = std::floor(((x + 16.0) / 6.0) / r) * r;
+    raycast::add_box(*tree, {x, -12.0, -0.4}, {x + r, -9.0, std::max(top, r)});
+  }
+  raycast::add_box(*tree, {-10.0, -13.0, -0.4}, {-6.0, -9.0, 1.0});
+  // The building: outer walls 0.2 m thick and 2.6 m high, two inner walls,
+  // doors 1 m wide.
+  const double h = 2.6;
+  raycast::add_box(*tree, {4.0, 4.0, 0.0}, {16.0, 4.2, h});
+  raycast::add_box(*tree, {4.0, 13.8, 0.0}, {16.0, 14.0, h});
+  raycast::add_box(*tree, {4.0, 4.0, 0.0}, {4.2, 8.0, h});  // west wall with a door 8-9
+  raycast::add_box(*tree, {4.0, 9.0, 0.0}, {4.2, 14.0, h});
+  raycast::add_box(*tree, {15.8, 4.0, 0.0}, {16.0, 14.0, h});
+  raycast::add_box(*tree, {10.0, 4.0, 0.0}, {10.2, 6.0, h});  // inner wall with a door 6-7
+  raycast::add_box(*tree, {10.0, 7.0, 0.0}, {10.2, 14.0, h});
+  raycast::add_box(*tree, {4.0, 9.0, 0.0}, {7.0, 9.2, h});  // inner wall with a door 7-8
+  raycast::add_box(*tree, {8.0, 9.0, 0.0}, {10.0, 9.2, h});
+  raycast::add_box(*tree, {12.0, 10.0, 0.0}, {14.0, 11.0, 0.8});  // a table-height block
+  // Poles and a low wall outside.
+  for (const auto& [px, py] : {std::pair{-5.0, 5.0}, {-2.0, 12.0}, {2.0, -8.0}, {12.0, -5.0}}) {
+    raycast::add_box(*tree, {px, py, terrain(px, py) - 0.2}, {px + 0.3, py + 0.3, 4.0});
+  }
+  raycast::add_box(*tree, {-12.0, 4.0, -1.0}, {-4.0, 4.4, 0.8});
+  raycast::finish_tree(*tree);
+  return tree;
 }
 
-Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double seed_x_m,
-                        double seed_y_m) {
-  ElevationBuildParams params;
-  params.seed_x_m = seed_x_m;
-  params.seed_y_m = seed_y_m;
-  return build_map(sample_triangles(mesh, resolution_m / 3.0), resolution_m, params);
-}
-
-}  // namespace incline::mapping
+}  // namespace incline::eval

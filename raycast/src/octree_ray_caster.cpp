@@ -1,4 +1,4 @@
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 #include <array>
 #include <limits>

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "incline/core/beam_pattern.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "test_worlds.hpp"
 
 namespace incline {

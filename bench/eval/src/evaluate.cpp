@@ -10,12 +10,10 @@
 #include <octomap/OcTree.h>
 
 #include "incline/eval/plots.hpp"
+#include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/localizer_config.hpp"
-#include "incline/mapping/world.hpp"
-#include "incline/raycast/caster.hpp"
+#include "incline/mapping/map_casters.hpp"
 #ifdef INCLINE_HAVE_EMBREE
-#include "incline/mapping/ground_surface.hpp"
-#include "incline/raycast/embree_caster.hpp"
 #include "incline/raycast/mesh_caster.hpp"
 #endif
 
@@ -63,12 +61,8 @@ void report(const EvaluateCallbacks& callbacks, std::string_view stage) {
 
 }  // namespace
 
-TriangleMesh load_world(const std::string& world) {
-  return world == "builtin" ? mapping::make_builtin_world() : mapping::load_mesh(world);
-}
-
 Route load_route(const std::string& route) {
-  if (route == "builtin") return {mapping::builtin_route(), mapping::builtin_route_start()};
+  if (route == "builtin") return {builtin_route(), builtin_route_start()};
   return route_from_points(read_route(route), route);
 }
 
@@ -136,34 +130,6 @@ LocalizerParams localizer_params_for(const Run& run, const std::string& config,
   return p;
 }
 
-std::vector<std::string> map_backends() {
-  std::vector<std::string> backends = raycast::caster_backends();
-#ifdef INCLINE_HAVE_EMBREE
-  backends.emplace_back("terrain");
-#endif
-  return backends;
-}
-
-std::unique_ptr<raycast::OctreeRayCaster> make_map_caster(const std::string& backend,
-                                                          const mapping::Map& map,
-                                                          const raycast::CasterParams& params) {
-  if (!map.octree) {
-    throw std::invalid_argument(map.source.yaml.string() + ": the map has no octomap_file");
-  }
-  if (backend == "terrain") {
-#ifdef INCLINE_HAVE_EMBREE
-    const auto voxels = mapping::without_ground(*map.octree, map.grid);
-    raycast::CasterParams p = params;
-    p.face_inset_voxels = 0.5;
-    p.geometry = raycast::CasterParams::Geometry::kMergedQuads;
-    return std::make_unique<raycast::EmbreeCaster>(*voxels, mapping::ground_surface(map.grid), p);
-#else
-    throw std::invalid_argument("backend terrain needs incline built with Embree");
-#endif
-  }
-  return raycast::make_caster(backend, *map.octree, params);
-}
-
 Outcome localize_and_score(const Run& run, const ScanSource& scans, const mapping::Map& map,
                            const LocalizerParams& params, const std::string& backend,
                            double settle_s, const std::function<void(double)>& progress) {
@@ -172,7 +138,7 @@ Outcome localize_and_score(const Run& run, const ScanSource& scans, const mappin
   }
   raycast::CasterParams cp;
   cp.threads = params.threads;
-  const auto caster = make_map_caster(backend.empty() ? params.backend : backend, map, cp);
+  const auto caster = mapping::make_map_caster(backend.empty() ? params.backend : backend, map, cp);
   Outcome out;
   out.replay = replay(run, scans, *caster, map.grid, params, progress);
   if (!run.ground_truth.empty()) {
@@ -267,7 +233,7 @@ json map_info_json(const mapping::MapInfo& info) {
 }
 
 std::vector<std::string> evaluate_backends() {
-  std::vector<std::string> backends = map_backends();
+  std::vector<std::string> backends = mapping::map_backends();
 #ifdef INCLINE_HAVE_EMBREE
   backends.emplace_back("mesh");
 #endif

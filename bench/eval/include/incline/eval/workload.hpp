@@ -16,7 +16,7 @@
 #include "incline/core/ray_caster.hpp"
 #include "incline/raycast/voxel_grid.hpp"
 
-namespace incline::raycast {
+namespace incline::eval {
 
 /// How sensor poses are drawn.
 struct PoseSamplingParams {
@@ -33,7 +33,7 @@ struct PoseSamplingParams {
 /// above it, chosen uniformly among all such voxels, at a uniform x, y within
 /// its top face and a uniform height above it; yaw is uniform, roll and pitch
 /// are normal. Throws std::runtime_error when the map has no such voxel.
-std::vector<Eigen::Isometry3f> sample_sensor_poses(const VoxelGrid& grid,
+std::vector<Eigen::Isometry3f> sample_sensor_poses(const raycast::VoxelGrid& grid,
                                                    const PoseSamplingParams& params);
 
 /// The rays of `pattern` from every pose, pose-major (all beams of pose 0,
@@ -57,10 +57,10 @@ struct CorrectionWorkload {
 /// `sample_sensor_poses` (stream `seed`), every `point_step`-th beam of
 /// `pattern`, ranges cast by `caster` with 3 cm Gaussian noise ("no return"
 /// beyond `max_range_m`).
-std::unique_ptr<CorrectionWorkload> make_correction_workload(const VoxelGrid& grid,
+std::unique_ptr<CorrectionWorkload> make_correction_workload(const raycast::VoxelGrid& grid,
                                                              const RayCaster& caster,
                                                              const BeamPattern& pattern,
                                                              std::size_t particles, int point_step,
                                                              float max_range_m, std::uint64_t seed);
 
-}  // namespace incline::raycast
+}  // namespace incline::eval

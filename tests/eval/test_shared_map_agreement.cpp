@@ -11,10 +11,14 @@
 
 #include "incline/mapping/octree_io.hpp"
 #include "incline/raycast/agreement.hpp"
-#include "incline/raycast/caster.hpp"
-#include "incline/raycast/workload.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
+#include "incline/eval/workload.hpp"
 
 namespace incline::raycast {
+
+using eval::make_rays;
+using eval::PoseSamplingParams;
+using eval::sample_sensor_poses;
 namespace {
 
 namespace fs = std::filesystem;

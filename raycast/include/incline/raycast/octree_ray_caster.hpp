@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Ray casters over an OctoMap: the common base of the backends, their
-/// parameters, and the factory that picks one by name.
+/// Ray casters over an OctoMap: the common base of the voxel backends (with
+/// OctoMap's own `castRay` signature), their parameters, and the factory that
+/// picks one by name.
 
 #include <cstddef>
 #include <memory>
@@ -11,7 +12,7 @@
 
 #include <octomap/octomap_types.h>
 
-#include "incline/core/ray_caster.hpp"
+#include "incline/raycast/batched_caster.hpp"
 
 namespace octomap {
 class OcTree;
@@ -83,7 +84,7 @@ struct BuildInfo {
 /// a single-ray call with the exact signature and meaning of OctoMap's
 /// `OcTree::castRay`, so code written against OctoMap switches by changing
 /// the object it calls.
-class OctreeRayCaster : public RayCaster {
+class OctreeRayCaster : public BatchedCaster {
  public:
   /// Mirrors `OccupancyOcTreeBase::castRay` (the name is kept on purpose).
   /// Returns true on a hit and sets `end` to the centre of the hit voxel
@@ -104,6 +105,8 @@ class OctreeRayCaster : public RayCaster {
   [[nodiscard]] virtual double resolution() const = 0;
 
  protected:
+  using BatchedCaster::BatchedCaster;
+
   /// castRay with ignoreUnknown = false; the default throws.
   virtual bool cast_ray_stop_at_unknown(const octomap::point3d& origin,
                                         const octomap::point3d& direction, octomap::point3d& end,

@@ -1,4 +1,4 @@
-#include "incline/raycast/workload.hpp"
+#include "incline/eval/workload.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,7 +6,11 @@
 
 #include "incline/core/random.hpp"
 
-namespace incline::raycast {
+namespace incline::eval {
+
+using raycast::KeySpace;
+using raycast::VoxelKey;
+using raycast::VoxelGrid;
 
 std::vector<Eigen::Isometry3f> sample_sensor_poses(const VoxelGrid& grid,
                                                    const PoseSamplingParams& params) {
@@ -26,7 +30,7 @@ std::vector<Eigen::Isometry3f> sample_sensor_poses(const VoxelGrid& grid,
   if (ground.empty()) {
     throw std::runtime_error("the map has no occupied voxel with free space above it to stand on");
   }
-  const KeyFrame& frame = grid.frame();
+  const KeySpace& frame = grid.key_space();
   std::vector<Eigen::Isometry3f> poses;
   poses.reserve(params.count);
   for (std::size_t i = 0; i < params.count; ++i) {
@@ -111,4 +115,4 @@ std::unique_ptr<CorrectionWorkload> make_correction_workload(
   return w;
 }
 
-}  // namespace incline::raycast
+}  // namespace incline::eval

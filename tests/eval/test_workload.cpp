@@ -1,16 +1,20 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
-#include "incline/raycast/workload.hpp"
+#include "incline/eval/workload.hpp"
 #include "test_maps.hpp"
 
 namespace incline::raycast {
+
+using eval::make_rays;
+using eval::PoseSamplingParams;
+using eval::sample_sensor_poses;
 namespace {
 
 TEST(Workload, PosesStandInFreeSpaceAboveTheGround) {
   const auto tree = incline::testing::tree_with([](octomap::OcTree& t) {
-    mapping::add_box(t, {-5, -5, -0.2}, {5, 5, 0});   // the ground, top at z = 0
-    mapping::add_box(t, {-5, -5, 1.2}, {5, 0, 1.4});  // a low roof over half of it
+    raycast::add_box(t, {-5, -5, -0.2}, {5, 5, 0});   // the ground, top at z = 0
+    raycast::add_box(t, {-5, -5, 1.2}, {5, 0, 1.4});  // a low roof over half of it
   });
   const VoxelGrid grid(*tree);
   PoseSamplingParams p;

@@ -1,0 +1,18 @@
+# The evaluation library: runs and their files, worlds and routes, the
+# simulator, replay and metrics, ray-cast workloads, and the pictures.
+incline_add_module(eval
+  src/run.cpp
+  src/world.cpp
+  src/simulator.cpp
+  src/replay.cpp
+  src/evaluate.cpp
+  src/workload.cpp
+  src/figure.cpp
+  src/plots.cpp
+  src/render.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(incline_eval PUBLIC incline::core incline::raycast incline::mapping
+                      nlohmann_json::nlohmann_json PRIVATE yaml-cpp PkgConfig::cairo)
+if(INCLINE_WITH_EMBREE)
+  target_compile_definitions(incline_eval PRIVATE INCLINE_HAVE_EMBREE)
+endif()
