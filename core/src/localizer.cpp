@@ -1,5 +1,7 @@
 #include "incline/core/localizer.hpp"
 
+#include "incline/core/localizer_keys.hpp"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -51,72 +53,56 @@ InputResult rejected(std::string reason) {
 
 }  // namespace
 
-void LocalizerParams::validate() const {
-  require(init_pose.all_finite(), "init_pose", "must be finite");
-  for (const auto& [key, v] :
-       {std::pair{"init_error_x", init_error_x}, std::pair{"init_error_y", init_error_y},
-        std::pair{"init_error_yaw", init_error_yaw},
-        std::pair{"translation_noise", motion.translation_noise},
-        std::pair{"rotation_noise", motion.rotation_noise},
-        std::pair{"heading_noise_per_m", motion.heading_noise_per_m},
-        std::pair{"odom_scale_error", motion.odom_scale_error},
-        std::pair{"odom_scale_walk", motion.odom_scale_walk},
-        std::pair{"reseed_noise_xy", reseed.noise_xy_m},
-        std::pair{"reseed_noise_yaw", reseed.noise_yaw_rad},
-        std::pair{"incidence_position_sigma", beam_model.incidence_position_sigma_m},
-        std::pair{"incidence_tilt_sigma", beam_model.incidence_tilt_sigma_rad}}) {
-    require(std::isfinite(v) && v >= 0.0, key, "must be a finite number >= 0");
+namespace {
+
+/// Checks each key's value against its rule (localizer_keys.hpp).
+struct Checker {
+  std::string prefix;
+  void number(const std::string& key, double v, const keys::Rule& rule) const {
+    require(rule.holds(v), prefix + key, rule.what);
   }
-  require(terrain.slope_half_baseline_m > 0.0 && std::isfinite(terrain.slope_half_baseline_m),
-          "slope_half_baseline", "must be > 0");
-  require(beam_model.likelihood_floor > 0.0 && beam_model.likelihood_floor < 1.0,
-          "likelihood_floor", "must be in (0, 1)");
-  require(std::isfinite(beam_model.surface_offset_m) && std::abs(beam_model.surface_offset_m) < 1.0,
-          "surface_offset", "must be a finite number of metres, |x| < 1");
-  require(beam_model.hit_threshold_sigmas > 0.0 && std::isfinite(beam_model.hit_threshold_sigmas),
-          "hit_threshold_sigmas", "must be > 0");
-  require(reseed.percentage_losers >= 0.0 && reseed.percentage_losers <= 1.0,
-          "reseed_percentage_losers", "must be in [0, 1]");
-  require(reseed.percentage_winners > 0.0 && reseed.percentage_winners <= 1.0,
-          "reseed_percentage_winners", "must be in (0, 1]");
-  require(reseed.ess_fraction >= 0.0 && reseed.ess_fraction <= 1.0, "reseed_ess_fraction",
-          "must be in [0, 1]");
-  require(reseed.min_particles >= 1, "min_particles", "must be >= 1");
+  void count(const std::string& key, std::size_t v, std::size_t lo, std::size_t hi) const {
+    require(v >= lo && v <= hi, prefix + key,
+            "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  void integer(const std::string& key, int v, int lo, int hi) const {
+    require(v >= lo && v <= hi, prefix + key,
+            "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  void seed(const std::string& /*key*/, std::uint64_t /*v*/) const {}
+  void flag(const std::string& /*key*/, bool /*v*/) const {}
+  void text(const std::string& /*key*/, const std::string& /*v*/) const {}
+  template <class E, class Names>
+  void choice(const std::string& /*key*/, E /*v*/, const Names& /*names*/) const {}
+  void pose(const std::string& key, const Pose3& v) const {
+    require(v.all_finite(), prefix + key, "must be finite");
+  }
+  void sources(const std::string& key, const std::vector<SourceParams>& v) const {
+    require(!v.empty(), key, "must name at least one source");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const SourceParams& s = v[i];
+      require(!s.name.empty(), key, "entries need a name");
+      for (std::size_t j = 0; j < i; ++j) {
+        require(v[j].name != s.name, key, "names '" + s.name + "' twice");
+      }
+      Checker source{key + "." + s.name + "."};
+      keys::visit_source_keys(s, source);
+      require(s.min_perception_distance < s.max_perception_distance,
+              source.prefix + "min_perception_distance", "must be in [0, max_perception_distance)");
+    }
+  }
+};
+
+}  // namespace
+
+void LocalizerParams::validate() const {
+  Checker check;
+  keys::visit_localizer_keys(*this, check);
+  // What one key's rule cannot say.
   require(reseed.max_particles >= reseed.min_particles, "max_particles",
           "must be >= min_particles");
-  require(reseed.max_particles <= 1000000, "max_particles", "must be <= 1000000");
   require(reseed.low_quality_threshold <= reseed.good_quality_threshold, "low_quality_threshold",
           "must be <= good_quality_threshold");
-  for (const auto& [key, v] :
-       {std::pair{"predict_rate", predict_rate_hz}, std::pair{"correct_rate", correct_rate_hz},
-        std::pair{"reseed_rate", reseed_rate_hz}, std::pair{"max_input_age", max_input_age_s}}) {
-    require(std::isfinite(v) && v > 0.0, key, "must be a finite number > 0");
-  }
-  require(std::isfinite(tilt_search_step_rad) && tilt_search_step_rad >= 0.0 &&
-              tilt_search_step_rad <= 0.1,
-          "tilt_search_step", "must be in [0, 0.1] rad");
-  require(std::isfinite(inclination_window_s) && inclination_window_s >= 0.0, "inclination_window",
-          "must be a finite number >= 0");
-  require(threads >= 0, "threads", "must be >= 0");
-  require(!sources.empty(), "correction_sources", "must name at least one source");
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    const SourceParams& s = sources[i];
-    const std::string prefix = "correction_sources." + s.name + ".";
-    require(!s.name.empty(), "correction_sources", "entries need a name");
-    for (std::size_t j = 0; j < i; ++j) {
-      require(sources[j].name != s.name, "correction_sources", "names '" + s.name + "' twice");
-    }
-    require(s.distance_perception_error > 0.0 && std::isfinite(s.distance_perception_error),
-            prefix + "distance_perception_error", "must be > 0");
-    require(s.max_perception_distance > 0.0 && std::isfinite(s.max_perception_distance),
-            prefix + "max_perception_distance", "must be > 0 and finite");
-    require(
-        s.min_perception_distance >= 0.0 && s.min_perception_distance < s.max_perception_distance,
-        prefix + "min_perception_distance", "must be in [0, max_perception_distance)");
-    require(s.point_step >= 1, prefix + "point_step", "must be >= 1");
-    require(s.effective_readings >= 0.0 && std::isfinite(s.effective_readings),
-            prefix + "effective_readings", "must be >= 0");
-  }
 }
 
 const SourceParams* LocalizerParams::source(const std::string& name) const {

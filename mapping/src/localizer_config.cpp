@@ -1,7 +1,10 @@
 #include "incline/mapping/localizer_config.hpp"
 
+#include "incline/core/localizer_keys.hpp"
+
 #include <cmath>
 #include <fstream>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -71,141 +74,160 @@ class Reader {
   std::string origin_;
 };
 
-SourceParams read_source(const Reader& r, const std::string& name, const YAML::Node& node) {
-  SourceParams s;
-  s.name = name;
-  const std::string p = "correction_sources." + name + ".";
-  bool typed = false;
-  r.each(node, p,
-         {{"type",
-           [&](const YAML::Node& n) {
-             const std::string t = r.text(n, p + "type");
-             if (t == "laser") {
-               s.type = SourceParams::Type::kLaser;
-             } else if (t == "pointcloud") {
-               s.type = SourceParams::Type::kPointCloud;
-             } else {
-               r.fail(p + "type", "must be 'laser' or 'pointcloud' (got '" + t + "')");
-             }
-             typed = true;
-           }},
-          {"distance_perception_error",
-           [&](const YAML::Node& n) {
-             s.distance_perception_error = r.number(n, p + "distance_perception_error");
-           }},
-          {"max_perception_distance",
-           [&](const YAML::Node& n) {
-             s.max_perception_distance = r.number(n, p + "max_perception_distance");
-           }},
-          {"min_perception_distance",
-           [&](const YAML::Node& n) {
-             s.min_perception_distance = r.number(n, p + "min_perception_distance");
-           }},
-          {"point_step",
-           [&](const YAML::Node& n) {
-             const long long v = r.integer(n, p + "point_step");
-             if (v < 1 || v > 1000000) r.fail(p + "point_step", "must be in [1, 1000000]");
-             s.point_step = static_cast<int>(v);
-           }},
-          {"effective_readings", [&](const YAML::Node& n) {
-             s.effective_readings = r.number(n, p + "effective_readings");
-           }}});
-  if (!typed) r.fail(p + "type", "is missing ('laser' or 'pointcloud')");
-  return s;
-}
+/// Collects, for one YAML map, a setter per key of the table
+/// (core/localizer_keys.hpp): each reads its value with the key's type.
+class KeyReader {
+ public:
+  KeyReader(const Reader& r, std::string prefix) : r_(r), prefix_(std::move(prefix)) {}
+
+  void number(const std::string& key, double& field, const keys::Rule& /*checked later*/) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) { field = r_.number(n, k); });
+  }
+  void count(const std::string& key, std::size_t& field, std::size_t /*lo*/, std::size_t /*hi*/) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) { field = r_.count(n, k); });
+  }
+  void integer(const std::string& key, int& field, int lo, int hi) {
+    add(key, [this, &field, lo, hi](const YAML::Node& n, const std::string& k) {
+      const long long v = r_.integer(n, k);
+      if (v < lo || v > hi) {
+        r_.fail(k, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      }
+      field = static_cast<int>(v);
+    });
+  }
+  void seed(const std::string& key, std::uint64_t& field) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) {
+      const long long v = r_.integer(n, k);
+      if (v < 0) r_.fail(k, "must be >= 0");
+      field = static_cast<std::uint64_t>(v);
+    });
+  }
+  void flag(const std::string& key, bool& field) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) { field = r_.flag(n, k); });
+  }
+  void text(const std::string& key, std::string& field) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) { field = r_.text(n, k); });
+  }
+  template <class E>
+  void choice(const std::string& key, E& field,
+              const std::vector<std::pair<std::string, E>>& names) {
+    add(key, [this, &field, names](const YAML::Node& n, const std::string& k) {
+      const std::string t = r_.text(n, k);
+      std::string known;
+      for (const auto& [name, value] : names) {
+        if (name == t) {
+          field = value;
+          chosen_.push_back(k);
+          return;
+        }
+        known += std::string(known.empty() ? "" : " or ") + "'" + name + "'";
+      }
+      r_.fail(k, "must be " + known + " (got '" + t + "')");
+    });
+  }
+  void pose(const std::string& key, Pose3& field) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) {
+      double v[6] = {0, 0, 0, 0, 0, 0};
+      const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+      std::map<std::string, Setter> setters;
+      for (int a = 0; a < 6; ++a) {
+        setters[names[a]] = [this, &v, a, k, &names](const YAML::Node& c) {
+          v[a] = r_.number(c, k + "." + names[a]);
+        };
+      }
+      r_.each(n, k + ".", setters);
+      field = Pose3::from_xyz_rpy(v[0], v[1], v[2], v[3], v[4], v[5]);
+    });
+  }
+  void sources(const std::string& key, std::vector<SourceParams>& field) {
+    add(key, [this, &field](const YAML::Node& n, const std::string& k) {
+      if (!n.IsMap()) r_.fail(k, "must map source names to their settings");
+      field.clear();
+      for (const auto& kv : n) {
+        SourceParams s;
+        s.name = kv.first.as<std::string>();
+        KeyReader source(r_, k + "." + s.name + ".");
+        keys::visit_source_keys(s, source);
+        source.read(kv.second);
+        if (!source.was_chosen("type")) {
+          r_.fail(source.prefix_ + "type", "is missing ('laser' or 'pointcloud')");
+        }
+        field.push_back(std::move(s));
+      }
+    });
+  }
+
+  /// Sets the fields of the keys `map` holds; unknown keys are errors.
+  void read(const YAML::Node& map) const { r_.each(map, prefix_, setters_); }
+
+ private:
+  using KeySetter = std::function<void(const YAML::Node&, const std::string& key)>;
+  void add(const std::string& key, KeySetter set) {
+    const std::string full = prefix_ + key;
+    setters_[key] = [set = std::move(set), full](const YAML::Node& n) { set(n, full); };
+  }
+  [[nodiscard]] bool was_chosen(const std::string& key) const {
+    return std::find(chosen_.begin(), chosen_.end(), prefix_ + key) != chosen_.end();
+  }
+
+  const Reader& r_;
+  std::string prefix_;
+  std::map<std::string, Setter> setters_;
+  std::vector<std::string> chosen_;  // choice keys the file set
+};
+
+/// Writes every key of the table with its value.
+class KeyWriter {
+ public:
+  explicit KeyWriter(YAML::Emitter& out) : out_(out) {}
+  void number(const std::string& key, double v, const keys::Rule& /*rule*/) { put(key, v); }
+  void count(const std::string& key, std::size_t v, std::size_t /*lo*/, std::size_t /*hi*/) {
+    put(key, v);
+  }
+  void integer(const std::string& key, int v, int /*lo*/, int /*hi*/) { put(key, v); }
+  void seed(const std::string& key, std::uint64_t v) { put(key, v); }
+  void flag(const std::string& key, bool v) { put(key, v); }
+  void text(const std::string& key, const std::string& v) { put(key, v); }
+  template <class E>
+  void choice(const std::string& key, E v, const std::vector<std::pair<std::string, E>>& names) {
+    for (const auto& [name, value] : names) {
+      if (value == v) put(key, name);
+    }
+  }
+  void pose(const std::string& key, const Pose3& p) {
+    const Rpy rpy = p.rpy();
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
+    put("x", p.x());
+    put("y", p.y());
+    put("z", p.z());
+    put("roll", rpy.roll_rad);
+    put("pitch", rpy.pitch_rad);
+    put("yaw", rpy.yaw_rad);
+    out_ << YAML::EndMap;
+  }
+  void sources(const std::string& key, const std::vector<SourceParams>& sources) {
+    out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    for (const SourceParams& s : sources) {
+      out_ << YAML::Key << s.name << YAML::Value << YAML::BeginMap;
+      keys::visit_source_keys(s, *this);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndMap;
+  }
+
+ private:
+  template <class T>
+  void put(const std::string& key, const T& v) {
+    out_ << YAML::Key << key << YAML::Value << v;
+  }
+  YAML::Emitter& out_;
+};
 
 LocalizerParams read(const Reader& r, const YAML::Node& root) {
   LocalizerParams lp;
-  const auto num = [&](double& field, const char* key) {
-    return std::pair<const std::string, Setter>{
-        key, [&r, &field, key](const YAML::Node& n) { field = r.number(n, key); }};
-  };
-  const auto cnt = [&](std::size_t& field, const char* key) {
-    return std::pair<const std::string, Setter>{
-        key, [&r, &field, key](const YAML::Node& n) { field = r.count(n, key); }};
-  };
-  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
-  bool pose_given = false;
-  std::map<std::string, Setter> setters{
-      num(lp.init_error_x, "init_error_x"),
-      num(lp.init_error_y, "init_error_y"),
-      num(lp.init_error_yaw, "init_error_yaw"),
-      num(lp.motion.translation_noise, "translation_noise"),
-      num(lp.motion.rotation_noise, "rotation_noise"),
-      num(lp.motion.heading_noise_per_m, "heading_noise_per_m"),
-      num(lp.motion.odom_scale_error, "odom_scale_error"),
-      num(lp.motion.odom_scale_walk, "odom_scale_walk"),
-      num(lp.terrain.slope_half_baseline_m, "slope_half_baseline"),
-      num(lp.beam_model.likelihood_floor, "likelihood_floor"),
-      num(lp.beam_model.hit_threshold_sigmas, "hit_threshold_sigmas"),
-      num(lp.beam_model.surface_offset_m, "surface_offset"),
-      num(lp.beam_model.incidence_position_sigma_m, "incidence_position_sigma"),
-      num(lp.beam_model.incidence_tilt_sigma_rad, "incidence_tilt_sigma"),
-      num(lp.reseed.percentage_losers, "reseed_percentage_losers"),
-      num(lp.reseed.percentage_winners, "reseed_percentage_winners"),
-      num(lp.reseed.noise_xy_m, "reseed_noise_xy"),
-      num(lp.reseed.ess_fraction, "reseed_ess_fraction"),
-      num(lp.reseed.noise_yaw_rad, "reseed_noise_yaw"),
-      num(lp.reseed.low_quality_threshold, "low_quality_threshold"),
-      num(lp.reseed.good_quality_threshold, "good_quality_threshold"),
-      cnt(lp.reseed.min_particles, "min_particles"),
-      cnt(lp.reseed.max_particles, "max_particles"),
-      cnt(lp.reseed.particles_step, "particles_step"),
-      num(lp.predict_rate_hz, "predict_rate"),
-      num(lp.correct_rate_hz, "correct_rate"),
-      num(lp.reseed_rate_hz, "reseed_rate"),
-      num(lp.max_input_age_s, "max_input_age"),
-      num(lp.inclination_window_s, "inclination_window"),
-      num(lp.tilt_search_step_rad, "tilt_search_step"),
-      {"planar", [&](const YAML::Node& n) { lp.terrain.planar = r.flag(n, "planar"); }},
-      {"interpolate_ground",
-       [&](const YAML::Node& n) { lp.terrain.interpolate = r.flag(n, "interpolate_ground"); }},
-      {"backend", [&](const YAML::Node& n) { lp.backend = r.text(n, "backend"); }},
-      {"threads",
-       [&](const YAML::Node& n) {
-         const long long v = r.integer(n, "threads");
-         if (v < 0 || v > 4096) r.fail("threads", "must be in [0, 4096]");
-         lp.threads = static_cast<int>(v);
-       }},
-      {"seed",
-       [&](const YAML::Node& n) {
-         const long long v = r.integer(n, "seed");
-         if (v < 0) r.fail("seed", "must be >= 0");
-         lp.seed = static_cast<std::uint64_t>(v);
-       }},
-      {"reseed_method",
-       [&](const YAML::Node& n) {
-         const std::string m = r.text(n, "reseed_method");
-         if (m == "reseed") {
-           lp.reseed.method = ReseedParams::Method::kReseed;
-         } else if (m == "low_variance") {
-           lp.reseed.method = ReseedParams::Method::kLowVariance;
-         } else {
-           r.fail("reseed_method", "must be 'reseed' or 'low_variance' (got '" + m + "')");
-         }
-       }},
-      {"init_pose",
-       [&](const YAML::Node& n) {
-         pose_given = true;
-         r.each(n, "init_pose.",
-                {{"x", [&](const YAML::Node& v) { x = r.number(v, "init_pose.x"); }},
-                 {"y", [&](const YAML::Node& v) { y = r.number(v, "init_pose.y"); }},
-                 {"z", [&](const YAML::Node& v) { z = r.number(v, "init_pose.z"); }},
-                 {"roll", [&](const YAML::Node& v) { roll = r.number(v, "init_pose.roll"); }},
-                 {"pitch", [&](const YAML::Node& v) { pitch = r.number(v, "init_pose.pitch"); }},
-                 {"yaw", [&](const YAML::Node& v) { yaw = r.number(v, "init_pose.yaw"); }}});
-       }},
-      {"correction_sources",
-       [&](const YAML::Node& n) {
-         if (!n.IsMap()) r.fail("correction_sources", "must map source names to their settings");
-         lp.sources.clear();
-         for (const auto& kv : n) {
-           lp.sources.push_back(read_source(r, kv.first.as<std::string>(), kv.second));
-         }
-       }},
-  };
-  r.each(root, "", setters);
-  if (pose_given) lp.init_pose = Pose3::from_xyz_rpy(x, y, z, roll, pitch, yaw);
+  KeyReader reader(r, "");
+  keys::visit_localizer_keys(lp, reader);
+  reader.read(root);
   try {
     lp.validate();
   } catch (const std::invalid_argument& e) {
@@ -239,66 +261,9 @@ std::string localizer_params_yaml(const LocalizerParams& p) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
-  out << YAML::Key << "seed" << YAML::Value << p.seed;
-  out << YAML::Key << "backend" << YAML::Value << p.backend;
-  out << YAML::Key << "threads" << YAML::Value << p.threads;
-  out << YAML::Key << "max_particles" << YAML::Value << p.reseed.max_particles;
-  out << YAML::Key << "min_particles" << YAML::Value << p.reseed.min_particles;
-  out << YAML::Key << "particles_step" << YAML::Value << p.reseed.particles_step;
-  const Rpy rpy = p.init_pose.rpy();
-  out << YAML::Key << "init_pose" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "x" << YAML::Value << p.init_pose.x();
-  out << YAML::Key << "y" << YAML::Value << p.init_pose.y();
-  out << YAML::Key << "z" << YAML::Value << p.init_pose.z();
-  out << YAML::Key << "roll" << YAML::Value << rpy.roll_rad;
-  out << YAML::Key << "pitch" << YAML::Value << rpy.pitch_rad;
-  out << YAML::Key << "yaw" << YAML::Value << rpy.yaw_rad;
+  KeyWriter writer(out);
+  keys::visit_localizer_keys(p, writer);
   out << YAML::EndMap;
-  const auto kv = [&](const char* key, double v) { out << YAML::Key << key << YAML::Value << v; };
-  kv("init_error_x", p.init_error_x);
-  kv("init_error_y", p.init_error_y);
-  kv("init_error_yaw", p.init_error_yaw);
-  kv("translation_noise", p.motion.translation_noise);
-  kv("rotation_noise", p.motion.rotation_noise);
-  kv("heading_noise_per_m", p.motion.heading_noise_per_m);
-  kv("odom_scale_error", p.motion.odom_scale_error);
-  kv("odom_scale_walk", p.motion.odom_scale_walk);
-  kv("slope_half_baseline", p.terrain.slope_half_baseline_m);
-  out << YAML::Key << "planar" << YAML::Value << p.terrain.planar;
-  out << YAML::Key << "interpolate_ground" << YAML::Value << p.terrain.interpolate;
-  kv("likelihood_floor", p.beam_model.likelihood_floor);
-  kv("hit_threshold_sigmas", p.beam_model.hit_threshold_sigmas);
-  kv("surface_offset", p.beam_model.surface_offset_m);
-  kv("incidence_position_sigma", p.beam_model.incidence_position_sigma_m);
-  kv("incidence_tilt_sigma", p.beam_model.incidence_tilt_sigma_rad);
-  out << YAML::Key << "reseed_method" << YAML::Value
-      << (p.reseed.method == ReseedParams::Method::kReseed ? "reseed" : "low_variance");
-  kv("reseed_percentage_losers", p.reseed.percentage_losers);
-  kv("reseed_percentage_winners", p.reseed.percentage_winners);
-  kv("reseed_noise_xy", p.reseed.noise_xy_m);
-  kv("reseed_noise_yaw", p.reseed.noise_yaw_rad);
-  kv("reseed_ess_fraction", p.reseed.ess_fraction);
-  kv("low_quality_threshold", p.reseed.low_quality_threshold);
-  kv("good_quality_threshold", p.reseed.good_quality_threshold);
-  kv("predict_rate", p.predict_rate_hz);
-  kv("correct_rate", p.correct_rate_hz);
-  kv("reseed_rate", p.reseed_rate_hz);
-  kv("max_input_age", p.max_input_age_s);
-  kv("inclination_window", p.inclination_window_s);
-  kv("tilt_search_step", p.tilt_search_step_rad);
-  out << YAML::Key << "correction_sources" << YAML::Value << YAML::BeginMap;
-  for (const SourceParams& s : p.sources) {
-    out << YAML::Key << s.name << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "type" << YAML::Value
-        << (s.type == SourceParams::Type::kLaser ? "laser" : "pointcloud");
-    kv("distance_perception_error", s.distance_perception_error);
-    kv("max_perception_distance", s.max_perception_distance);
-    kv("min_perception_distance", s.min_perception_distance);
-    out << YAML::Key << "point_step" << YAML::Value << s.point_step;
-    kv("effective_readings", s.effective_readings);
-    out << YAML::EndMap;
-  }
-  out << YAML::EndMap << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
 
