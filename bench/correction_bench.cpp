@@ -19,9 +19,9 @@
 
 #include "incline/core/beam_pattern.hpp"
 #include "incline/core/correction.hpp"
+#include "incline/eval/workload.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
-#include "incline/eval/workload.hpp"
 
 namespace {
 
@@ -53,8 +53,8 @@ const eval::CorrectionWorkload& workload(std::size_t particles, int sensor) {
   if (!w) {
     const BeamPattern pattern = beam_pattern(sensor == 0 ? "hokuyo-ut" : "vlp16");
     w = eval::make_correction_workload(raycast::VoxelGrid(*tree()),
-                                          caster(raycast::caster_backends().front()), pattern,
-                                          particles, sensor == 1 ? 4 : 1, 10.0F, 1);
+                                       caster(raycast::caster_backends().front()), pattern,
+                                       particles, sensor == 1 ? 4 : 1, 10.0F, 1);
   }
   return *w;
 }

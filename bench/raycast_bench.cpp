@@ -15,10 +15,10 @@
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
+#include "incline/eval/workload.hpp"
 #include "incline/eval/world.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
-#include "incline/eval/workload.hpp"
 
 namespace {
 
@@ -45,8 +45,8 @@ const Input* input(const std::string& map) {
   const raycast::VoxelGrid grid(*in->tree);
   eval::PoseSamplingParams sampling;
   sampling.count = 20;
-  in->rays = eval::make_rays(eval::sample_sensor_poses(grid, sampling), beam_pattern("vlp16"),
-                                10.0F);
+  in->rays =
+      eval::make_rays(eval::sample_sensor_poses(grid, sampling), beam_pattern("vlp16"), 10.0F);
   return cache.emplace(map, std::move(in)).first->second.get();
 }
 

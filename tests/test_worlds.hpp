@@ -12,8 +12,8 @@
 
 #include "incline/core/ray_caster.hpp"
 #include "incline/core/sensor_data.hpp"
-#include "incline/raycast/octree_boxes.hpp"
 #include "incline/mapping/map.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 
 namespace incline::testing {
 

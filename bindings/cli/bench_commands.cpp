@@ -13,9 +13,9 @@
 #include "incline/core/beam_pattern.hpp"
 #include "incline/core/correction.hpp"
 #include "incline/core/random.hpp"
+#include "incline/eval/workload.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
 #include "incline/raycast/voxel_grid.hpp"
-#include "incline/eval/workload.hpp"
 #include "json_report.hpp"
 #include "raycast_commands.hpp"
 
@@ -39,9 +39,9 @@ int run_bench_correction(const BenchCorrectionOptions& o) {
   params.threads = o.threads;
   std::vector<std::unique_ptr<raycast::OctreeRayCaster>> casters;
   for (const std::string& b : o.backends) casters.push_back(raycast::make_caster(b, *tree, params));
-  const auto workload = eval::make_correction_workload(
-      raycast::VoxelGrid(*tree), *casters.front(), beam_pattern(o.sensor), o.particles,
-      o.point_step, o.max_range_m, o.seed);
+  const auto workload = eval::make_correction_workload(raycast::VoxelGrid(*tree), *casters.front(),
+                                                       beam_pattern(o.sensor), o.particles,
+                                                       o.point_step, o.max_range_m, o.seed);
   const eval::CorrectionWorkload& w = *workload;
   const std::size_t readings = w.batch.readings.ranges_m.size();
   const std::size_t rays = readings * o.particles;

@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "incline/mapping/map_casters.hpp"
 #include "incline/eval/evaluate.hpp"
+#include "incline/mapping/map_casters.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
 #include "json_report.hpp"
 

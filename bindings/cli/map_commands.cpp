@@ -11,12 +11,11 @@
 #include <nlohmann/json.hpp>
 
 #include "incline/eval/evaluate.hpp"
+#include "incline/eval/render.hpp"
+#include "incline/eval/world.hpp"
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/map.hpp"
 #include "incline/mapping/map_compare.hpp"
-#include "incline/mapping/point_source.hpp"
-#include "incline/eval/render.hpp"
-#include "incline/eval/world.hpp"
 #include "incline/mapping/point_source.hpp"
 #include "json_report.hpp"
 
@@ -59,10 +58,9 @@ int run_build(const MapOptions& o) {
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   std::cerr << "[1/3] reading " << o.input << " ...\n";
-  const auto points =
-      o.input == "builtin"
-          ? mapping::sample_triangles(eval::make_builtin_world(), o.resolution_m / 3.0)
-          : mapping::load_points(o.input, o.resolution_m);
+  const auto points = o.input == "builtin" ? mapping::sample_triangles(eval::make_builtin_world(),
+                                                                       o.resolution_m / 3.0)
+                                           : mapping::load_points(o.input, o.resolution_m);
   std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
   std::cerr << "[2/3] voxelising at " << o.resolution_m
             << " m and flood-filling the elevation from the seed ...\n";

@@ -12,12 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "incline/core/beam_pattern.hpp"
+#include "incline/eval/workload.hpp"
 #include "incline/eval/world.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/raycast/agreement.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
 #include "incline/raycast/voxel_grid.hpp"
-#include "incline/eval/workload.hpp"
 #include "json_report.hpp"
 
 namespace incline::cli {

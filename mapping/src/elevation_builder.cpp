@@ -284,7 +284,6 @@ Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
   return map;
 }
 
-
 Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double seed_x_m,
                         double seed_y_m) {
   ElevationBuildParams params;

@@ -2,15 +2,14 @@
 
 #include "incline/core/localizer_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <algorithm>
 #include <functional>
 #include <map>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
-
 
 namespace incline::mapping {
 namespace {
@@ -81,7 +80,8 @@ class KeyReader {
   KeyReader(const Reader& r, std::string prefix) : r_(r), prefix_(std::move(prefix)) {}
 
   void number(const std::string& key, double& field, const keys::Rule& /*checked later*/) {
-    add(key, [this, &field](const YAML::Node& n, const std::string& k) { field = r_.number(n, k); });
+    add(key,
+        [this, &field](const YAML::Node& n, const std::string& k) { field = r_.number(n, k); });
   }
   void count(const std::string& key, std::size_t& field, std::size_t /*lo*/, std::size_t /*hi*/) {
     add(key, [this, &field](const YAML::Node& n, const std::string& k) { field = r_.count(n, k); });

@@ -191,8 +191,8 @@ struct EmbreeCaster::Impl {
   /// Loads the first `n` rays of `batch` one lane at a time; false when none
   /// is to be traced.
   template <int N, class RayHitN>
-  bool load_packet(const Ray* batch, int n, RayResult* out, detail::OriginCache& cache,
-                   RayHitN& rh, int* valid, float* max_range) const {
+  bool load_packet(const Ray* batch, int n, RayResult* out, detail::OriginCache& cache, RayHitN& rh,
+                   int* valid, float* max_range) const {
     bool any = false;
     for (int l = 0; l < N; ++l) {
       valid[l] = 0;
@@ -237,8 +237,8 @@ struct EmbreeCaster::Impl {
     // everything else (leaf boxes, inset faces, surface triangles, the rare
     // lanes that kernel hands back) takes resolve_hit.
     constexpr bool kLaneParallel = N == kLanes;
-    const bool resolve_lanes =
-        kLaneParallel && lane_parallel_enabled && hits.quad_keys != nullptr && hits.face_inset == 0.0;
+    const bool resolve_lanes = kLaneParallel && lane_parallel_enabled &&
+                               hits.quad_keys != nullptr && hits.face_inset == 0.0;
     detail::QuadHits quad_hits;
     // The fields Embree reads and never writes: set once for every packet.
     for (int l = 0; l < N; ++l) {
@@ -270,14 +270,13 @@ struct EmbreeCaster::Impl {
         } else if (resolve_lanes && quad_hits.done[l] != 0) {
           r.status = RayStatus::kHit;
           r.range_m = quad_hits.range[l];
-          r.voxel_centre = {quad_hits.centre[0][l], quad_hits.centre[1][l],
-                            quad_hits.centre[2][l]};
+          r.voxel_centre = {quad_hits.centre[0][l], quad_hits.centre[1][l], quad_hits.centre[2][l]};
           r.incidence_cos = quad_hits.incidence[l];
         } else {
-          detail::resolve_hit(
-              hits, batch[l], Eigen::Vector3f(rh.ray.dir_x[l], rh.ray.dir_y[l], rh.ray.dir_z[l]),
-              rh.hit.geomID[l], rh.hit.primID[l], rh.ray.tfar[l],
-              Eigen::Vector3f(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]), r);
+          detail::resolve_hit(hits, batch[l],
+                              Eigen::Vector3f(rh.ray.dir_x[l], rh.ray.dir_y[l], rh.ray.dir_z[l]),
+                              rh.hit.geomID[l], rh.hit.primID[l], rh.ray.tfar[l],
+                              Eigen::Vector3f(rh.hit.Ng_x[l], rh.hit.Ng_y[l], rh.hit.Ng_z[l]), r);
         }
       }
     }

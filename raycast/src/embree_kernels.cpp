@@ -150,8 +150,8 @@ void resolve_box(const HitScene& scene, const Ray& ray, const Eigen::Vector3f& d
 /// The occupied finest-level voxel at the hit point on primitive `prim` (a
 /// quad or a leaf box), and the distance to where the ray enters that
 /// voxel's box, computed in double as the reference does.
-void resolve_voxel(const HitScene& scene, const Ray& ray, const Eigen::Vector3f& dir,
-                   unsigned prim, float tfar, RayResult& out) {
+void resolve_voxel(const HitScene& scene, const Ray& ray, const Eigen::Vector3f& dir, unsigned prim,
+                   float tfar, RayResult& out) {
   if (scene.boxes != nullptr) return resolve_box(scene, ray, dir, scene.boxes[prim], tfar, out);
   const FaceQuad& f = scene.quads[prim];
   // One instantiation per face axis, so that every index is a constant.
@@ -227,8 +227,8 @@ void resolve_hit(const HitScene& scene, const Ray& ray, const Eigen::Vector3f& d
 
 INCLINE_LANE_CLONES void resolve_quad_hits(const RTCRayHit16& __restrict rh,
                                            const int* __restrict valid,
-                                           const float* __restrict max_range,
-                                           const HitScene& scene, QuadHits& __restrict out) {
+                                           const float* __restrict max_range, const HitScene& scene,
+                                           QuadHits& __restrict out) {
   const QuadKeys* __restrict quads = scene.quad_keys;
   const unsigned voxel_geom = scene.voxel_geom;
   const double resolution = scene.keys.resolution;

@@ -44,15 +44,15 @@ QuadKeys keys_of(const FaceQuad& f);
 
 /// What the kernels read of a built scene. Pointers into the scene's arrays.
 struct HitScene {
-  const VoxelGrid* grid{nullptr};       ///< origin occupancy
-  KeySpace keys;                        ///< the grid's key space
-  const FaceQuad* quads{nullptr};       ///< kMergedQuads, kUnitQuads; else null
-  const QuadKeys* quad_keys{nullptr};   ///< the same quads, for resolve_quad_hits
-  const LeafBox* boxes{nullptr};        ///< kLeafBoxes; else null
+  const VoxelGrid* grid{nullptr};                ///< origin occupancy
+  KeySpace keys;                                 ///< the grid's key space
+  const FaceQuad* quads{nullptr};                ///< kMergedQuads, kUnitQuads; else null
+  const QuadKeys* quad_keys{nullptr};            ///< the same quads, for resolve_quad_hits
+  const LeafBox* boxes{nullptr};                 ///< kLeafBoxes; else null
   unsigned voxel_geom{RTC_INVALID_GEOMETRY_ID};  ///< the voxels' Embree geometry ID
-  double face_inset{0.0};               ///< CasterParams::face_inset_voxels
+  double face_inset{0.0};                        ///< CasterParams::face_inset_voxels
   double inv_resolution{10.0};
-  float res_f{0.1F};                    ///< the resolution, rounded up to a float
+  float res_f{0.1F};  ///< the resolution, rounded up to a float
 };
 
 /// The last origin seen, and what it was: beams of one particle share it.

@@ -25,9 +25,9 @@ std::vector<LeafBox> leaf_boxes(const octomap::OcTree& tree, const KeySpace& key
 
 /// What the scene is built over.
 struct SceneGeometry {
-  std::vector<FaceQuad> quads;  ///< exposed voxel faces, or empty
-  std::vector<LeafBox> boxes;   ///< occupied leaves, or empty (never both)
-  TriangleMesh surface;         ///< triangles traced with the voxels, or empty
+  std::vector<FaceQuad> quads;    ///< exposed voxel faces, or empty
+  std::vector<LeafBox> boxes;     ///< occupied leaves, or empty (never both)
+  TriangleMesh surface;           ///< triangles traced with the voxels, or empty
   double face_inset_voxels{0.0};  ///< CasterParams::face_inset_voxels
 };
 

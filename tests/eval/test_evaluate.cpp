@@ -9,8 +9,8 @@
 #include "incline/eval/world.hpp"
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/map_casters.hpp"
-#include "incline/raycast/octree_ray_caster.hpp"
 #include "incline/raycast/mesh_caster.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 #include "test_eval_world.hpp"
 
 namespace incline::eval {

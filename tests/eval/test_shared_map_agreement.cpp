@@ -9,10 +9,10 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "incline/eval/workload.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/raycast/agreement.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
-#include "incline/eval/workload.hpp"
 
 namespace incline::raycast {
 

@@ -8,8 +8,8 @@
 #include <octomap/OcTree.h>
 #include <Eigen/Geometry>
 
-#include "incline/raycast/octree_boxes.hpp"
 #include "incline/mapping/ground_surface.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 
 namespace incline::mapping {
 

@@ -282,4 +282,3 @@ TEST_F(MapFiles, BadImages) {
 
 }  // namespace
 }  // namespace incline::mapping
-

@@ -79,7 +79,8 @@ TEST(MapLocalizer, FromFilesNamesTheFileAtFault) {
   Map map = *ramp_map();
   save_map(map, dir / "ramp.yaml");
   std::ofstream(dir / "good.yaml") << localizer_params_yaml(laser_params("embree"));
-  std::ofstream(dir / "bad.yaml") << "correction_sources: {laser: {type: laser}}\nmax_partcles: 3\n";
+  std::ofstream(dir / "bad.yaml")
+      << "correction_sources: {laser: {type: laser}}\nmax_partcles: 3\n";
   const MapLocalizer loc = MapLocalizer::from_files(dir / "ramp.yaml", dir / "good.yaml");
   EXPECT_EQ(loc.caster().name(), "embree");
   EXPECT_EQ(loc.map().grid.geometry.width, map.grid.geometry.width);

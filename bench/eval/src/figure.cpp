@@ -24,11 +24,8 @@ void stroke_line(cairo_t* cr, double x0, double y0, double x1, double y1, double
 }  // namespace
 
 Colour viridis(double t) {
-  static constexpr std::array<std::array<double, 3>, 5> kStops{{{68, 1, 84},
-                                                                {59, 82, 139},
-                                                                {33, 145, 140},
-                                                                {94, 201, 98},
-                                                                {253, 231, 37}}};
+  static constexpr std::array<std::array<double, 3>, 5> kStops{
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
   t = std::clamp(t, 0.0, 1.0) * (kStops.size() - 1);
   const auto i = std::min<std::size_t>(static_cast<std::size_t>(t), kStops.size() - 2);
   const double f = t - static_cast<double>(i);
@@ -63,8 +60,8 @@ void Page::save(const std::filesystem::path& path) const {
   cairo_surface_flush(surface_);
   const cairo_status_t s = cairo_surface_write_to_png(surface_, path.string().c_str());
   if (s != CAIRO_STATUS_SUCCESS) {
-    throw mapping::MapError(path, std::string("cannot write the PNG: ") +
-                                      cairo_status_to_string(s));
+    throw mapping::MapError(path,
+                            std::string("cannot write the PNG: ") + cairo_status_to_string(s));
   }
 }
 
@@ -102,8 +99,7 @@ std::string tick_label(double value, double step) {
   return buf;
 }
 
-void draw_axes(cairo_t* cr, const Axes& a, const std::string& x_label,
-               const std::string& y_label) {
+void draw_axes(cairo_t* cr, const Axes& a, const std::string& x_label, const std::string& y_label) {
   set_colour(cr, kBlack);
   cairo_set_line_width(cr, 1.0);
   cairo_rectangle(cr, a.left, a.top, a.width, a.height);

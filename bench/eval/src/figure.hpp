@@ -21,7 +21,7 @@ struct Colour {
   double r{0.0}, g{0.0}, b{0.0};
 };
 inline constexpr Colour kBlack{0.0, 0.0, 0.0};
-inline constexpr Colour kGrey{0.59, 0.59, 0.59};   // unknown cells
+inline constexpr Colour kGrey{0.59, 0.59, 0.59};  // unknown cells
 inline constexpr Colour kRed{0.86, 0.12, 0.12};
 inline constexpr Colour kBlue{0.12, 0.35, 0.78};
 inline constexpr Colour kGreen{0.12, 0.59, 0.24};

@@ -67,9 +67,11 @@ void plot_trajectories(const mapping::ElevationGrid& grid, const std::vector<Sta
     }
   };
   std::vector<double> tx, ty, ex, ey;
-  path(truth.size(), [&](std::size_t i) { return truth[i].pose.translation(); }, tx, ty);
-  path(replay.steps.size(), [&](std::size_t i) { return replay.steps[i].pose.translation(); }, ex,
-       ey);
+  path(
+      truth.size(), [&](std::size_t i) { return truth[i].pose.translation(); }, tx, ty);
+  path(
+      replay.steps.size(), [&](std::size_t i) { return replay.steps[i].pose.translation(); }, ex,
+      ey);
   const Colour white{1.0, 1.0, 1.0};
   figure::draw_line(cr, axes, tx, ty, white, 4.0);
   figure::draw_line(cr, axes, tx, ty, figure::kBlack, 1.5);
@@ -114,8 +116,7 @@ void plot_errors(const Metrics& metrics, const Replay& replay, const std::filesy
   figure::Page page(static_cast<int>(kLeft + kWidth + 30),
                     static_cast<int>(kTop + 3 * (kHeight + kGap)));
   cairo_t* cr = page.cr();
-  figure::text(cr, kLeft, kTop - 16, "errors against ground truth, and the filter's quality",
-               14.0);
+  figure::text(cr, kLeft, kTop - 16, "errors against ground truth, and the filter's quality", 14.0);
   panel(cr, kLeft, kTop, kWidth, kHeight, {trans3, trans2}, t0, t1, "translation error, m", true);
   panel(cr, kLeft, kTop + (kHeight + kGap), kWidth, kHeight, {yaw}, t0, t1, "yaw error, rad",
         false);

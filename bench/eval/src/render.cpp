@@ -10,7 +10,7 @@ namespace {
 
 using figure::Colour;
 
-constexpr double kLeft = 78.0;   // room for the y tick labels and axis label
+constexpr double kLeft = 78.0;  // room for the y tick labels and axis label
 constexpr double kTop = 24.0;
 constexpr double kBottom = 80.0;  // x ticks, x label, scale bar
 constexpr double kPanel = 190.0;  // colour bar and legend on the right

@@ -9,8 +9,8 @@
 namespace incline::eval {
 
 using raycast::KeySpace;
-using raycast::VoxelKey;
 using raycast::VoxelGrid;
+using raycast::VoxelKey;
 
 std::vector<Eigen::Isometry3f> sample_sensor_poses(const VoxelGrid& grid,
                                                    const PoseSamplingParams& params) {

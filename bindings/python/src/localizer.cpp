@@ -5,10 +5,10 @@
 #include <octomap/OcTree.h>
 
 #include "convert.hpp"
-#include "incline/mapping/map_casters.hpp"
-#include "incline/eval/evaluate.hpp"
 #include "incline/core/localizer.hpp"
 #include "incline/mapping/localizer_config.hpp"
+#include "incline/mapping/map_casters.hpp"
+#include "incline/mapping/map_localizer.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::python {
@@ -19,8 +19,9 @@ namespace {
 /// take `busy` first, so Python threads sharing a localizer queue up.
 struct LocalizerHandle {
   MapPtr map;
-  std::unique_ptr<raycast::OctreeRayCaster> caster;
-  std::unique_ptr<Localizer> filter;
+  std::unique_ptr<mapping::MapLocalizer> running;   ///< the map's caster and the filter
+  Localizer* filter{nullptr};                       ///< running->localizer()
+  const raycast::OctreeRayCaster* caster{nullptr};  ///< running->caster()
   std::mutex busy;
 };
 
@@ -53,11 +54,12 @@ std::unique_ptr<LocalizerHandle> make(const MapPtr& map, const py::object& confi
   params.validate();
   auto h = std::make_unique<LocalizerHandle>();
   h->map = map;
-  raycast::CasterParams cp;
-  cp.threads = params.threads;
   py::gil_scoped_release release;
-  h->caster = mapping::make_map_caster(params.backend, map->map, cp);
-  h->filter = std::make_unique<Localizer>(params, *h->caster, map->map.grid);
+  // The Python map owns the Map; the localizer shares it (aliasing pointer).
+  h->running = std::make_unique<mapping::MapLocalizer>(
+      std::shared_ptr<const mapping::Map>(map, &map->map), std::move(params));
+  h->filter = &h->running->localizer();
+  h->caster = &h->running->caster();
   return h;
 }
 

@@ -4,10 +4,9 @@
 
 #include "convert.hpp"
 #include "incline/eval/evaluate.hpp"
-#include "incline/mapping/elevation_builder.hpp"
-#include "incline/mapping/point_source.hpp"
 #include "incline/eval/render.hpp"
 #include "incline/eval/world.hpp"
+#include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/point_source.hpp"
 
 namespace incline::python {

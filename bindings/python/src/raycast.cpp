@@ -7,7 +7,6 @@
 
 #include "convert.hpp"
 #include "incline/mapping/map_casters.hpp"
-#include "incline/eval/evaluate.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::python {
@@ -195,7 +194,8 @@ GIL is released while casting.)doc")
     return names;
   });
   m.def("backends", &raycast::caster_backends,
-        "The exact ray-casting backends compiled in (RayCaster and Localizer also take \"terrain\").");
+        "The exact ray-casting backends compiled in (RayCaster and Localizer also take "
+        "\"terrain\").");
 }
 
 }  // namespace incline::python

@@ -311,7 +311,7 @@ py::object evaluate(eval::EvaluateOptions o, const py::object& route, const py::
 void bind_runs(py::module_& m) {
   py::class_<RunHandle, RunPtr>(m, "Run", R"doc(
 A run in incline's run format: sensors, odometry, IMU, optional ground truth,
-and scans (see bench/include/incline/eval/run.hpp). Read one with Run.read,
+and scans (see bench/eval/include/incline/eval/run.hpp). Read one with Run.read,
 make one with simulate(), or fill an empty Run() from your robot and write it.
 Pose tables are (N, 8) float64 arrays of t, x, y, z, qx, qy, qz, qw.
 Do not change a Run from one thread while another writes or replays it.

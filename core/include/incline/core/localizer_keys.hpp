@@ -102,10 +102,10 @@ void visit_localizer_keys(Params& p, Visitor& v) {
 /// as `visit_localizer_keys`.
 template <class Source, class Visitor>
 void visit_source_keys(Source& s, Visitor& v) {
-  v.choice("type", s.type,
-           std::vector<std::pair<std::string, SourceParams::Type>>{
-               {"laser", SourceParams::Type::kLaser},
-               {"pointcloud", SourceParams::Type::kPointCloud}});
+  v.choice(
+      "type", s.type,
+      std::vector<std::pair<std::string, SourceParams::Type>>{
+          {"laser", SourceParams::Type::kLaser}, {"pointcloud", SourceParams::Type::kPointCloud}});
   v.number("distance_perception_error", s.distance_perception_error, kPositive);
   v.number("max_perception_distance", s.max_perception_distance,
            Rule{0.0, kInf, true, true, "must be > 0 and finite"});
