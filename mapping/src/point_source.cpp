@@ -128,18 +128,8 @@ std::vector<Eigen::Vector3f> load_points(const fs::path& path, double resolution
 std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double spacing_m) {
   std::vector<Eigen::Vector3f> points;
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3f& a = mesh.vertices[t[0]];
-    const Eigen::Vector3f& b = mesh.vertices[t[1]];
-    const Eigen::Vector3f& c = mesh.vertices[t[2]];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int steps = std::max(1, static_cast<int>(std::ceil(longest / spacing_m)));
-    for (int i = 0; i <= steps; ++i) {
-      for (int j = 0; j <= steps - i; ++j) {
-        const float u = static_cast<float>(i) / static_cast<float>(steps);
-        const float v = static_cast<float>(j) / static_cast<float>(steps);
-        points.push_back(a + u * (b - a) + v * (c - a));
-      }
-    }
+    sample_triangle(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], spacing_m,
+                    points);
   }
   return points;
 }

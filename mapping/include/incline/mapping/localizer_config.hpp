@@ -26,20 +26,16 @@
 #include <string>
 
 #include "incline/core/localizer.hpp"
+#include "incline/mapping/octree_io.hpp"
 
 namespace incline::mapping {
 
 /// A configuration that cannot be used: the file (or the text's name) and
-/// the key at fault are in the message.
-class ConfigError : public std::runtime_error {
+/// the key at fault are in the message. A MapError, as every file at fault
+/// in this layer is, so that one handler can catch a map's and a config's.
+class ConfigError : public MapError {
  public:
-  ConfigError(const std::filesystem::path& file, const std::string& what)
-      : std::runtime_error(file.string() + ": " + what), file_(file) {}
-  /// The file at fault (or the name given to `parse_localizer_params`).
-  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
-
- private:
-  std::filesystem::path file_;
+  using MapError::MapError;
 };
 
 /// Reads a configuration file. Throws ConfigError naming the file and the
