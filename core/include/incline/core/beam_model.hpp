@@ -14,62 +14,35 @@
 
 namespace incline {
 
-/// One correction source (mh_amcl's `correction_sources` entry).
+/// One correction source (mh_amcl's `correction_sources` entry). Each field:
+/// its unit and where its default comes from (reasons and measurements:
+/// bench/reports/parameter-defaults.md, by key).
 struct SourceParams {
   enum class Type { kLaser, kPointCloud };
   std::string name;  ///< as named in the inputs
   Type type{Type::kLaser};
-  /// Range std sigma (m) of the Gaussian. Upstream's default; the paper's
-  /// simulation config uses 0.15, which converged 1.5x worse on the ramp
-  /// test world (tests/core/test_localizer.cpp).
-  double distance_perception_error{0.05};
-  /// Max range (m) of the expected-range casts; a laser uses the smaller of
-  /// this and its scan's range_max. The paper's configs use 10 m, which
-  /// castRay's cost forced; with Embree 30 m costs about 2x and cut the
-  /// built-in world's mean error (2D + 3D) from 0.34 m to 0.08 m, the open
-  /// terrain holding few features within 10 m.
+  double distance_perception_error{0.05};  ///< m, range std of the Gaussian; upstream
+  /// m, range of the expected-range casts (a laser: at most its range_max); measured
   double max_perception_distance{30.0};
-  /// Point clouds: nearer points (the robot's own body) are skipped.
-  double min_perception_distance{0.0};
-  /// Use every k-th usable reading (upstream `point_step`).
-  int point_step{1};
-  /// Neighbouring beams are not independent measurements (Probabilistic
-  /// Robotics, section 6.3.4): one correction of this source counts as at
-  /// most this many, its log-likelihood scaled by min(1, effective_readings
-  /// / readings used). Nav2 AMCL reaches the same end by subsampling to
-  /// `max_beams` = 60; here every reading still averages the noise. 0: no
-  /// scaling (the plain product over all readings).
+  double min_perception_distance{0.0};  ///< m, point clouds: nearer points are skipped; upstream
+  int point_step{1};                    ///< use every k-th usable reading; upstream
+  /// One correction counts as at most this many independent readings, its
+  /// log-likelihood scaled by min(1, this / readings used) (0 = no scaling); Nav2 max_beams
   double effective_readings{60.0};
 };
 
-/// Settings of the per-reading likelihood shared by all sources.
+/// Settings of the per-reading likelihood shared by all sources. A reading of
+/// error e scores log((1 - f) N(e / sigma) + f), relative to a perfect match.
+/// With the incidence terms p and t, a beam meeting its surface at incidence
+/// theta (RayResult::incidence_cos) at range r is scored with sigma^2 = s^2 +
+/// (p^2 + (r t sin theta)^2) / cos^2 theta (s = distance_perception_error):
+/// the range error that p of position and t of tilt error cause there.
 struct BeamModelParams {
-  /// Weight of a uniform term mixed into the Gaussian, p = (1 - f) N + f
-  /// (relative to the Gaussian's peak), so that one bad reading (a person,
-  /// a map error) cannot zero a particle.
-  double likelihood_floor{0.05};
-  /// A reading is a hit (Algorithm 1) when its error is below this many
-  /// sigma; both "no return" is a hit too.
-  double hit_threshold_sigmas{2.0};
-  /// Added to every expected range (m). The cast's range is where the ray
-  /// enters the first occupied voxel; the surface that made it occupied lies
-  /// inside it, on average half a voxel deeper. 0.05 (half of 0.1 m voxels)
-  /// cut the small-world evaluation's mean error by only 7 %
-  /// (tests/eval/test_evaluate.cpp), so the default leaves ranges as cast.
-  double surface_offset_m{0.0};
-  /// How uncertain the particle's pose is along the normal of the surface a
-  /// beam hits (m), and in its tilt (rad): a particle's z and roll/pitch come
-  /// from the map and the IMU, not from the scan, and are a few mm and a few
-  /// mrad off. Along a beam that meets its surface at incidence theta
-  /// (RayResult::incidence_cos), that shifts the expected range r by
-  /// position / cos(theta) and by r * tilt * tan(theta), so the reading is
-  /// scored with sigma^2 = s^2 + (position^2 + (r tilt sin theta)^2) /
-  /// cos^2 theta (s = the source's distance_perception_error). A lidar's far
-  /// ground returns meet the ground at 2-5 degrees: with the plain sigma a
-  /// 5 mm change of z moves them by 2-3 sigma, and their scores, not the
-  /// features, decide between particles. 0 and 0 (the default): sigma = s.
-  double incidence_position_sigma_m{0.0};
-  double incidence_tilt_sigma_rad{0.0};
+  double likelihood_floor{0.05};           ///< f, the uniform term's weight; choice
+  double hit_threshold_sigmas{2.0};        ///< a hit: error below this many sigma (Eq. 9); choice
+  double surface_offset_m{0.0};            ///< m, added to every expected range; measured
+  double incidence_position_sigma_m{0.0};  ///< p (m), 0 with t 0 = the plain sigma; measured
+  double incidence_tilt_sigma_rad{0.0};    ///< t (rad); measured
 };
 
 /// The usable readings of a scan under `source`: NaN and too-near ranges

@@ -26,48 +26,30 @@ namespace incline {
 
 /// Everything the localizer is configured with. Names follow mh_amcl / Nav2
 /// AMCL where the concept is the same; `mapping::load_localizer_params`
-/// reads them from YAML.
+/// reads them from YAML (keys: localizer_keys.hpp). Each field: its unit and
+/// where its default comes from; the reasons and measurements behind the
+/// defaults are in bench/reports/parameter-defaults.md, by key.
 struct LocalizerParams {
-  Pose3 init_pose;              ///< `init_pose` {x, y, z, roll, pitch, yaw}
-  double init_error_x{0.1};     ///< std (m) of the initial x spread (upstream default)
-  double init_error_y{0.1};     ///< std (m) of the initial y spread
-  double init_error_yaw{0.05};  ///< std (rad) of the initial yaw spread
-  MotionParams motion;          ///< `translation_noise`, `rotation_noise`, `heading_noise_per_m`
-  TerrainParams terrain;        ///< `slope_half_baseline`, `planar`
-  BeamModelParams beam_model;   ///< `likelihood_floor`, `hit_threshold_sigmas`
+  Pose3 init_pose;                    ///< `init_pose` {x, y, z, roll, pitch, yaw}; m, rad
+  double init_error_x{0.1};           ///< std (m) of the initial x spread; upstream
+  double init_error_y{0.1};           ///< std (m) of the initial y spread; upstream
+  double init_error_yaw{0.05};        ///< std (rad) of the initial yaw spread; upstream
+  MotionParams motion;                ///< `translation_noise`, `rotation_noise`, ...
+  TerrainParams terrain;              ///< `slope_half_baseline`, `planar`, `interpolate_ground`
+  BeamModelParams beam_model;         ///< `likelihood_floor`, `hit_threshold_sigmas`, ...
   std::vector<SourceParams> sources;  ///< `correction_sources`
   ReseedParams reseed;                ///< `reseed_*`, `min_particles`, `max_particles`, ...
-  double predict_rate_hz{100.0};      ///< paper: 100 Hz
-  /// Each source corrects at most this often (paper: 10 Hz); scans in
-  /// between are accepted and skipped.
-  double correct_rate_hz{10.0};
-  /// Reseed at least this often (paper: every ~3 s); earlier when the
-  /// weights degenerate (`ReseedParams::ess_fraction`).
-  double reseed_rate_hz{0.3};
-  /// Scans and inclinations more than this far (s) from the latest odometry
-  /// are rejected as too old (or too far ahead).
-  double max_input_age_s{0.5};
-  /// Roll and pitch are the mean of the inclination samples of the last
-  /// this many seconds (0 = the latest sample alone), for an IMU whose
-  /// roll/pitch is noisy from sample to sample. Every particle takes the
-  /// same roll and pitch, so one sample's error tilts them all alike. On
-  /// the paper experiment 0.1 s halved the simulated IMU's error but did not
-  /// change the localization (8 runs: mean 0.0416 against 0.0419 m): it lags
-  /// at the tops of ramps. Hence off by default.
+  double predict_rate_hz{100.0};      ///< Hz, predictions at most this often; paper
+  double correct_rate_hz{10.0};  ///< Hz, corrections per source at most (scans between skip); paper
+  double reseed_rate_hz{0.3};    ///< Hz, reseeds at least (earlier on low ESS); paper
+  double max_input_age_s{0.5};   ///< s, inputs older than the odometry by more are rejected; choice
+  /// s, roll/pitch = mean of the inclination samples this recent (0 = the latest); measured
   double inclination_window_s{0.0};
-  /// Grid step (rad) of the tilt search; 0 = off. Before each correction
-  /// the scan (every 4th reading) is scored at the weighted mean pose with
-  /// roll and pitch = the inclination plus offsets of -2..2 steps each
-  /// (25 poses), under a Gaussian prior of 2 steps; every particle then
-  /// takes the best offset for this correction. The inclination's error
-  /// tilts all particles alike, and on open slopes a 0.01 rad error moved a
-  /// 3D-lidar scan's best pose 0.3-0.4 m across the track
-  /// (bench/reports/2026-12-14-imu-tilt). Needs the inclination input.
+  /// rad, step of the tilt search (README, "The localizer"; needs inclination; 0 = off); measured
   double tilt_search_step_rad{0.0};
-  std::string backend{"embree"};  ///< ray caster, for whoever builds it
+  std::string backend{"embree"};  ///< ray caster by name, for whoever builds it; choice
   int threads{0};                 ///< caster threads, 0 = all cores
-  std::uint64_t seed{1};
-
+  std::uint64_t seed{1};          ///< of every random stream
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
   /// The source named `name`, or nullptr.
@@ -135,8 +117,10 @@ class Localizer {
  private:
   void predict_to_latest();
   InputResult correct(SourceBatch batch, double stamp_s, std::size_t source_index);
-  /// Sets `tilt_offset_` to the offset `batch` scores best at the mean pose
-  /// (LocalizerParams::tilt_search_step_rad) and re-settles the particles.
+  /// The tilt search (LocalizerParams::tilt_search_step_rad): scores every 4th
+  /// reading of `batch` at the weighted mean pose with roll and pitch = the
+  /// inclination plus -2..2 steps each (25 poses, Gaussian prior of 2 steps),
+  /// sets `tilt_offset_` to the best and re-settles the particles on it.
   void search_tilt(const SourceBatch& batch);
   void settle(Pose3& pose) const;
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;

@@ -12,23 +12,15 @@ namespace incline {
 /// linearly with its length and turn, so the spread after a path depends on
 /// the path, not on how often prediction ran (upstream MH-AMCL scales the
 /// noise by each 10 ms step instead, which makes it rate-dependent:
-/// reference/mh_amcl_upstream.md, B5). No motion, no noise.
+/// reference/mh_amcl_upstream.md, B5). Stds grow with the square root of
+/// the distance or turn. No motion, no noise. Defaults' reasons:
+/// bench/reports/parameter-defaults.md.
 struct MotionParams {
-  /// Position std (m) in each of the robot's x and y after 1 m travelled; it
-  /// grows with the square root of the distance. Default: several times the
-  /// 3-5 % odometry drift of the test worlds over one correction period.
-  double translation_noise{0.03};
-  /// Heading std (rad) after turning 1 rad; grows with the square root of
-  /// the turn.
-  double rotation_noise{0.05};
-  /// Heading std (rad) after 1 m travelled (wheel slip, drift).
-  double heading_noise_per_m{0.02};
-  /// Std of each particle's odometry distance scale when the filter starts
-  /// (0 = trust the odometry's scale).
-  double odom_scale_error{0.0};
-  /// Std of the change of a particle's scale after 1 m travelled (grows
-  /// with the square root of the distance), so that the scales stay diverse.
-  double odom_scale_walk{0.0};
+  double translation_noise{0.03};    ///< m, x and y std after 1 m travelled; choice
+  double rotation_noise{0.05};       ///< rad, heading std after 1 rad turned; choice
+  double heading_noise_per_m{0.02};  ///< rad, heading std after 1 m travelled; choice
+  double odom_scale_error{0.0};  ///< std of each particle's odometry scale at start; 0 = trust it
+  double odom_scale_walk{0.0};   ///< std of that scale's change after 1 m travelled
 };
 
 /// Applies the odometry step `delta` (base frame at t-1 -> base frame at t,

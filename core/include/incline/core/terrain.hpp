@@ -12,14 +12,12 @@ namespace incline {
 
 /// How a pose is put on the terrain.
 struct TerrainParams {
-  /// Half the baseline (m) over which the slope is measured by central
-  /// differences of the elevation; about half a robot's wheelbase.
+  /// m, half the baseline of the slope's central differences (about half a
+  /// wheelbase); choice
   double slope_half_baseline_m{0.25};
-  /// Assume flat ground: z stays at the initial pose's z and roll = pitch =
-  /// 0, what a planar 2D localizer assumes (the paper's Nav2 AMCL baseline).
+  /// z stays the initial pose's, roll = pitch = 0: the paper's planar (Nav2 AMCL) baseline
   bool planar{false};
-  /// z from the ground interpolated between cell centres
-  /// (`ElevationMap::surface_at`) instead of the nearest cell's height.
+  /// z from the ground interpolated between cell centres (ElevationMap::surface_at)
   bool interpolate{false};
 };
 

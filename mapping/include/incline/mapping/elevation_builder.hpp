@@ -26,29 +26,24 @@ namespace incline::mapping {
 std::unique_ptr<octomap::OcTree> octree_from_points(std::span<const Eigen::Vector3f> points,
                                                     double resolution_m);
 
-/// Parameters of the elevation flood fill.
+/// Parameters of the elevation flood fill (map frame, metres). The fill
+/// starts at (seed_x_m, seed_y_m): without seed_z_m on the lowest ground there
+/// with `robot_height_m` of headroom, with it on the highest ground at or
+/// below seed_z_m (to pick the level in multi-level places).
 struct ElevationBuildParams {
-  /// Start of the fill (map frame). Without z the lowest ground under (x, y)
-  /// with `robot_height_m` of headroom is taken; with z, the highest ground at
-  /// or below z (to pick the level in multi-level places).
-  double seed_x_m{0.0};
-  double seed_y_m{0.0};
-  std::optional<double> seed_z_m;
-  /// Largest ground height change between neighbouring cells that the robot
-  /// climbs: one voxel of 0.1 m plus margin, so 0.1 m voxel ramps are climbed
-  /// and kerbs and walls are not.
+  double seed_x_m{0.0};            ///< m, start of the fill
+  double seed_y_m{0.0};            ///< m
+  std::optional<double> seed_z_m;  ///< m, picks the level; none = the lowest ground
+  /// m, largest ground step between neighbouring cells the robot climbs: a
+  /// 0.1 m voxel plus margin (ramps climbed, kerbs and walls not)
   double step_m{0.15};
-  /// Obstacles are what rises above the ground between `clearance_m` and
-  /// `robot_height_m` (a robot passes under anything higher).
-  double clearance_m{0.1};
-  double robot_height_m{1.0};
-  /// Cross a cell with no voxel at all when the cell beyond it has ground
-  /// within a step: sparse real scans leave such one-cell holes in floors.
-  /// The hole gets the mean of the two grounds.
+  double clearance_m{0.1};     ///< m, obstacles rise above the ground from here ...
+  double robot_height_m{1.0};  ///< m, ... to here (the robot passes under higher things)
+  /// Cross a cell with no voxel when the next has ground within a step (the
+  /// one-cell holes of sparse real scans; the hole gets the mean height)
   bool bridge_gaps{true};
-  /// Mark as obstacles the cells beside known ground more than `step_m`
-  /// higher or lower: the sides of a ramp, a ledge, a raised floor's rim,
-  /// which a robot cannot drive across (the paper's maps mark them so).
+  /// Mark as obstacles the cells beside ground more than `step_m` higher or
+  /// lower (ramp sides, ledges; the paper's maps mark them so)
   bool mark_drop_offs{true};
 };
 

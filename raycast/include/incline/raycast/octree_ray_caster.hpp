@@ -20,21 +20,17 @@ class OcTree;
 
 namespace incline::raycast {
 
-/// Options shared by the backends.
+/// Options shared by the backends. Each field: what it does and where its
+/// default comes from (measurements: bench/reports/parameter-defaults.md).
 struct CasterParams {
-  /// Threads one `cast` call may use; 0 = all cores. The caster runs its
-  /// batches in its own TBB arena and never changes process-wide limits.
+  /// Threads one `cast` call may use, 0 = all cores (its own TBB arena,
+  /// never process-wide limits)
   int threads{0};
-  /// Embree only: rays traced together per packet (1, 4, 8 or 16). 16 is the
-  /// fastest on this project's benchmarks (bench/raycast_bench.cpp).
-  int packet_width{16};
-  /// Embree only: what the BVH is built over.
+  int packet_width{16};  ///< Embree: rays traced together (1, 4, 8, 16); measured fastest
+  /// Embree: what the BVH is built over.
   enum class Geometry {
     /// Merged quads, unless they outnumber the occupied leaves by more than
-    /// 1.5x, then leaf boxes. Measured (`incline raycast bench --backends
-    /// embree:merged-quads,embree:leaf-boxes`): on the simulated maps, with
-    /// 0.01-0.5 quads per leaf, merged quads are 1.4-2.5x faster; on the
-    /// real catec.bt scan, 2.9 quads per leaf, leaf boxes are 1.2x faster.
+    /// 1.5x, then leaf boxes (measured).
     kAuto,
     /// Exposed voxel faces merged into maximal coplanar rectangles (greedy
     /// meshing).
@@ -43,32 +39,19 @@ struct CasterParams {
     kLeafBoxes,  ///< one user-geometry box per occupied octree leaf (slab test)
   };
   Geometry geometry{Geometry::kAuto};
-  /// Embree only: build the scene with RTC_SCENE_FLAG_ROBUST. Without it,
-  /// packet traversal can step past a merged quad (its bounding box is flat)
-  /// and report the voxel's far face: seen on real/catec.bt. It costs nothing
-  /// measurable here (`incline raycast bench --backends embree,embree:no-robust`).
+  /// Embree: RTC_SCENE_FLAG_ROBUST (without it packets can step past a flat
+  /// merged quad); measured free
   bool robust{true};
-  /// Embree only: build the BVH at RTC_BUILD_QUALITY_HIGH (slower build).
-  bool high_quality_bvh{false};
-  /// Embree, 16-wide packets: check and normalise all 16 rays at once and,
-  /// on voxel quads without inset, resolve their hits at once (vector code
-  /// for the CPU found at load time) instead of one lane after another. Same
-  /// answers, bit for bit (test
-  /// `RandomAgreement.LaneParallelPacketsGiveTheBitsOfLaneByLane`); off only
-  /// to measure it (`incline raycast bench --backends embree,embree:lane-by-lane`).
+  bool high_quality_bvh{false};  ///< Embree: RTC_BUILD_QUALITY_HIGH (a slower build)
+  /// Embree, 16-wide: check, normalise and resolve a packet's hits in vector
+  /// code, bit for bit the lane-by-lane answers; off only to measure it
   bool lane_parallel{true};
-  /// Embree quads only: move every exposed face this many voxels into its
-  /// voxel (0.5 = the voxel's mid-plane). A voxel only says that a surface
-  /// lies somewhere inside it; its face is on average half a voxel in front
-  /// of that surface, so walls read short by that much and the filter sits
-  /// away from them. Anything but 0 breaks the exact-voxel contract (the
-  /// range is the distance to the inset face, the voxel the one the hit
-  /// point is in): the "terrain" map caster uses 0.5.
+  /// Embree quads: voxels to move every exposed face inward (0.5 = the
+  /// mid-plane, what the "terrain" caster uses). Not 0 breaks the exact-voxel
+  /// contract: the range is to the inset face, the voxel the hit point's.
   double face_inset_voxels{0.0};
-  /// OctoMap only: clip each ray's max range to where it leaves the bounding
-  /// box of the occupied voxels before calling castRay. Changes no answer
-  /// (castRay finds nothing occupied out there) and saves the walk through
-  /// unknown space; off reproduces upstream MH-AMCL's plain castRay calls.
+  /// OctoMap: clip each ray to the occupied voxels' bounding box before
+  /// castRay (same answers, less walking; off = upstream's plain castRay)
   bool clip_to_map{true};
 };
 
