@@ -9,5 +9,6 @@ incline_add_module(core
   src/resampling.cpp
   src/estimate.cpp
   src/localizer.cpp
+  src/presets.cpp
   src/mesh.cpp)
 target_link_libraries(incline_core PUBLIC Eigen3::Eigen)

@@ -1,6 +1,7 @@
 #include "incline/mapping/localizer_config.hpp"
 
 #include "incline/core/localizer_keys.hpp"
+#include "incline/core/presets.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -77,7 +78,14 @@ class Reader {
 /// (core/localizer_keys.hpp): each reads its value with the key's type.
 class KeyReader {
  public:
-  KeyReader(const Reader& r, std::string prefix) : r_(r), prefix_(std::move(prefix)) {}
+  /// `base` gives a source its settings by type before its keys are read.
+  KeyReader(const Reader& r, std::string prefix, const Preset& base)
+      : r_(r), prefix_(std::move(prefix)), base_(base) {}
+
+  /// A key read elsewhere: accepted here and left alone.
+  void known(const std::string& key) {
+    add(key, [](const YAML::Node& /*n*/, const std::string& /*k*/) {});
+  }
 
   void number(const std::string& key, double& field, const keys::Rule& /*checked later*/) {
     add(key,
@@ -144,14 +152,19 @@ class KeyReader {
       if (!n.IsMap()) r_.fail(k, "must map source names to their settings");
       field.clear();
       for (const auto& kv : n) {
-        SourceParams s;
-        s.name = kv.first.as<std::string>();
-        KeyReader source(r_, k + "." + s.name + ".");
+        const std::string name = kv.first.as<std::string>();
+        const std::string prefix = k + "." + name + ".";
+        // The type first: the source starts from the preset's settings for it.
+        SourceParams typed;
+        KeyReader first(r_, prefix, base_);
+        keys::visit_source_keys(typed, first);
+        first.read(kv.second);
+        if (!first.was_chosen("type"))
+          r_.fail(prefix + "type", "is missing ('laser' or 'pointcloud')");
+        SourceParams s = base_.source(name, typed.type);
+        KeyReader source(r_, prefix, base_);
         keys::visit_source_keys(s, source);
         source.read(kv.second);
-        if (!source.was_chosen("type")) {
-          r_.fail(source.prefix_ + "type", "is missing ('laser' or 'pointcloud')");
-        }
         field.push_back(std::move(s));
       }
     });
@@ -172,6 +185,7 @@ class KeyReader {
 
   const Reader& r_;
   std::string prefix_;
+  const Preset& base_;
   std::map<std::string, Setter> setters_;
   std::vector<std::string> chosen_;  // choice keys the file set
 };
@@ -223,9 +237,22 @@ class KeyWriter {
   YAML::Emitter& out_;
 };
 
+/// The preset the file names (`preset: NAME`), else `default`.
+const Preset& named_preset(const Reader& r, const YAML::Node& root) {
+  if (!root.IsMap() || !root["preset"]) return preset("default");
+  const std::string name = r.text(root["preset"], "preset");
+  try {
+    return preset(name);
+  } catch (const std::invalid_argument& e) {
+    r.fail("preset", std::string("names ") + e.what());
+  }
+}
+
 LocalizerParams read(const Reader& r, const YAML::Node& root) {
-  LocalizerParams lp;
-  KeyReader reader(r, "");
+  const Preset& base = named_preset(r, root);
+  LocalizerParams lp = base.params;
+  KeyReader reader(r, "", base);
+  reader.known("preset");
   keys::visit_localizer_keys(lp, reader);
   reader.read(root);
   try {

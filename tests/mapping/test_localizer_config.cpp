@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "incline/core/presets.hpp"
 #include "incline/mapping/octree_io.hpp"
 
 namespace incline::mapping {
@@ -169,6 +170,55 @@ TEST(LocalizerConfig, ThePaperExperimentConfigLoads) {
   EXPECT_DOUBLE_EQ(c.source("lidar")->max_perception_distance, 20.0);
   EXPECT_DOUBLE_EQ(c.beam_model.incidence_position_sigma_m, 0.03);
   EXPECT_DOUBLE_EQ(c.beam_model.incidence_tilt_sigma_rad, 0.02);
+}
+
+TEST(LocalizerConfig, DefaultPresetIsTheStructDefaults) {
+  LocalizerParams d = preset("default").params;
+  d.sources = {preset("default").source("l", SourceParams::Type::kLaser)};
+  LocalizerParams plain;
+  SourceParams l;
+  l.name = "l";
+  plain.sources = {l};
+  EXPECT_EQ(localizer_params_yaml(d), localizer_params_yaml(plain));
+  // Naming it in a file changes nothing.
+  const std::string src = "correction_sources:\n  l: {type: laser}\n";
+  EXPECT_EQ(localizer_params_yaml(parse_localizer_params("preset: default\n" + src, "a.yaml")),
+            localizer_params_yaml(parse_localizer_params(src, "b.yaml")));
+}
+
+TEST(LocalizerConfig, APresetSetsTheBaseAndKeysOverrideItInAnyOrder) {
+  // The key comes before `preset` in the file and still wins over it.
+  const LocalizerParams p = parse_localizer_params(
+      "translation_noise: 0.2\npreset: paper\ncorrection_sources:\n"
+      "  scan: {type: laser}\n  cloud: {point_step: 4, type: pointcloud}\n",
+      "cfg.yaml");
+  const Preset& paper = preset("paper");
+  EXPECT_DOUBLE_EQ(p.motion.translation_noise, 0.2);
+  EXPECT_DOUBLE_EQ(p.motion.rotation_noise, paper.params.motion.rotation_noise);
+  EXPECT_DOUBLE_EQ(p.reseed.ess_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(p.reseed_rate_hz, 1.0 / 3.0);
+  // Each source starts from the preset's settings for its type.
+  ASSERT_NE(p.source("scan"), nullptr);
+  ASSERT_NE(p.source("cloud"), nullptr);
+  EXPECT_DOUBLE_EQ(p.source("scan")->distance_perception_error, 0.15);
+  EXPECT_DOUBLE_EQ(p.source("cloud")->distance_perception_error, 0.15);
+  EXPECT_DOUBLE_EQ(p.source("cloud")->max_perception_distance, 10.0);
+  EXPECT_EQ(p.source("cloud")->point_step, 4);  // set in the file
+  EXPECT_EQ(p.source("cloud")->type, SourceParams::Type::kPointCloud);
+  // What it writes reads back the same without the preset.
+  EXPECT_EQ(localizer_params_yaml(parse_localizer_params(localizer_params_yaml(p), "w.yaml")),
+            localizer_params_yaml(p));
+}
+
+TEST(LocalizerConfig, AnUnknownPresetNamesTheKnownOnes) {
+  const std::string src = "correction_sources:\n  l: {type: laser}\n";
+  const std::string e = error_of("preset: fast\n" + src);
+  EXPECT_NE(e.find("cfg.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("'preset'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'fast'"), std::string::npos) << e;
+  EXPECT_NE(e.find("default, paper"), std::string::npos) << e;
+  EXPECT_NE(error_of("preset: [paper]\n" + src).find("'preset' must be a string"),
+            std::string::npos);
 }
 
 TEST(LocalizerConfig, MissingFileIsAnError) {

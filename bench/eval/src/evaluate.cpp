@@ -1,5 +1,7 @@
 #include "incline/eval/evaluate.hpp"
 
+#include "incline/core/presets.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -119,12 +121,8 @@ LocalizerParams localizer_params_for(const Run& run, const std::string& config,
   } else {
     p.init_error_x = p.init_error_y = 0.3;
     p.init_error_yaw = 0.1;
-    for (const SensorSpec& s : run.sensors) {
-      SourceParams src;
-      src.name = s.name;
-      src.type = s.type;
-      p.sources.push_back(src);
-    }
+    for (const SensorSpec& s : run.sensors)
+      p.sources.push_back(preset("default").source(s.name, s.type));
   }
   if (seed) p.seed = *seed;
   return p;

@@ -3,10 +3,14 @@
 /// The localizer's YAML configuration (core is Eigen-only, so the file
 /// format lives here beside the map YAML reader).
 ///
-/// One flat YAML map; every key is optional and defaults to the value in
-/// `incline::LocalizerParams`. Names follow mh_amcl / Nav2 AMCL:
+/// One flat YAML map; every key is optional and defaults to the value of
+/// the preset the file names (`preset: paper`; core/presets.hpp), else to
+/// `incline::LocalizerParams{}` (the `default` preset). A source named with
+/// only its type gets the preset's settings for that type. Names follow
+/// mh_amcl / Nav2 AMCL:
 ///
 /// ```yaml
+/// preset: default            # or paper
 /// seed: 1
 /// backend: embree            # or octomap
 /// max_particles: 200

@@ -1,0 +1,82 @@
+#include "incline/core/presets.hpp"
+
+#include <stdexcept>
+
+namespace incline {
+namespace {
+
+Preset default_preset() {
+  Preset p;
+  p.name = "default";
+  p.summary = "incline's defaults: the values of LocalizerParams{} and SourceParams{}";
+  p.laser.type = SourceParams::Type::kLaser;
+  p.cloud.type = SourceParams::Type::kPointCloud;
+  return p;
+}
+
+/// The paper's simulation settings (its summit config, the 2D + 3D lidar
+/// one; ../shared/reference/mh_amcl_upstream.md section 8) in incline's
+/// model, for A/B runs against MH-AMCL. What upstream does by accident
+/// (the additive weights, init_error squared as a std) is not copied; where
+/// a parameter means something else here, the value is converted.
+Preset paper_preset() {
+  Preset p = default_preset();
+  p.name = "paper";
+  p.summary = "the paper's settings (summit simulation config) in incline's model, for A/B";
+  LocalizerParams& lp = p.params;
+  lp.backend = "embree";  // the exact voxels, castRay's answers
+  lp.init_error_x = 0.1;
+  lp.init_error_y = 0.1;
+  lp.init_error_yaw = 0.02;
+  // Upstream's noise is a fraction (0.1) of each 10 ms step: after 1 m at
+  // 1 m/s, 0.1 / sqrt(100) = 0.01 m; after turning 1 rad at 0.8 rad/s about
+  // 0.009 rad; no heading noise from driving straight.
+  lp.motion.translation_noise = 0.01;
+  lp.motion.rotation_noise = 0.01;
+  lp.motion.heading_noise_per_m = 0.0;
+  // Upstream's reseed jitter: std init_error^2 (0.1^2 m, 0.02^2 rad).
+  lp.reseed.noise_xy_m = 0.01;
+  lp.reseed.noise_yaw_rad = 0.0004;
+  lp.reseed.ess_fraction = 0.0;  // the fixed 3 s period only
+  lp.reseed.percentage_losers = 0.9;
+  lp.reseed.percentage_winners = 0.03;
+  lp.reseed.min_particles = 60;
+  lp.reseed.max_particles = 200;
+  lp.reseed.particles_step = 30;
+  lp.reseed.low_quality_threshold = 0.25;
+  lp.reseed.good_quality_threshold = 0.5;
+  lp.predict_rate_hz = 100.0;
+  lp.correct_rate_hz = 10.0;
+  lp.reseed_rate_hz = 1.0 / 3.0;
+  p.laser.distance_perception_error = 0.15;
+  p.laser.max_perception_distance = 1000.0;  // upstream casts to the scan's range_max
+  p.cloud.distance_perception_error = 0.15;
+  p.cloud.max_perception_distance = 10.0;
+  p.cloud.point_step = 50;
+  return p;
+}
+
+}  // namespace
+
+SourceParams Preset::source(std::string source_name, SourceParams::Type type) const {
+  SourceParams s = type == SourceParams::Type::kLaser ? laser : cloud;
+  s.name = std::move(source_name);
+  s.type = type;
+  return s;
+}
+
+const std::vector<Preset>& presets() {
+  static const std::vector<Preset> all{default_preset(), paper_preset()};
+  return all;
+}
+
+const Preset& preset(std::string_view name) {
+  std::string known;
+  for (const Preset& p : presets()) {
+    if (p.name == name) return p;
+    known += (known.empty() ? "" : ", ") + p.name;
+  }
+  throw std::invalid_argument("unknown preset '" + std::string(name) + "' (known: " + known + ")");
+}
+
+}  // namespace incline
