@@ -12,7 +12,9 @@
 # localizer YAML to every run but the planar ones (default: the built-in
 # defaults); IMU_NOISE=RAD sets the simulated IMU's roll/pitch std (default
 # 0.01); SENSORS="2d,3d" limits the terrain set to those sensor sets (default
-# "2d 3d 2d,3d"); SEED=S (default 1).
+# "2d 3d 2d,3d"); SEED=S (default 1); ROUTES="GLOB..." replaces the five
+# routes (e.g. bench/routes/confirm/*.csv, the same routes driven backwards,
+# never tuned on).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${INCLINE_BUILD_DIR:-build}
@@ -52,7 +54,7 @@ run() {  # name, then evaluate's arguments
     --json "$out/$name.json" --plots "$out/$name" "${extra[@]}" "$@"
 }
 if [[ $sets == terrain ]]; then
-  for route in bench/routes/house_*.csv; do
+  for route in ${ROUTES:-bench/routes/house_*.csv}; do
     r=$(basename "$route" .csv)
     for s in ${SENSORS:-2d 3d 2d,3d}; do
       run "${r}_${s/,/+}_terrain" --route "$route" --sensors "$s" --backend terrain
@@ -60,7 +62,7 @@ if [[ $sets == terrain ]]; then
   done
   exit 0
 fi
-for route in bench/routes/house_*.csv; do
+for route in ${ROUTES:-bench/routes/house_*.csv}; do
   r=$(basename "$route" .csv)
   for s in 2d 3d 2d,3d; do
     [[ $sets == lidar && $s == 2d ]] && continue
@@ -70,7 +72,7 @@ for route in bench/routes/house_*.csv; do
   run "${r}_2d_planar" --route "$route" --sensors 2d --backend embree --config "$out/planar.yaml"
 done
 [[ $sets == lidar ]] && exit 0
-for route in bench/routes/house_*.csv; do
+for route in ${ROUTES:-bench/routes/house_*.csv}; do
   r=$(basename "$route" .csv)
   run "${r}_2d_octomap" --route "$route" --sensors 2d --backend octomap
 done

@@ -66,7 +66,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
 
 /// Runs an evaluation with stage messages and a progress bar on stderr.
 json evaluate_with_progress(const EvalOptions& o) {
-  Progress bar("localizing (" + o.backend + ")", o.quiet);
+  Progress bar(o.backend.empty() ? "localizing" : "localizing (" + o.backend + ")", o.quiet);
   eval::EvaluateCallbacks callbacks;
   callbacks.stage = [](std::string_view stage) { std::cerr << stage << "\n"; };
   callbacks.progress = std::ref(bar);
@@ -181,9 +181,9 @@ void add_eval_options(CLI::App* cmd, EvalOptions& o) {
       ->capture_default_str();
   cmd->add_option("--backend", o.backend,
                   "embree or octomap (the map's voxels), terrain (Embree, ground from the "
-                  "elevation grid), or mesh (the world itself: the oracle)")
-      ->check(CLI::IsMember(eval::evaluate_backends()))
-      ->capture_default_str();
+                  "elevation grid), or mesh (the world itself: the oracle); default: the "
+                  "config's")
+      ->check(CLI::IsMember(eval::evaluate_backends()));
   cmd->add_option("--init-offset", o.init_offset, "DX,DY,DYAW of the initial estimate")
       ->delimiter(',')
       ->expected(3)

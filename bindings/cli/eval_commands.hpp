@@ -14,7 +14,7 @@ struct EvalOptions {
   std::string route{"builtin"};  ///< builtin or a CSV of x,y
   std::string map{"auto"};       ///< auto (built from the world) or a map YAML
   std::string sensors{"2d,3d"};
-  std::string backend{"embree"};
+  std::string backend;  ///< evaluate/demo: empty = the config's
   std::vector<double> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
   std::string config;       ///< localizer YAML; default: built-in defaults
   std::string run;          ///< localize: run folder

@@ -177,6 +177,15 @@ def test_evaluate_with_the_mesh_oracle(yard):
     assert got["translation_mean_m"] < 0.2
 
 
+def test_evaluate_takes_the_configs_backend_unless_told(yard, tmp_path):
+    config = tmp_path / "terrain.yaml"
+    config.write_text("backend: terrain\ncorrection_sources:\n  laser: {type: laser}\n")
+    args = dict(world=yard[0], route=yard[1], sensors="2d", seed=5, map_resolution=0.2,
+                config=config)
+    assert incline.evaluate(**args)["backend"] == "terrain"
+    assert incline.evaluate(**args, backend="embree")["backend"] == "embree"
+
+
 def test_evaluate_errors(yard, tmp_path):
     with pytest.raises(ValueError, match="sensors: unknown sensor 'sonar'"):
         incline.evaluate(world=yard[0], route=yard[1], sensors="sonar")

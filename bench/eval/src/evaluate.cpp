@@ -241,7 +241,8 @@ std::vector<std::string> evaluate_backends() {
 json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outcome* kept) {
   const auto t0 = Clock::now();
   const std::vector<std::string> backends = evaluate_backends();
-  if (std::find(backends.begin(), backends.end(), o.backend) == backends.end()) {
+  if (!o.backend.empty() &&
+      std::find(backends.begin(), backends.end(), o.backend) == backends.end()) {
     std::string known;
     for (const std::string& b : backends) known += (known.empty() ? "" : ", ") + b;
     throw std::invalid_argument("backend: unknown backend '" + o.backend + "' (known: " + known +
@@ -274,8 +275,9 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   params.init_pose =
       Pose3::from_xyz_rpy(start.x() + o.init_offset[0], start.y() + o.init_offset[1], start.z(),
                           r0.roll_rad, r0.pitch_rad, r0.yaw_rad + o.init_offset[2]);
+  const std::string backend = o.backend.empty() ? params.backend : o.backend;
   Outcome r;
-  if (o.backend == "mesh") {
+  if (backend == "mesh") {
     // The oracle: the filter casts against the world's exact geometry, as
     // the simulator does; what is left of the error is the filter's own.
 #ifdef INCLINE_HAVE_EMBREE
@@ -287,13 +289,13 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
     throw std::invalid_argument("backend mesh needs incline built with Embree");
 #endif
   } else {
-    r = localize_and_score(sim.run(), sim, map, params, o.backend, o.settle_s, callbacks.progress);
+    r = localize_and_score(sim.run(), sim, map, params, backend, o.settle_s, callbacks.progress);
   }
   json j{{"world", o.world},
          {"route", o.route},
          {"map", o.map},
          {"sensors", o.sensors},
-         {"backend", o.backend},
+         {"backend", backend},
          {"seed", o.seed},
          {"init_offset", o.init_offset},
          {"config", o.config},

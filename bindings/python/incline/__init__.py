@@ -168,14 +168,15 @@ def localize(map, run, *, config=None, backend=None, out=None, settle=5.0, progr
 
 
 def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1,
-             sensors="2d,3d", backend="embree", init_offset=(0.3 * 0.7071067811865476,
+             sensors="2d,3d", backend=None, init_offset=(0.3 * 0.7071067811865476,
                                                              0.3 * 0.7071067811865476, 0.1),
              config=None, seed=1, speed=1.0, settle=5.0, plots=None, progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
     ``world`` is "builtin" or a mesh file; ``route`` "builtin", a CSV of x,y,
     or an (N, 2) array of waypoints (the first is the start); ``map`` "auto"
-    (built from the world at ``map_resolution``) or a map YAML.
+    (built from the world at ``map_resolution``) or a map YAML; ``backend``
+    None takes the configuration's.
 
     Returns the CLI's JSON as a dict: translation_mean_m, translation_max_m,
     yaw_mean_rad, yaw_max_rad, correct_ms_mean, realtime_factor, ... With
@@ -186,7 +187,7 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     o.map = _os.fspath(map)
     o.map_resolution_m = float(map_resolution)
     o.sensors = sensors
-    o.backend = backend
+    o.backend = backend or ""
     offset = [float(v) for v in init_offset]
     if len(offset) != 3:
         raise ValueError("init_offset: expected (dx, dy, dyaw)")

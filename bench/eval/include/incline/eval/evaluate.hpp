@@ -94,10 +94,11 @@ struct EvaluateOptions {
   std::string map{"auto"};  ///< auto: built from the world; else a map YAML
   double map_resolution_m{0.1};
   std::string sensors{"2d,3d"};
-  /// embree or octomap (casting against the map), or mesh: the oracle that
-  /// casts against the world's exact triangles, as the simulator does, so
-  /// the error left is the filter's own and not the map's.
-  std::string backend{"embree"};
+  /// Empty: the configuration's (LocalizerParams::backend). Else one of
+  /// mapping::map_backends(), or mesh: the oracle that casts against the
+  /// world's exact triangles, as the simulator does, so the error left is
+  /// the filter's own and not the map's.
+  std::string backend;
   /// DX, DY (m), DYAW (rad) of the initial estimate from the true start:
   /// 0.3 m diagonally and 0.1 rad, the paper's offset.
   std::array<double, 3> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
