@@ -1,3 +1,5 @@
+# Since 2026-12-17 these values are the defaults (bench/reports/2026-12-17-defaults);
+# the file stays for the runs of the reports that name it.
 # Localizer settings for the paper experiment on simple_uneven_house with the
 # terrain caster and a 0.05 m map (report bench/reports/2026-12-14-incidence).
 # bench/configs/paper_house_interp.yaml plus the incidence-aware beam model:

@@ -19,3 +19,7 @@ correction_sources:
   lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0}
 tilt_search_step: 0.005
 interpolate_ground: true
+# Pinned to the defaults of the time (they changed on 2026-12-17,
+# bench/reports/2026-12-17-defaults) so the report's runs reproduce:
+incidence_position_sigma: 0.0
+incidence_tilt_sigma: 0.0

@@ -137,7 +137,7 @@ int run_demo(EvalOptions o) {
   const json j = evaluate_with_progress(o);
   write_json(o.json_out, j);
   std::printf("\nincline demo: built-in world, route %s, sensors %s, backend %s, seed %llu\n",
-              o.route.c_str(), o.sensors.c_str(), o.backend.c_str(),
+              o.route.c_str(), o.sensors.c_str(), j["backend"].get<std::string>().c_str(),
               static_cast<unsigned long long>(o.seed));
   std::printf("  start offset          %.2f m, %.2f rad\n",
               std::hypot(o.init_offset[0], o.init_offset[1]), o.init_offset[2]);
@@ -221,17 +221,11 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
 
   CLI::App* demo = app.add_subcommand(
       "demo",
-      "evaluate on the built-in world with 2D + 3D lidar and Embree (the terrain caster unless "
-      "--backend names another), with plots");
+      "evaluate on the built-in world with 2D + 3D lidar and the default configuration (the "
+      "terrain caster unless --backend names another), with plots");
   add_eval_options(demo, o);
   demo->add_option("--plots", o.plots, "output folder (default out/demo)");
-  demo->callback([&o, &exit_code, demo] {
-    // The demo shows the best Embree configuration: the terrain caster
-    // (0.050 m mean error on the built-in world vs 0.079 m for the exact
-    // voxels, and faster; README).
-    if (demo->count("--backend") == 0) o.backend = "terrain";
-    exit_code = run_demo(o);
-  });
+  demo->callback([&o, &exit_code] { exit_code = run_demo(o); });
 }
 
 }  // namespace incline::cli

@@ -8,9 +8,13 @@ namespace {
 Preset default_preset() {
   Preset p;
   p.name = "default";
-  p.summary = "incline's defaults: the values of LocalizerParams{} and SourceParams{}";
+  p.summary = "incline's measured defaults (bench/reports/parameter-defaults.md)";
   p.laser.type = SourceParams::Type::kLaser;
   p.cloud.type = SourceParams::Type::kPointCloud;
+  // A cloud has ~30x a laser's readings: it may count as more, and its far
+  // ground returns (grazing, 2-5 degrees) are cut at 20 m.
+  p.cloud.effective_readings = 300.0;
+  p.cloud.max_perception_distance = 20.0;
   return p;
 }
 
@@ -25,6 +29,11 @@ Preset paper_preset() {
   p.summary = "the paper's settings (summit simulation config) in incline's model, for A/B";
   LocalizerParams& lp = p.params;
   lp.backend = "embree";  // the exact voxels, castRay's answers
+  // None of incline's additions to the beam model and the terrain.
+  lp.terrain.interpolate = false;
+  lp.tilt_search_step_rad = 0.0;
+  lp.beam_model.incidence_position_sigma_m = 0.0;
+  lp.beam_model.incidence_tilt_sigma_rad = 0.0;
   lp.init_error_x = 0.1;
   lp.init_error_y = 0.1;
   lp.init_error_yaw = 0.02;
@@ -48,6 +57,8 @@ Preset paper_preset() {
   lp.predict_rate_hz = 100.0;
   lp.correct_rate_hz = 10.0;
   lp.reseed_rate_hz = 1.0 / 3.0;
+  p.laser.effective_readings = 60.0;  // Nav2 AMCL's max_beams; upstream sums the scores
+  p.cloud.effective_readings = 60.0;
   p.laser.distance_perception_error = 0.15;
   p.laser.max_perception_distance = 1000.0;  // upstream casts to the scan's range_max
   p.cloud.distance_perception_error = 0.15;

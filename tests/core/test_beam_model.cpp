@@ -70,7 +70,10 @@ TEST(BeamLikelihood, GrazingReadingsAreScoredWithTheWidenedSigma) {
   params.incidence_position_sigma_m = 0.02;
   params.incidence_tilt_sigma_rad = 0.005;
   const BeamLikelihood model(params);
-  const BeamLikelihood plain;
+  BeamModelParams off;  // both incidence terms 0
+  off.incidence_position_sigma_m = 0.0;
+  off.incidence_tilt_sigma_rad = 0.0;
+  const BeamLikelihood plain(off);
   const float inv_sigma = 20.0F;  // s = 0.05 m
   const auto at = [](float range, float incidence) {
     RayResult r = hit_at(range);

@@ -229,6 +229,7 @@ TEST(Localizer, LaserAndLidarWithImuConverge) {
 TEST(Localizer, TiltSearchCorrectsABiasedInclination) {
   const auto caster = raycast::make_caster(backends().front(), *world().tree);
   LocalizerParams p = base_params();
+  p.tilt_search_step_rad = 0.0;
   const RunResult plain = drive(*caster, *caster, p, 10.0, true, true, 0.02);
   p.tilt_search_step_rad = 0.01;
   const RunResult searched = drive(*caster, *caster, p, 10.0, true, true, 0.02);

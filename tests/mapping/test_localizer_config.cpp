@@ -32,7 +32,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
       "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n"
-      "interpolate_ground: true\nincidence_position_sigma: 0.01\nincidence_tilt_sigma: 0.002\n" +
+      "interpolate_ground: false\nincidence_position_sigma: 0.01\nincidence_tilt_sigma: 0.002\n" +
           kSources,
       "cfg.yaml");
   EXPECT_EQ(p.reseed.max_particles, 300U);
@@ -48,8 +48,8 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.inclination_window_s, 0.5);
   EXPECT_DOUBLE_EQ(p.tilt_search_step_rad, 0.004);
   EXPECT_TRUE(p.terrain.planar);
-  EXPECT_TRUE(p.terrain.interpolate);
-  EXPECT_FALSE(LocalizerParams{}.terrain.interpolate);
+  EXPECT_FALSE(p.terrain.interpolate);
+  EXPECT_TRUE(LocalizerParams{}.terrain.interpolate);
   EXPECT_DOUBLE_EQ(p.beam_model.incidence_position_sigma_m, 0.01);
   EXPECT_DOUBLE_EQ(p.beam_model.incidence_tilt_sigma_rad, 0.002);
   ASSERT_EQ(p.sources.size(), 2U);

@@ -44,7 +44,9 @@ TEST(Terrain, ZFromAGridWhoseOriginIsNotCentred) {
   }
   const Pose3 p =
       Pose3::from_xyz_rpy(103.0 + 0.05 * 37 + 0.02, -57.0 + 0.05 * 12 + 0.03, 9.0, 0, 0, 0.4);
-  const Pose3 s = settle_on_terrain(p, steps, TerrainParams{}, std::nullopt);
+  TerrainParams nearest;
+  nearest.interpolate = false;
+  const Pose3 s = settle_on_terrain(p, steps, nearest, std::nullopt);
   EXPECT_NEAR(s.z(), 0.01 * 37 + 12.0, 1e-5);
   EXPECT_NEAR(s.x(), p.x(), 1e-12);
   EXPECT_NEAR(s.yaw(), 0.4, 1e-12);
@@ -55,6 +57,8 @@ TEST(Terrain, InterpolatedZFollowsTheSlopeBetweenCells) {
   const mapping::ElevationGrid g = plane(0.2, -0.1, 1.0);
   TerrainParams interpolate;
   interpolate.interpolate = true;
+  TerrainParams nearest;
+  nearest.interpolate = false;
   double worst_nearest = 0.0;
   for (int i = 0; i < 20; ++i) {
     const double x = 104.0 + 0.0137 * i;
@@ -62,8 +66,8 @@ TEST(Terrain, InterpolatedZFollowsTheSlopeBetweenCells) {
     const double want = 0.2 * x - 0.1 * y + 1.0;
     const Pose3 p = Pose3::from_xyz_rpy(x, y, 0, 0, 0, 0.2);
     EXPECT_NEAR(settle_on_terrain(p, g, interpolate, std::nullopt).z(), want, 1e-5);
-    worst_nearest =
-        std::max(worst_nearest, std::abs(settle_on_terrain(p, g, {}, std::nullopt).z() - want));
+    worst_nearest = std::max(worst_nearest,
+                             std::abs(settle_on_terrain(p, g, nearest, std::nullopt).z() - want));
   }
   EXPECT_GT(worst_nearest, 0.004);  // 0.2 x 0.025 m at the most
 }

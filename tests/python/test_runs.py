@@ -141,7 +141,7 @@ def test_localize_matches_the_cli(yard, yard_map, tmp_path):
     by_path = incline.localize(yard_map, tmp_path / "run", out=tmp_path / "out")
     same_results(by_path, cli)
     assert (tmp_path / "out" / "trajectory.tum").exists()
-    assert json.loads((tmp_path / "out" / "summary.json").read_text())["backend"] == "embree"
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["backend"] == "terrain"
     by_object = incline.localize(incline.Map.load(yard_map), incline.Run.read(tmp_path / "run"))
     same_results({k: v for k, v in by_object.items() if k not in ("map", "run")},
                  {k: v for k, v in cli.items() if k not in ("map", "run")})

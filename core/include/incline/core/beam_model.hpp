@@ -16,7 +16,9 @@ namespace incline {
 
 /// One correction source (mh_amcl's `correction_sources` entry). Each field:
 /// its unit and where its default comes from (reasons and measurements:
-/// bench/reports/parameter-defaults.md, by key).
+/// bench/reports/parameter-defaults.md, by key). These are a laser's
+/// defaults; the `default` preset (presets.hpp) gives a point cloud 300
+/// effective readings and 20 m of cast range.
 struct SourceParams {
   enum class Type { kLaser, kPointCloud };
   std::string name;  ///< as named in the inputs
@@ -27,8 +29,8 @@ struct SourceParams {
   double min_perception_distance{0.0};  ///< m, point clouds: nearer points are skipped; upstream
   int point_step{1};                    ///< use every k-th usable reading; upstream
   /// One correction counts as at most this many independent readings, its
-  /// log-likelihood scaled by min(1, this / readings used) (0 = no scaling); Nav2 max_beams
-  double effective_readings{60.0};
+  /// log-likelihood scaled by min(1, this / readings used) (0 = no scaling); measured
+  double effective_readings{100.0};
 };
 
 /// Settings of the per-reading likelihood shared by all sources. A reading of
@@ -38,11 +40,11 @@ struct SourceParams {
 /// (p^2 + (r t sin theta)^2) / cos^2 theta (s = distance_perception_error):
 /// the range error that p of position and t of tilt error cause there.
 struct BeamModelParams {
-  double likelihood_floor{0.05};           ///< f, the uniform term's weight; choice
-  double hit_threshold_sigmas{2.0};        ///< a hit: error below this many sigma (Eq. 9); choice
-  double surface_offset_m{0.0};            ///< m, added to every expected range; measured
-  double incidence_position_sigma_m{0.0};  ///< p (m), 0 with t 0 = the plain sigma; measured
-  double incidence_tilt_sigma_rad{0.0};    ///< t (rad); measured
+  double likelihood_floor{0.05};            ///< f, the uniform term's weight; choice
+  double hit_threshold_sigmas{2.0};         ///< a hit: error below this many sigma (Eq. 9); choice
+  double surface_offset_m{0.0};             ///< m, added to every expected range; measured
+  double incidence_position_sigma_m{0.03};  ///< p (m); p = t = 0: the plain sigma; measured
+  double incidence_tilt_sigma_rad{0.02};    ///< t (rad); measured
 };
 
 /// The usable readings of a scan under `source`: NaN and too-near ranges

@@ -46,10 +46,10 @@ struct LocalizerParams {
   /// s, roll/pitch = mean of the inclination samples this recent (0 = the latest); measured
   double inclination_window_s{0.0};
   /// rad, step of the tilt search (README, "The localizer"; needs inclination; 0 = off); measured
-  double tilt_search_step_rad{0.0};
-  std::string backend{"embree"};  ///< ray caster by name, for whoever builds it; choice
-  int threads{0};                 ///< caster threads, 0 = all cores
-  std::uint64_t seed{1};          ///< of every random stream
+  double tilt_search_step_rad{0.005};
+  std::string backend{"terrain"};  ///< ray caster by name, for whoever builds it; measured
+  int threads{0};                  ///< caster threads, 0 = all cores
+  std::uint64_t seed{1};           ///< of every random stream
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
   /// The source named `name`, or nullptr.

@@ -18,7 +18,7 @@ struct TerrainParams {
   /// z stays the initial pose's, roll = pitch = 0: the paper's planar (Nav2 AMCL) baseline
   bool planar{false};
   /// z from the ground interpolated between cell centres (ElevationMap::surface_at)
-  bool interpolate{false};
+  bool interpolate{true};
 };
 
 /// The roll and pitch (rad) that align a robot heading `yaw_rad` with the
