@@ -37,15 +37,14 @@ Preset paper_preset() {
   lp.init_error_x = 0.1;
   lp.init_error_y = 0.1;
   lp.init_error_yaw = 0.02;
-  // Upstream's noise is a fraction (0.1) of each 10 ms step: after 1 m at
-  // 1 m/s, 0.1 / sqrt(100) = 0.01 m; after turning 1 rad at 0.8 rad/s about
-  // 0.009 rad; no heading noise from driving straight.
-  lp.motion.translation_noise = 0.01;
-  lp.motion.rotation_noise = 0.01;
-  lp.motion.heading_noise_per_m = 0.0;
-  // Upstream's reseed jitter: std init_error^2 (0.1^2 m, 0.02^2 rad).
-  lp.reseed.noise_xy_m = 0.01;
-  lp.reseed.noise_yaw_rad = 0.0004;
+  // The configs' translation_noise and rotation_noise (0.1) under the same
+  // names. Upstream applies them as a fraction of each 10 ms step (about
+  // 0.01 m after 1 m), which is too little to follow the simulator's 5 %
+  // odometry drift: converted so, every route ended 0.5-3.8 m off
+  // (bench/reports/2026-12-17-defaults). The reseed jitter stays incline's
+  // stated one (upstream's init_error^2 is its bug B4).
+  lp.motion.translation_noise = 0.1;
+  lp.motion.rotation_noise = 0.1;
   lp.reseed.ess_fraction = 0.0;  // the fixed 3 s period only
   lp.reseed.percentage_losers = 0.9;
   lp.reseed.percentage_winners = 0.03;
