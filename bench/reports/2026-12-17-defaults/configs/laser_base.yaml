@@ -1,0 +1,5 @@
+init_error_x: 0.3
+init_error_y: 0.3
+init_error_yaw: 0.1
+correction_sources:
+  laser: {type: laser, effective_readings: 100}
