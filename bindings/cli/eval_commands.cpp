@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "incline/core/presets.hpp"
 #include "incline/eval/evaluate.hpp"
 #include "incline/mapping/map_casters.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
@@ -56,6 +57,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.backend = o.backend;
   e.init_offset = {o.init_offset[0], o.init_offset[1], o.init_offset[2]};
   e.config = o.config;
+  e.preset = o.preset;
   e.seed = o.seed;
   e.speed_mps = o.speed_mps;
   e.imu_noise_rad = o.imu_noise_rad;
@@ -95,6 +97,7 @@ int run_localize(const EvalOptions& o) {
   l.map = o.map;
   l.run = o.run;
   l.config = o.config;
+  l.preset = o.preset;
   l.backend = o.run_backend;
   l.out = o.out;
   l.settle_s = o.settle_s;
@@ -173,6 +176,15 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
       ->capture_default_str();
 }
 
+void add_preset_option(CLI::App* cmd, EvalOptions& o) {
+  std::vector<std::string> names;
+  for (const Preset& p : presets()) names.push_back(p.name);
+  cmd->add_option("--preset", o.preset,
+                  "without --config: start from this preset (paper: the paper's settings)")
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+}
+
 void add_eval_options(CLI::App* cmd, EvalOptions& o) {
   add_world_options(cmd, o);
   cmd->add_option("--map", o.map, "auto (built from the world) or a map YAML")
@@ -189,6 +201,7 @@ void add_eval_options(CLI::App* cmd, EvalOptions& o) {
       ->expected(3)
       ->capture_default_str();
   cmd->add_option("--config", o.config, "localizer YAML (default: the built-in defaults)");
+  add_preset_option(cmd, o);
   cmd->add_option("--settle", o.settle_s, "seconds of convergence left out of the error statistics")
       ->capture_default_str();
   cmd->add_option("--json", o.json_out, "write the metrics as JSON to this file");
@@ -207,6 +220,7 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   loc->add_option("--map", o.map, "map YAML")->required();
   loc->add_option("--run", o.run, "run folder")->required();
   loc->add_option("--config", o.config, "localizer YAML (default: built-in defaults)");
+  add_preset_option(loc, o);
   loc->add_option("--backend", o.run_backend, "embree, octomap or terrain (default: the config's)")
       ->check(CLI::IsMember(mapping::map_backends()));
   loc->add_option("--out", o.out, "folder for trajectory.tum, steps.csv, summary.json");

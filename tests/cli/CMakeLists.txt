@@ -157,3 +157,11 @@ incline_cli_error(evaluate_bad_offset "init-offset"
 incline_cli_error(simulate_route_off_world "the route leaves the world"
                   simulate --world ${out}/yard.obj --route ${out}/far_route.csv --out ${out}/far)
 file(WRITE ${out}/far_route.csv "x,y\n-3,-3\n40,-3\n")
+
+# Presets: an unknown one, or one given beside a config file (which names its own).
+file(WRITE ${out}/laser_only.yaml "correction_sources:\n  laser: {type: laser}\n")
+incline_cli_error(unknown_preset "--preset: fast not in"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --preset fast)
+incline_cli_error(preset_and_config "preset: give a preset or a config file"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+                  --preset paper --config ${out}/laser_only.yaml)

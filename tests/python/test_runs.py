@@ -186,6 +186,21 @@ def test_evaluate_takes_the_configs_backend_unless_told(yard, tmp_path):
     assert incline.evaluate(**args, backend="embree")["backend"] == "embree"
 
 
+def test_evaluate_from_a_preset(yard, tmp_path):
+    args = dict(world=yard[0], route=yard[1], sensors="2d", seed=5, map_resolution=0.2)
+    paper = incline.evaluate(**args, preset="paper")
+    assert paper["preset"] == "paper" and paper["backend"] == "embree"  # the preset's backend
+    default = incline.evaluate(**args)
+    assert default["preset"] == "default" and default["backend"] == "terrain"
+    assert paper["translation_mean_m"] != default["translation_mean_m"]
+    with pytest.raises(ValueError, match="unknown preset 'fast'"):
+        incline.evaluate(**args, preset="fast")
+    config = tmp_path / "laser.yaml"
+    config.write_text("correction_sources:\n  laser: {type: laser}\n")
+    with pytest.raises(ValueError, match="not both"):
+        incline.evaluate(**args, preset="paper", config=config)
+
+
 def test_evaluate_errors(yard, tmp_path):
     with pytest.raises(ValueError, match="sensors: unknown sensor 'sonar'"):
         incline.evaluate(world=yard[0], route=yard[1], sensors="sonar")

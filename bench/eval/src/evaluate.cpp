@@ -113,16 +113,41 @@ SimulationParams simulation_params(const std::string& sensors, double speed_mps,
   return p;
 }
 
+namespace {
+
+/// The preset `name`, checked against `config` (a file names its own).
+const Preset& checked_preset(const std::string& name, const std::string& config) {
+  const Preset* base = nullptr;
+  try {
+    base = &preset(name);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("preset: ") + e.what());
+  }
+  if (!config.empty() && base->name != "default") {
+    throw std::invalid_argument(
+        "preset: give a preset or a config file (which may name one, "
+        "'preset: " +
+        base->name + "'), not both");
+  }
+  return *base;
+}
+
+}  // namespace
+
 LocalizerParams localizer_params_for(const Run& run, const std::string& config,
-                                     std::optional<std::uint64_t> seed) {
+                                     std::optional<std::uint64_t> seed,
+                                     const std::string& preset_name) {
+  const Preset* base = &checked_preset(preset_name, config);
   LocalizerParams p;
   if (!config.empty()) {
     p = mapping::load_localizer_params(config);
   } else {
-    p.init_error_x = p.init_error_y = 0.3;
-    p.init_error_yaw = 0.1;
-    for (const SensorSpec& s : run.sensors)
-      p.sources.push_back(preset("default").source(s.name, s.type));
+    p = base->params;
+    if (base->name == "default") {  // cover the evaluation's start offset
+      p.init_error_x = p.init_error_y = 0.3;
+      p.init_error_yaw = 0.1;
+    }
+    for (const SensorSpec& s : run.sensors) p.sources.push_back(base->source(s.name, s.type));
   }
   if (seed) p.seed = *seed;
   return p;
@@ -248,6 +273,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
     throw std::invalid_argument("backend: unknown backend '" + o.backend + "' (known: " + known +
                                 ")");
   }
+  (void)checked_preset(o.preset, o.config);  // before the long work
   const TriangleMesh world = load_world(o.world);
   const Route route =
       o.waypoints.empty() ? load_route(o.route) : route_from_points(o.waypoints, o.route);
@@ -266,7 +292,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   } else {
     map = mapping::load_map(o.map);
   }
-  LocalizerParams params = localizer_params_for(sim.run(), o.config, o.seed);
+  LocalizerParams params = localizer_params_for(sim.run(), o.config, o.seed, o.preset);
   for (double v : o.init_offset) {
     if (!std::isfinite(v)) throw std::invalid_argument("init offset must be finite");
   }
@@ -299,6 +325,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
          {"seed", o.seed},
          {"init_offset", o.init_offset},
          {"config", o.config},
+         {"preset", o.preset},
          {"speed_mps", o.speed_mps},
          {"imu_noise_rad", o.imu_noise_rad},
          {"settle_s", o.settle_s},
@@ -327,7 +354,7 @@ json localize(const LocalizeOptions& o, const std::function<void(double)>& progr
 json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
               const LocalizeOptions& o, const std::function<void(double)>& progress,
               Outcome* kept) {
-  LocalizerParams params = localizer_params_for(run, o.config, std::nullopt);
+  LocalizerParams params = localizer_params_for(run, o.config, std::nullopt, o.preset);
   if (o.config.empty() && !run.ground_truth.empty()) {
     params.init_pose = run.ground_truth.front().pose;  // no config: start at the truth
   }

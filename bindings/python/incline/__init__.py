@@ -170,13 +170,15 @@ def localize(map, run, *, config=None, backend=None, out=None, settle=5.0, progr
 def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1,
              sensors="2d,3d", backend=None, init_offset=(0.3 * 0.7071067811865476,
                                                              0.3 * 0.7071067811865476, 0.1),
-             config=None, seed=1, speed=1.0, settle=5.0, plots=None, progress=None):
+             config=None, preset="default", seed=1, speed=1.0, settle=5.0, plots=None,
+             progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
     ``world`` is "builtin" or a mesh file; ``route`` "builtin", a CSV of x,y,
     or an (N, 2) array of waypoints (the first is the start); ``map`` "auto"
     (built from the world at ``map_resolution``) or a map YAML; ``backend``
-    None takes the configuration's.
+    None takes the configuration's. Without ``config``, the localizer starts
+    from ``preset`` ("default" or "paper", the paper's settings).
 
     Returns the CLI's JSON as a dict: translation_mean_m, translation_max_m,
     yaw_mean_rad, yaw_max_rad, correct_ms_mean, realtime_factor, ... With
@@ -193,6 +195,7 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
         raise ValueError("init_offset: expected (dx, dy, dyaw)")
     o.init_offset = offset
     o.config = _fspath_or_empty(config)
+    o.preset = preset
     o.seed = int(seed)
     o.speed_mps = float(speed)
     o.settle_s = float(settle)

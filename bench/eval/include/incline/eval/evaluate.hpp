@@ -49,11 +49,15 @@ SimulationParams simulation_params(const std::string& sensors, double speed_mps,
                                    double imu_noise_rad = SimulationParams{}.imu_noise_rad);
 
 /// The localizer's configuration for `run`: the YAML file `config` when not
-/// empty, else the defaults with one source per sensor of the run and init
-/// errors (0.3 m, 0.1 rad) that cover the evaluation's initial offset.
-/// `seed`, when given, replaces the file's or the default seed.
+/// empty, else the preset `preset` with one source per sensor of the run
+/// (for `default`, with init errors of 0.3 m and 0.1 rad that cover the
+/// evaluation's initial offset; another preset keeps its own). `seed`, when
+/// given, replaces the file's or the preset's seed. Throws
+/// std::invalid_argument for an unknown preset, or a preset other than
+/// `default` together with a config (the file names its own).
 LocalizerParams localizer_params_for(const Run& run, const std::string& config,
-                                     std::optional<std::uint64_t> seed);
+                                     std::optional<std::uint64_t> seed,
+                                     const std::string& preset = "default");
 
 /// A replay and, when the run has ground truth, its score.
 struct Outcome {
@@ -102,7 +106,8 @@ struct EvaluateOptions {
   /// DX, DY (m), DYAW (rad) of the initial estimate from the true start:
   /// 0.3 m diagonally and 0.1 rad, the paper's offset.
   std::array<double, 3> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
-  std::string config;  ///< localizer YAML; empty: `localizer_params_for` defaults
+  std::string config;             ///< localizer YAML; empty: `localizer_params_for` defaults
+  std::string preset{"default"};  ///< without `config`: the preset to start from
   std::uint64_t seed{1};
   double speed_mps{1.0};
   double imu_noise_rad{SimulationParams{}.imu_noise_rad};  ///< simulated IMU roll/pitch std
@@ -127,11 +132,12 @@ nlohmann::json evaluate(const EvaluateOptions& options, const EvaluateCallbacks&
 
 /// What `incline localize` is asked.
 struct LocalizeOptions {
-  std::string map;      ///< map YAML
-  std::string run;      ///< run folder
-  std::string config;   ///< localizer YAML; empty: defaults, starting at the truth if any
-  std::string backend;  ///< empty: the config's
-  std::string out;      ///< folder for the outputs and summary.json; empty: none
+  std::string map;                ///< map YAML
+  std::string run;                ///< run folder
+  std::string config;             ///< localizer YAML; empty: defaults, starting at the truth if any
+  std::string preset{"default"};  ///< without `config`: the preset to start from
+  std::string backend;            ///< empty: the config's
+  std::string out;                ///< folder for the outputs and summary.json; empty: none
   double settle_s{5.0};
 };
 
