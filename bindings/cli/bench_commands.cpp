@@ -112,7 +112,8 @@ void add_bench_commands(CLI::App& app, BenchCorrectionOptions& o, int& exit_code
       "correction", "time one correction step (cast + score + weight update) per backend");
   corr->add_option("--map", o.map, "map YAML, .ot/.bt OctoMap, or 'builtin'")->required();
   corr->add_option("--particles", o.particles, "particles")->capture_default_str();
-  corr->add_option("--sensor", o.sensor, "beam pattern: vlp16, os1-64, hokuyo-ut")
+  corr->add_option("--sensor", o.sensor,
+                   "beam pattern: vlp16, os1-64, os1-128, helios-32, hokuyo-ut")
       ->capture_default_str();
   corr->add_option("--max-range", o.max_range_m, "max range of the casts, metres")
       ->capture_default_str();

@@ -169,7 +169,10 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
       ->capture_default_str();
   cmd->add_option("--route", o.route, "builtin, or a CSV of x,y waypoints (the first is the start)")
       ->capture_default_str();
-  cmd->add_option("--sensors", o.sensors, "2d, 3d or 2d,3d")->capture_default_str();
+  cmd->add_option("--sensors", o.sensors,
+                  "comma-separated: 2d (or hokuyo-ut), and 3d (a VLP-16) or another 3D lidar: "
+                  "os1-64, os1-128, helios-32")
+      ->capture_default_str();
   cmd->add_option("--seed", o.seed, "seed of every noise")->capture_default_str();
   cmd->add_option("--speed", o.speed_mps, "robot speed, m/s")->capture_default_str();
   cmd->add_option("--imu-noise", o.imu_noise_rad, "std of the simulated IMU's roll and pitch, rad")

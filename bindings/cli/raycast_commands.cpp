@@ -263,7 +263,8 @@ int run_bench(const RaycastOptions& o) {
 
 void add_common(CLI::App* cmd, RaycastOptions& o) {
   cmd->add_option("--map", o.map, "map YAML, .ot/.bt OctoMap, or 'builtin'")->required();
-  cmd->add_option("--sensor", o.sensor, "beam pattern: vlp16, os1-64, hokuyo-ut")
+  cmd->add_option("--sensor", o.sensor,
+                  "beam pattern: vlp16, os1-64, os1-128, helios-32, hokuyo-ut")
       ->capture_default_str();
   cmd->add_option("--particles", o.particles, "sensor poses to cast from")->capture_default_str();
   cmd->add_option("--max-range", o.max_range_m, "max range, metres")->capture_default_str();

@@ -15,6 +15,22 @@ struct Subsampler {
   bool keep() { return (counter++ % step) == 0; }
 };
 
+/// Thins `r` to at most `max_readings` (0 = no limit), evenly spread over the
+/// scan: reading floor(k n / m) for k = 0 .. m - 1, so that a ring-major
+/// cloud keeps every ring and an even share of each ring's azimuths.
+void cap_readings(Readings& r, int max_readings) {
+  const std::size_t n = r.ranges_m.size();
+  if (max_readings <= 0 || n <= static_cast<std::size_t>(max_readings)) return;
+  const auto m = static_cast<std::size_t>(max_readings);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = k * n / m;  // >= k: the copy never overwrites a source still to read
+    r.directions[k] = r.directions[i];
+    r.ranges_m[k] = r.ranges_m[i];
+  }
+  r.directions.resize(m);
+  r.ranges_m.resize(m);
+}
+
 }  // namespace
 
 Readings select_readings(const Scan2D& scan, const SourceParams& source, float& max_range_m) {
@@ -30,6 +46,7 @@ Readings select_readings(const Scan2D& scan, const SourceParams& source, float& 
                                 0.0F);
     out.ranges_m.push_back(r > max_range_m ? kInf : r);
   }
+  cap_readings(out, source.max_readings);
   return out;
 }
 
@@ -47,6 +64,7 @@ Readings select_readings(const PointCloud& cloud, const SourceParams& source, fl
     out.directions.push_back(p / r);
     out.ranges_m.push_back(r > max_range_m ? kInf : r);
   }
+  cap_readings(out, source.max_readings);
   return out;
 }
 

@@ -61,6 +61,16 @@ BeamPattern beam_pattern(std::string_view name) {
   if (name == "os1-64") {
     return make_spinning_lidar("os1-64", 64, -16.6 * kDeg, 16.6 * kDeg, 1024, 120.0F);
   }
+  // Ouster OS1-128: 128 channels over +-22.5 deg, 1024 columns, 200 m.
+  if (name == "os1-128") {
+    return make_spinning_lidar("os1-128", 128, -22.5 * kDeg, 22.5 * kDeg, 1024, 200.0F);
+  }
+  // RoboSense RS-Helios 5515 (the paper's outdoor lidar): 32 channels from
+  // -55 to +15 deg (spaced evenly here; the real ones crowd near the
+  // horizon), 0.2 deg azimuth steps at 10 Hz, 150 m.
+  if (name == "helios-32") {
+    return make_spinning_lidar("helios-32", 32, -55.0 * kDeg, 15.0 * kDeg, 1800, 150.0F);
+  }
   // Hokuyo UTM-30LX: 270 deg, 0.25 deg steps (1081 beams), 30 m.
   if (name == "hokuyo-ut")
     return make_planar_scanner("hokuyo-ut", 1081, -135 * kDeg, 135 * kDeg, 30.0F);
@@ -69,6 +79,8 @@ BeamPattern beam_pattern(std::string_view name) {
   throw std::invalid_argument("unknown sensor '" + std::string(name) + "' (known: " + known + ")");
 }
 
-std::vector<std::string> known_beam_patterns() { return {"vlp16", "os1-64", "hokuyo-ut"}; }
+std::vector<std::string> known_beam_patterns() {
+  return {"vlp16", "os1-64", "os1-128", "helios-32", "hokuyo-ut"};
+}
 
 }  // namespace incline

@@ -15,6 +15,9 @@ Preset default_preset() {
   // ground returns (grazing, 2-5 degrees) are cut at 20 m.
   p.cloud.effective_readings = 300.0;
   p.cloud.max_perception_distance = 20.0;
+  // A VLP-16's scan (28,800 beams) is cast whole; a denser lidar is thinned
+  // evenly to the same cost.
+  p.cloud.max_readings = 30000;
   return p;
 }
 
@@ -63,6 +66,7 @@ Preset paper_preset() {
   p.cloud.distance_perception_error = 0.15;
   p.cloud.max_perception_distance = 10.0;
   p.cloud.point_step = 50;
+  p.cloud.max_readings = 0;  // upstream has no cap
   return p;
 }
 

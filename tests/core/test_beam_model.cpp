@@ -146,5 +146,47 @@ TEST(SelectReadings, CloudDirectionsAndSkips) {
   EXPECT_EQ(r.ranges_m[1], kInf);
 }
 
+// max_readings thins a scan evenly after point_step: exactly the cap, the
+// first reading kept, the kept ones spread over the whole scan in order.
+TEST(SelectReadings, MaxReadingsThinsEvenly) {
+  PointCloud cloud;
+  for (int i = 0; i < 1000; ++i)
+    cloud.points.emplace_back(1.0F + 0.01F * static_cast<float>(i), 0, 0);
+  SourceParams source;
+  source.type = SourceParams::Type::kPointCloud;
+  source.max_perception_distance = 100.0;
+  float max_range = 0;
+  source.max_readings = 300;
+  const Readings r = select_readings(cloud, source, max_range);
+  ASSERT_EQ(r.ranges_m.size(), 300U);
+  ASSERT_EQ(r.directions.size(), 300U);
+  EXPECT_NEAR(r.ranges_m.front(), 1.0F, 1e-6);
+  EXPECT_NEAR(r.ranges_m.back(), 1.0F + 0.01F * 996, 1e-4);  // floor(299 * 1000 / 300)
+  for (std::size_t k = 1; k < r.ranges_m.size(); ++k) {
+    const float gap = r.ranges_m[k] - r.ranges_m[k - 1];
+    EXPECT_TRUE(gap > 0.025F && gap < 0.045F) << k;  // every 3rd or 4th point
+  }
+  // After point_step: 500 usable readings capped to 300.
+  source.point_step = 2;
+  const Readings stepped = select_readings(cloud, source, max_range);
+  ASSERT_EQ(stepped.ranges_m.size(), 300U);
+  EXPECT_NEAR(stepped.ranges_m[1], 1.02F, 1e-6);  // reading 1 of the 500 is point 2
+  // A cap at or above the count, and 0, keep everything.
+  source.point_step = 1;
+  source.max_readings = 1000;
+  EXPECT_EQ(select_readings(cloud, source, max_range).ranges_m.size(), 1000U);
+  source.max_readings = 0;
+  EXPECT_EQ(select_readings(cloud, source, max_range).ranges_m.size(), 1000U);
+  // A laser scan is capped the same way.
+  Scan2D scan;
+  scan.angle_increment_rad = 0.01;
+  scan.ranges_m.assign(1081, 5.0F);
+  SourceParams laser;
+  laser.max_readings = 100;
+  const Readings l = select_readings(scan, laser, max_range);
+  ASSERT_EQ(l.ranges_m.size(), 100U);
+  EXPECT_NEAR(l.directions[1].y(), std::sin(0.10), 1e-5);  // beam floor(1081 / 100) = 10
+}
+
 }  // namespace
 }  // namespace incline

@@ -32,6 +32,8 @@ TEST(BeamPattern, Vlp16HasSixteenRingsOverThirtyDegrees) {
 
 TEST(BeamPattern, Os1AndHokuyoSizes) {
   EXPECT_EQ(beam_pattern("os1-64").directions.size(), 64U * 1024U);
+  EXPECT_EQ(beam_pattern("os1-128").directions.size(), 128U * 1024U);
+  EXPECT_EQ(beam_pattern("os1-128").max_range_m, 200.0F);
   const BeamPattern h = beam_pattern("hokuyo-ut");
   ASSERT_EQ(h.directions.size(), 1081U);
   EXPECT_EQ(h.rings, 1);
@@ -41,6 +43,18 @@ TEST(BeamPattern, Os1AndHokuyoSizes) {
               -135.0 * std::numbers::pi / 180.0, 1e-6);
   EXPECT_NEAR(std::atan2(h.directions.back().y(), h.directions.back().x()),
               135.0 * std::numbers::pi / 180.0, 1e-6);
+}
+
+// The paper's outdoor lidar: 32 rings from 55 deg down to 15 deg up, 150 m.
+TEST(BeamPattern, Helios32ReachesFiftyFiveDegreesDown) {
+  const BeamPattern p = beam_pattern("helios-32");
+  ASSERT_EQ(p.directions.size(), 32U * 1800U);
+  EXPECT_EQ(p.rings, 32);
+  EXPECT_EQ(p.max_range_m, 150.0F);
+  EXPECT_NEAR(std::asin(static_cast<double>(p.directions.front().z())),
+              -55.0 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_NEAR(std::asin(static_cast<double>(p.directions.back().z())),
+              15.0 * std::numbers::pi / 180.0, 1e-6);
 }
 
 TEST(BeamPattern, UnknownSensorNamesTheKnownOnes) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "incline/core/beam_pattern.hpp"
+
 namespace incline {
 namespace {
 
@@ -31,6 +33,16 @@ TEST(Presets, SourceTakesTheTemplateOfItsType) {
   EXPECT_EQ(laser.type, SourceParams::Type::kLaser);
   EXPECT_EQ(laser.point_step, paper.laser.point_step);
   EXPECT_NE(paper.laser.max_perception_distance, paper.cloud.max_perception_distance);
+}
+
+// The default cloud cap keeps a whole VLP-16 scan (what the defaults were
+// measured with) and thins an OS1-64's; a laser is never capped.
+TEST(Presets, TheDefaultCloudCapCastsAVlp16Whole) {
+  const Preset& d = preset("default");
+  EXPECT_GE(d.cloud.max_readings, static_cast<int>(beam_pattern("vlp16").directions.size()));
+  EXPECT_LT(d.cloud.max_readings, static_cast<int>(beam_pattern("os1-64").directions.size()));
+  EXPECT_EQ(d.laser.max_readings, 0);
+  EXPECT_EQ(preset("paper").cloud.max_readings, 0);
 }
 
 TEST(Presets, AnUnknownNameIsAnErrorListingTheKnownOnes) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -61,6 +62,44 @@ TEST(Simulator, LaserReadsTheExactRangeToAPlane) {
     const bool on_edge = std::abs(std::abs(w.y()) - 10.0) < 1e-3 || std::abs(w.x() + 10.0) < 1e-3;
     ASSERT_TRUE(on_floor || on_wall || on_edge) << w.transpose();
   }
+}
+
+// Sensors by beam-pattern name: the cloud has that pattern's beams (an
+// OS1-64 inside four 8 m walls: every one of its 65,536 beams returns);
+// "hokuyo-ut" is the 2D laser; two 3D lidars, a planar pattern as the
+// simulated lidar, or an unknown name are errors naming the known ones.
+TEST(Simulator, LidarPatternByName) {
+  const SimulationParams p = simulation_params("2d,os1-64", 1.0, 3);
+  EXPECT_TRUE(p.laser);
+  EXPECT_TRUE(p.lidar);
+  EXPECT_EQ(p.lidar_pattern, "os1-64");
+  EXPECT_EQ(simulation_params("3d", 1.0, 3).lidar_pattern, "vlp16");
+  EXPECT_THROW(simulation_params("3d,os1-64", 1.0, 3), std::invalid_argument);
+  const SimulationParams h = simulation_params("hokuyo-ut,helios-32", 1.0, 3);
+  EXPECT_TRUE(h.laser);  // the 2D laser by its pattern's name
+  EXPECT_EQ(h.lidar_pattern, "helios-32");
+  EXPECT_THROW(simulation_params("os1-64,vlp16", 1.0, 3), std::invalid_argument);
+  try {
+    simulation_params("hdl-32", 1.0, 3);
+    FAIL() << "an unknown lidar was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("os1-64"), std::string::npos) << e.what();
+  }
+  TriangleMesh world;
+  world.add_box({-10, -10, -0.5F}, {10, 10, 0});  // floor
+  world.add_box({-11, -11, -1}, {-10, 11, 8});    // four walls
+  world.add_box({10, -11, -1}, {11, 11, 8});
+  world.add_box({-11, -11, -1}, {11, -10, 8});
+  world.add_box({-11, 10, -1}, {11, 11, 8});
+  SimulationParams q = noiseless();
+  q.laser = false;
+  q.lidar_pattern = "os1-64";
+  const Simulation sim(world, {{0.5, 0.0}}, {0.0, 0.0, 0.0}, q);
+  ASSERT_EQ(sim.run().sensors.size(), 1U);
+  EXPECT_EQ(sim.run().sensors[0].pattern, "os1-64");
+  EXPECT_EQ(sim.cloud(0).points.size(), 65536U);
+  q.lidar_pattern = "hokuyo-ut";
+  EXPECT_THROW(Simulation(world, {{0.5, 0.0}}, {0.0, 0.0, 0.0}, q), std::invalid_argument);
 }
 
 TEST(Simulator, TruthSitsOnTheRamp) {

@@ -15,7 +15,8 @@ namespace {
 const std::string kSources =
     "correction_sources:\n"
     "  front_laser: {type: laser, distance_perception_error: 0.15}\n"
-    "  pc_0: {type: pointcloud, max_perception_distance: 12.5, point_step: 4}\n";
+    "  pc_0: {type: pointcloud, max_perception_distance: 12.5, point_step: 4, max_readings: "
+    "9000}\n";
 
 /// The message of the ConfigError that parsing `yaml` throws ("" if none).
 std::string error_of(const std::string& yaml) {
@@ -59,6 +60,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_EQ(p.sources[1].type, SourceParams::Type::kPointCloud);
   EXPECT_DOUBLE_EQ(p.sources[1].max_perception_distance, 12.5);
   EXPECT_EQ(p.sources[1].point_step, 4);
+  EXPECT_EQ(p.sources[1].max_readings, 9000);
 }
 
 TEST(LocalizerConfig, WrittenYamlReadsBackTheSame) {
@@ -101,6 +103,8 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
                "unknown key 'correction_sources.l.sigma'");
   expect_error("correction_sources:\n  l: {type: laser, point_step: 0}\n",
                "'correction_sources.l.point_step'");
+  expect_error("correction_sources:\n  l: {type: laser, max_readings: -1}\n",
+               "'correction_sources.l.max_readings'");
   expect_error("correction_sources:\n  l: {type: laser, distance_perception_error: 0}\n",
                "correction_sources.l.distance_perception_error");
   expect_error("correction_sources: [a, b]\n", "'correction_sources' must map");

@@ -1,5 +1,6 @@
 #include "incline/eval/evaluate.hpp"
 
+#include "incline/core/beam_pattern.hpp"
 #include "incline/core/presets.hpp"
 
 #include <algorithm>
@@ -83,6 +84,25 @@ Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& 
   return r;
 }
 
+namespace {
+
+bool is_3d_pattern(const std::string& name) {
+  for (const std::string& n : known_beam_patterns()) {
+    if (n == name) return beam_pattern(n).rings > 1;
+  }
+  return false;
+}
+
+std::string lidar_names() {
+  std::string out;
+  for (const std::string& n : known_beam_patterns()) {
+    if (is_3d_pattern(n)) out += (out.empty() ? "" : ", ") + n;
+  }
+  return out;
+}
+
+}  // namespace
+
 SimulationParams simulation_params(const std::string& sensors, double speed_mps, std::uint64_t seed,
                                    double imu_noise_rad) {
   SimulationParams p;
@@ -101,12 +121,17 @@ SimulationParams simulation_params(const std::string& sensors, double speed_mps,
     const std::size_t comma = rest.find(',');
     const std::string s = rest.substr(0, comma);
     rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
-    if (s == "2d") {
+    if (s == "2d" || s == "hokuyo-ut") {  // the simulator's one planar scanner
       p.laser = true;
     } else if (s == "3d") {
       p.lidar = true;
+    } else if (is_3d_pattern(s)) {
+      if (p.lidar) throw std::invalid_argument("sensors: name one 3D lidar");
+      p.lidar = true;
+      p.lidar_pattern = s;
     } else {
-      throw std::invalid_argument("sensors: unknown sensor '" + s + "' (2d, 3d)");
+      throw std::invalid_argument("sensors: unknown sensor '" + s +
+                                  "' (2d or hokuyo-ut, 3d, or a 3D lidar: " + lidar_names() + ")");
     }
   }
   if (!p.laser && !p.lidar) throw std::invalid_argument("sensors: name 2d, 3d or both");

@@ -96,6 +96,11 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
                        const Eigen::Vector3d& start, const SimulationParams& params)
     : impl_(std::make_unique<Impl>(world)) {
   impl_->params = params;
+  impl_->lidar_pattern = beam_pattern(params.lidar_pattern);
+  if (impl_->lidar_pattern.rings < 2) {
+    throw std::invalid_argument("lidar pattern '" + params.lidar_pattern +
+                                "' is a planar scanner, not a 3D lidar");
+  }
   const SimulationParams& p = params;
   if (route.empty()) throw std::invalid_argument("the route has no waypoints");
   if (!(p.speed_mps > 0.0) || !(p.step_s > 0.0)) {
@@ -120,7 +125,7 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
     SensorSpec s;
     s.name = "lidar";
     s.type = SourceParams::Type::kPointCloud;
-    s.pattern = "vlp16";
+    s.pattern = p.lidar_pattern;
     s.rate_hz = p.lidar_rate_hz;
     s.base_to_sensor = p.lidar_mount;
     run_.sensors.push_back(s);
@@ -219,7 +224,8 @@ PointCloud Simulation::cloud(std::size_t index) const {
   const Pose3& truth = truth_at(r.stamp_s);
   const std::vector<Eigen::Vector3f>& dirs = impl_->lidar_pattern.directions;
   const std::vector<float> ranges =
-      impl_->cast(truth * s.base_to_sensor, dirs, p.lidar_max_range_m);
+      impl_->cast(truth * s.base_to_sensor, dirs,
+                  std::min(p.lidar_max_range_m, impl_->lidar_pattern.max_range_m));
   PointCloud cloud;
   cloud.stamp_s = r.stamp_s;
   cloud.sensor = s.name;

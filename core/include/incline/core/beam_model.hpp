@@ -28,6 +28,9 @@ struct SourceParams {
   double max_perception_distance{30.0};
   double min_perception_distance{0.0};  ///< m, point clouds: nearer points are skipped; upstream
   int point_step{1};                    ///< use every k-th usable reading; upstream
+  /// At most this many readings per scan, evenly spread (after point_step;
+  /// 0 = all): the cast cost of a denser sensor stays a VLP-16's; measured
+  int max_readings{0};
   /// One correction counts as at most this many independent readings, its
   /// log-likelihood scaled by min(1, this / readings used) (0 = no scaling); measured
   double effective_readings{100.0};
@@ -49,8 +52,8 @@ struct BeamModelParams {
 
 /// The usable readings of a scan under `source`: NaN and too-near ranges
 /// dropped, every `point_step`-th kept, ranges above `max_range_m` (and +inf)
-/// turned into +inf ("no return"). `max_range_m` is set to the source's
-/// effective cast range.
+/// turned into +inf ("no return"), then thinned evenly to `max_readings`. `max_range_m` is set to
+/// the source's effective cast range.
 Readings select_readings(const Scan2D& scan, const SourceParams& source, float& max_range_m);
 /// The same for a point cloud: direction p / |p|, range |p|.
 Readings select_readings(const PointCloud& cloud, const SourceParams& source, float& max_range_m);

@@ -22,8 +22,10 @@ struct BeamPattern {
 
 /// The pattern named `name`: "vlp16" (16 rings, -15..+15 deg, 0.2 deg azimuth
 /// step: 28,800 beams), "os1-64" (64 rings over +-16.6 deg, 1024 azimuth
-/// steps: 65,536 beams), "hokuyo-ut" (2D, 1081 beams over 270 deg, i.e. the
-/// UTM-30LX). Throws std::invalid_argument naming the known sensors otherwise.
+/// steps: 65,536 beams), "os1-128" (128 rings over +-22.5 deg, 1024 azimuths,
+/// 200 m: 131,072 beams), "helios-32" (32 rings, -55..+15 deg, 1800
+/// azimuths, 150 m: 57,600 beams), "hokuyo-ut" (2D, 1081 beams over 270 deg,
+/// i.e. the UTM-30LX). Throws std::invalid_argument naming the known sensors otherwise.
 BeamPattern beam_pattern(std::string_view name);
 
 /// The names `beam_pattern` accepts.

@@ -41,7 +41,8 @@ Route load_route(const std::string& route);
 /// Throws std::invalid_argument for fewer than two points.
 Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& name);
 
-/// Simulation parameters for `sensors` ("2d", "3d" or "2d,3d"), `speed_mps`
+/// Simulation parameters for `sensors` ("2d", "3d" or "2d,3d"; "3d" is the
+/// VLP-16, another 3D beam pattern such as "os1-64" replaces it), `speed_mps`
 /// in (0, 5], `seed` and the IMU's roll/pitch noise std in [0, 0.5] rad; the
 /// rest at their defaults. Throws std::invalid_argument naming `sensors`,
 /// `speed` or `imu noise`.

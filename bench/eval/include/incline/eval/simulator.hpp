@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,14 +24,17 @@ struct SimulationParams {
   double max_turn_rate_rad_s{0.8};
   double waypoint_tolerance_m{0.2};
   bool laser{true};  ///< hokuyo-ut (1,081 beams, 270 deg), mounted on the base
-  bool lidar{true};  ///< vlp16 (28,800 beams)
+  bool lidar{true};  ///< a 3D lidar, `lidar_pattern`
+  /// beam_pattern() name of the 3D lidar: "vlp16" (28,800 beams) or another
+  /// 3D pattern such as "os1-64" (65,536 beams)
+  std::string lidar_pattern{"vlp16"};
   double laser_rate_hz{10.0};
   double lidar_rate_hz{10.0};
   double laser_noise_m{0.02};  ///< range std
   double lidar_noise_m{0.03};
   double dropout{0.01};  ///< fraction of readings lost
   float laser_max_range_m{30.0F};
-  float lidar_max_range_m{100.0F};
+  float lidar_max_range_m{100.0F};  ///< capped by the pattern's rated range
   Pose3 laser_mount{Pose3::from_xyz_rpy(0.2, 0.0, 0.35, 0, 0, 0)};
   Pose3 lidar_mount{Pose3::from_xyz_rpy(0.0, 0.0, 0.7, 0, 0, 0)};
   double odometry_rate_hz{50.0};
