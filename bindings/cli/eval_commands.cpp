@@ -61,6 +61,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.seed = o.seed;
   e.speed_mps = o.speed_mps;
   e.imu_noise_rad = o.imu_noise_rad;
+  e.odometry_error = o.odometry_error;
   e.settle_s = o.settle_s;
   e.plots = o.plots;
   return e;
@@ -82,8 +83,9 @@ int run_simulate(const EvalOptions& o) {
   const TriangleMesh world = eval::load_world(o.world);
   const eval::Route route = eval::load_route(o.route);
   std::cerr << "simulating " << o.sensors << " on " << o.world << " ...\n";
-  eval::Simulation sim(world, route.waypoints, route.start,
-                       eval::simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad));
+  eval::Simulation sim(
+      world, route.waypoints, route.start,
+      eval::simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error));
   sim.run().world = o.world;
   std::cerr << "writing " << sim.run().scans.size() << " scans to " << o.out << " ...\n";
   eval::write_run(sim.run(), sim, o.out);
@@ -176,6 +178,10 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
   cmd->add_option("--seed", o.seed, "seed of every noise")->capture_default_str();
   cmd->add_option("--speed", o.speed_mps, "robot speed, m/s")->capture_default_str();
   cmd->add_option("--imu-noise", o.imu_noise_rad, "std of the simulated IMU's roll and pitch, rad")
+      ->capture_default_str();
+  cmd->add_option("--odometry-error", o.odometry_error,
+                  "std of the simulated odometry's distance and turn scale errors (heading drift "
+                  "scales with it: 0.5 deg/m at 0.05)")
       ->capture_default_str();
 }
 

@@ -22,7 +22,8 @@ struct EvalOptions {
   std::string run_backend;        ///< localize: backend; empty = the config's
   std::uint64_t seed{1};
   double speed_mps{1.0};
-  double imu_noise_rad{0.01};  ///< simulated IMU roll/pitch std (SimulationParams)
+  double imu_noise_rad{0.01};   ///< simulated IMU roll/pitch std (SimulationParams)
+  double odometry_error{0.05};  ///< simulated odometry scale error std (simulation_params)
   double settle_s{5.0};
   double map_resolution_m{0.1};  ///< of the map `--map auto` builds  ///< estimates before this are
                                  ///< left out of the error statistics

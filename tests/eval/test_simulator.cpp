@@ -176,6 +176,26 @@ TEST(Simulator, ImuNoiseMatchesItsParameter) {
   EXPECT_THROW(simulation_params("3d", 1.0, 7, std::nan("")), std::invalid_argument);
 }
 
+// evaluate's --odometry-error sets both scale errors and scales the heading
+// drift with them; out of range is an error naming it.
+TEST(Simulator, OdometryErrorOptionScalesTheDrift) {
+  const SimulationParams d = simulation_params("3d", 1.0, 7);
+  const SimulationParams p = simulation_params("3d", 1.0, 7, 0.01, 0.01);
+  EXPECT_DOUBLE_EQ(p.odometry_distance_error, 0.01);
+  EXPECT_DOUBLE_EQ(p.odometry_rotation_error, 0.01);
+  EXPECT_NEAR(p.odometry_heading_drift_rad_per_m, d.odometry_heading_drift_rad_per_m / 5.0, 1e-15);
+  const SimulationParams z = simulation_params("3d", 1.0, 7, 0.01, 0.0);
+  EXPECT_EQ(z.odometry_heading_drift_rad_per_m, 0.0);
+  for (const double bad : {-0.01, 0.6, std::nan("")}) {
+    try {
+      (void)simulation_params("3d", 1.0, 7, 0.01, bad);
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("odometry error"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Simulator, RouteOffTheWorldIsAnError) {
   const TriangleMesh world = testing::small_world();
   EXPECT_THROW(Simulation(world, {{30.0, 0.0}}, {0.0, 0.0, 0.0}), std::invalid_argument);

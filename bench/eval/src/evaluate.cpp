@@ -104,7 +104,7 @@ std::string lidar_names() {
 }  // namespace
 
 SimulationParams simulation_params(const std::string& sensors, double speed_mps, std::uint64_t seed,
-                                   double imu_noise_rad) {
+                                   double imu_noise_rad, double odometry_error) {
   SimulationParams p;
   p.seed = seed;
   p.speed_mps = speed_mps;
@@ -115,6 +115,13 @@ SimulationParams simulation_params(const std::string& sensors, double speed_mps,
     throw std::invalid_argument("imu noise must be in [0, 0.5] rad");
   }
   p.imu_noise_rad = imu_noise_rad;
+  if (!(odometry_error >= 0.0 && odometry_error <= 0.5)) {
+    throw std::invalid_argument("odometry error must be in [0, 0.5]");
+  }
+  const SimulationParams defaults;
+  p.odometry_heading_drift_rad_per_m *= odometry_error / defaults.odometry_distance_error;
+  p.odometry_distance_error = odometry_error;
+  p.odometry_rotation_error = odometry_error;
   p.laser = p.lidar = false;
   std::string rest = sensors;
   while (!rest.empty()) {
@@ -303,8 +310,9 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   const Route route =
       o.waypoints.empty() ? load_route(o.route) : route_from_points(o.waypoints, o.route);
   report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
-  Simulation sim(world, route.waypoints, route.start,
-                 simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad));
+  Simulation sim(
+      world, route.waypoints, route.start,
+      simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error));
   sim.run().world = o.world;
   mapping::Map map;
   if (o.map == "auto") {
@@ -353,6 +361,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
          {"preset", o.preset},
          {"speed_mps", o.speed_mps},
          {"imu_noise_rad", o.imu_noise_rad},
+         {"odometry_error", o.odometry_error},
          {"settle_s", o.settle_s},
          {"replay", replay_json(r.replay)},
          {"total_s", std::chrono::duration<double>(Clock::now() - t0).count()}};

@@ -440,6 +440,7 @@ Do not change a Run from one thread while another writes or replays it.
       .def_readwrite("seed", &eval::EvaluateOptions::seed)
       .def_readwrite("speed_mps", &eval::EvaluateOptions::speed_mps)
       .def_readwrite("imu_noise_rad", &eval::EvaluateOptions::imu_noise_rad)
+      .def_readwrite("odometry_error", &eval::EvaluateOptions::odometry_error)
       .def_readwrite("settle_s", &eval::EvaluateOptions::settle_s)
       .def_readwrite("plots", &eval::EvaluateOptions::plots);
   m.def("_evaluate", &evaluate, py::arg("options"), py::arg("route"), py::arg("progress"));

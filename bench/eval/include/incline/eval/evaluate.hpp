@@ -43,11 +43,15 @@ Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& 
 
 /// Simulation parameters for `sensors` ("2d", "3d" or "2d,3d"; "3d" is the
 /// VLP-16, another 3D beam pattern such as "os1-64" replaces it), `speed_mps`
-/// in (0, 5], `seed` and the IMU's roll/pitch noise std in [0, 0.5] rad; the
-/// rest at their defaults. Throws std::invalid_argument naming `sensors`,
-/// `speed` or `imu noise`.
-SimulationParams simulation_params(const std::string& sensors, double speed_mps, std::uint64_t seed,
-                                   double imu_noise_rad = SimulationParams{}.imu_noise_rad);
+/// in (0, 5], `seed`, the IMU's roll/pitch noise std in [0, 0.5] rad and the
+/// odometry's error in [0, 0.5] (the std of its distance and turn scale
+/// errors; the heading drift scales with it, 0.5 deg/m at 0.05); the rest at
+/// their defaults. Throws std::invalid_argument naming `sensors`, `speed`,
+/// `imu noise` or `odometry error`.
+SimulationParams simulation_params(
+    const std::string& sensors, double speed_mps, std::uint64_t seed,
+    double imu_noise_rad = SimulationParams{}.imu_noise_rad,
+    double odometry_error = SimulationParams{}.odometry_distance_error);
 
 /// The localizer's configuration for `run`: the YAML file `config` when not
 /// empty, else the preset `preset` with one source per sensor of the run
@@ -112,6 +116,8 @@ struct EvaluateOptions {
   std::uint64_t seed{1};
   double speed_mps{1.0};
   double imu_noise_rad{SimulationParams{}.imu_noise_rad};  ///< simulated IMU roll/pitch std
+  /// simulated odometry's scale error std (simulation_params)
+  double odometry_error{SimulationParams{}.odometry_distance_error};
   double settle_s{5.0};
   std::string plots;  ///< folder for the outputs and summary.json; empty: none
 };
