@@ -15,9 +15,9 @@ Preset default_preset() {
   // ground returns (grazing, 2-5 degrees) are cut at 20 m.
   p.cloud.effective_readings = 300.0;
   p.cloud.max_perception_distance = 20.0;
-  // A VLP-16's scan (28,800 beams) is cast whole; a denser lidar is thinned
-  // evenly to the same cost.
-  p.cloud.max_readings = 30000;
+  // Half a VLP-16's scan: as accurate as the whole one on the paper world,
+  // twice as fast; a denser lidar costs the same.
+  p.cloud.max_readings = 15000;
   return p;
 }
 

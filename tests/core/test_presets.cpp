@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "incline/core/beam_model.hpp"
 #include "incline/core/beam_pattern.hpp"
 
 namespace incline {
@@ -35,12 +36,22 @@ TEST(Presets, SourceTakesTheTemplateOfItsType) {
   EXPECT_NE(paper.laser.max_perception_distance, paper.cloud.max_perception_distance);
 }
 
-// The default cloud cap keeps a whole VLP-16 scan (what the defaults were
-// measured with) and thins an OS1-64's; a laser is never capped.
-TEST(Presets, TheDefaultCloudCapCastsAVlp16Whole) {
+// The default preset's cloud source thins a VLP-16 scan to its cap, evenly
+// over all 16 rings (the first reading from the lowest ring, the last from
+// the highest); a laser is never capped, nor is the paper's cloud.
+TEST(Presets, TheDefaultCloudIsThinnedOverEveryRing) {
   const Preset& d = preset("default");
-  EXPECT_GE(d.cloud.max_readings, static_cast<int>(beam_pattern("vlp16").directions.size()));
-  EXPECT_LT(d.cloud.max_readings, static_cast<int>(beam_pattern("os1-64").directions.size()));
+  const BeamPattern vlp = beam_pattern("vlp16");
+  PointCloud cloud;
+  for (const Eigen::Vector3f& dir : vlp.directions) cloud.points.push_back(5.0F * dir);
+  const SourceParams source = d.source("lidar", SourceParams::Type::kPointCloud);
+  ASSERT_GT(source.max_readings, 0);
+  ASSERT_LT(static_cast<std::size_t>(source.max_readings), vlp.directions.size());
+  float max_range = 0.0F;
+  const Readings r = select_readings(cloud, source, max_range);
+  ASSERT_EQ(r.directions.size(), static_cast<std::size_t>(source.max_readings));
+  EXPECT_FLOAT_EQ(r.directions.front().z(), vlp.directions.front().z());
+  EXPECT_FLOAT_EQ(r.directions.back().z(), vlp.directions.back().z());
   EXPECT_EQ(d.laser.max_readings, 0);
   EXPECT_EQ(preset("paper").cloud.max_readings, 0);
 }

@@ -23,7 +23,8 @@ struct SourceParams {
   enum class Type { kLaser, kPointCloud };
   std::string name;  ///< as named in the inputs
   Type type{Type::kLaser};
-  double distance_perception_error{0.05};  ///< m, range std of the Gaussian; upstream
+  /// m, range std of the Gaussian (not widened for the map's voxels: measured); upstream
+  double distance_perception_error{0.05};
   /// m, range of the expected-range casts (a laser: at most its range_max); measured
   double max_perception_distance{30.0};
   double min_perception_distance{0.0};  ///< m, point clouds: nearer points are skipped; upstream
