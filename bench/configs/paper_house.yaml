@@ -10,7 +10,8 @@ init_error_y: 0.3
 init_error_yaw: 0.1
 correction_sources:
   laser: {type: laser, effective_readings: 300}
-  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 30.0}
+  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 30.0,
+         max_readings: 0}  # the whole cloud, as when the report ran (the default caps at 15,000)
 # Pinned to the defaults of the time (they changed on 2026-12-17,
 # bench/reports/2026-12-17-defaults) so the report's runs reproduce:
 tilt_search_step: 0.0

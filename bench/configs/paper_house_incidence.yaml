@@ -1,4 +1,5 @@
-# Since 2026-12-17 these values are the defaults (bench/reports/2026-12-17-defaults);
+# Since 2026-12-17 these values are the defaults (bench/reports/2026-12-17-defaults),
+# but for the cloud cap (max_readings, 15,000 by default, pinned to 0 here);
 # the file stays for the runs of the reports that name it.
 # Localizer settings for the paper experiment on simple_uneven_house with the
 # terrain caster and a 0.05 m map (report bench/reports/2026-12-14-incidence).
@@ -16,7 +17,8 @@ init_error_y: 0.3
 init_error_yaw: 0.1
 correction_sources:
   laser: {type: laser, effective_readings: 100}
-  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0}
+  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0,
+         max_readings: 0}  # the whole cloud, as when the report ran (the default caps at 15,000)
 tilt_search_step: 0.005
 interpolate_ground: true
 incidence_position_sigma: 0.03

@@ -16,7 +16,8 @@ init_error_y: 0.3
 init_error_yaw: 0.1
 correction_sources:
   laser: {type: laser, effective_readings: 100}
-  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0}
+  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0,
+         max_readings: 0}  # the whole cloud, as when the report ran (the default caps at 15,000)
 tilt_search_step: 0.005
 interpolate_ground: true
 # Pinned to the defaults of the time (they changed on 2026-12-17,

@@ -173,6 +173,7 @@ TEST(LocalizerConfig, ThePaperExperimentConfigLoads) {
   EXPECT_DOUBLE_EQ(c.source("laser")->effective_readings, 100.0);
   EXPECT_DOUBLE_EQ(c.source("lidar")->max_perception_distance, 20.0);
   EXPECT_DOUBLE_EQ(c.beam_model.incidence_position_sigma_m, 0.03);
+  EXPECT_EQ(c.source("lidar")->max_readings, 0);  // pinned: the whole cloud, as it ran
   EXPECT_DOUBLE_EQ(c.beam_model.incidence_tilt_sigma_rad, 0.02);
 }
 

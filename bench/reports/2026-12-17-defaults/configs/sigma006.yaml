@@ -14,7 +14,8 @@ init_error_y: 0.3
 init_error_yaw: 0.1
 correction_sources:
   laser: {type: laser, effective_readings: 100, distance_perception_error: 0.06}
-  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0, distance_perception_error: 0.06}
+  lidar: {type: pointcloud, effective_readings: 300, max_perception_distance: 20.0, distance_perception_error: 0.06,
+         max_readings: 0}
 tilt_search_step: 0.005
 interpolate_ground: true
 incidence_position_sigma: 0.03
