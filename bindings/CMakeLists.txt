@@ -6,7 +6,8 @@ if(INCLINE_BUILD_CLI)
     cli/raycast_commands.cpp
     cli/map_commands.cpp
     cli/bench_commands.cpp
-    cli/eval_commands.cpp)
+    cli/eval_commands.cpp
+    cli/world_commands.cpp)
   target_link_libraries(incline PRIVATE
     incline::raycast incline::mapping incline::eval CLI11::CLI11 incline_warnings)
   target_compile_definitions(incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}")

@@ -3,6 +3,7 @@
 incline_add_module(eval
   src/run.cpp
   src/world.cpp
+  src/outdoor_world.cpp
   src/simulator.cpp
   src/replay.cpp
   src/evaluate.cpp

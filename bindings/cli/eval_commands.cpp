@@ -167,7 +167,9 @@ int run_demo(EvalOptions o) {
 }
 
 void add_world_options(CLI::App* cmd, EvalOptions& o) {
-  cmd->add_option("--world", o.world, "builtin, or a mesh (.dae .obj .stl .ply)")
+  cmd->add_option("--world", o.world,
+                  "builtin, outdoor:SIZE:SEED (a generated outdoor world), or a mesh (.dae .obj "
+                  ".stl .ply)")
       ->capture_default_str();
   cmd->add_option("--route", o.route, "builtin, or a CSV of x,y waypoints (the first is the start)")
       ->capture_default_str();

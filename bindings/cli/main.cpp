@@ -9,6 +9,7 @@
 #include "eval_commands.hpp"
 #include "map_commands.hpp"
 #include "raycast_commands.hpp"
+#include "world_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"incline: 6-DoF localization on non-planar terrain, with Embree ray casting"};
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
   incline::cli::add_bench_commands(app, bench, exit_code);
   incline::cli::EvalOptions eval;
   incline::cli::add_eval_commands(app, eval, exit_code);
+  incline::cli::WorldOptions world;
+  incline::cli::add_world_commands(app, world, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

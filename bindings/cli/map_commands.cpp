@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "incline/eval/evaluate.hpp"
+#include "incline/eval/outdoor_world.hpp"
 #include "incline/eval/render.hpp"
 #include "incline/eval/world.hpp"
 #include "incline/mapping/elevation_builder.hpp"
@@ -58,9 +59,10 @@ int run_build(const MapOptions& o) {
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   std::cerr << "[1/3] reading " << o.input << " ...\n";
-  const auto points = o.input == "builtin" ? mapping::sample_triangles(eval::make_builtin_world(),
-                                                                       o.resolution_m / 3.0)
-                                           : mapping::load_points(o.input, o.resolution_m);
+  const bool generated = o.input == "builtin" || eval::parse_outdoor_spec(o.input).has_value();
+  const auto points =
+      generated ? mapping::sample_triangles(eval::load_world(o.input), o.resolution_m / 3.0)
+                : mapping::load_points(o.input, o.resolution_m);
   std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
   std::cerr << "[2/3] voxelising at " << o.resolution_m
             << " m and flood-filling the elevation from the seed ...\n";
@@ -142,7 +144,10 @@ void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
   info->callback([&] { exit_code = run_info(o); });
 
   CLI::App* build = map->add_subcommand("build", "build OctoMap + elevation map from a mesh");
-  build->add_option("--input", o.input, "mesh: .dae .obj .stl .ply")->required();
+  build
+      ->add_option("--input", o.input,
+                   "mesh (.dae .obj .stl .ply), PCD, builtin, or outdoor:SIZE:SEED")
+      ->required();
   build->add_option("--resolution", o.resolution_m, "voxel and cell size, metres")
       ->capture_default_str();
   build->add_option("--seed", o.seed, "where the flood fill starts: X,Y[,Z]")

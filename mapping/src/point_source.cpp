@@ -1,8 +1,10 @@
 #include "incline/mapping/point_source.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
+#include <fstream>
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -132,6 +134,28 @@ std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double s
                     points);
   }
   return points;
+}
+
+void save_mesh_ply(const TriangleMesh& mesh, const fs::path& path) {
+  if (mesh.triangles.empty()) throw MapError(path, "the mesh has no triangle");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw MapError(path, "cannot open for writing");
+  out << "ply\nformat binary_little_endian 1.0\ncomment written by incline\n"
+      << "element vertex " << mesh.vertices.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "element face " << mesh.triangles.size()
+      << "\nproperty list uchar uint vertex_indices\nend_header\n";
+  static_assert(std::endian::native == std::endian::little, "PLY is written little-endian");
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    out.write(reinterpret_cast<const char*>(v.data()), 3 * sizeof(float));
+  }
+  for (const auto& t : mesh.triangles) {
+    const char three = 3;
+    out.write(&three, 1);
+    out.write(reinterpret_cast<const char*>(t.data()), 3 * sizeof(std::uint32_t));
+  }
+  out.flush();
+  if (!out) throw MapError(path, "write failed (disk full?)");
 }
 
 }  // namespace incline::mapping

@@ -165,3 +165,26 @@ incline_cli_error(unknown_preset "--preset: fast not in"
 incline_cli_error(preset_and_config "preset: give a preset or a config file"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
                   --preset paper --config ${out}/laser_only.yaml)
+
+# Generated outdoor worlds: written as PLY, read back as a world and a map input.
+add_test(NAME cli.world_generate
+  COMMAND ${cli} world generate --size-m 80 --seed 3 --out ${out}/outdoor.ply --json ${out}/outdoor.json)
+add_test(NAME cli.map_build_outdoor
+  COMMAND ${cli} map build --input outdoor:60:1 --resolution 0.2 --seed 0,0 --out ${out}/outdoor_map/o.yaml)
+add_test(NAME cli.map_build_outdoor_ply
+  COMMAND ${cli} map build --input ${out}/outdoor.ply --resolution 0.25 --seed 0,0 --out ${out}/outdoor_ply/o.yaml)
+set_tests_properties(cli.map_build_outdoor_ply PROPERTIES DEPENDS cli.world_generate)
+if(Python3_FOUND)
+  add_test(NAME cli.world_generate_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/outdoor.json
+            spec triangles buildings roads trees poles fences walls vehicles)
+  set_tests_properties(cli.world_generate_json_keys PROPERTIES DEPENDS cli.world_generate)
+endif()
+incline_cli_error(world_generate_not_ply "--out must name a .ply file"
+                  world generate --size-m 50 --out ${out}/w.obj)
+incline_cli_error(world_generate_too_big "size must be in \\[20, 2000\\] m"
+                  world generate --size-m 9000 --out ${out}/w.ply)
+incline_cli_error(evaluate_bad_outdoor_spec "world 'outdoor:big:1': bad size"
+                  evaluate --world outdoor:big:1 --json ${out}/x.json)
+incline_cli_error(map_build_bad_outdoor_spec "world 'outdoor:100': no seed"
+                  map build --input outdoor:100 --seed 0,0 --out ${out}/x.yaml)

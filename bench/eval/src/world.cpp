@@ -5,6 +5,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "incline/eval/outdoor_world.hpp"
 #include "incline/mapping/point_source.hpp"
 #include "incline/raycast/octree_boxes.hpp"
 
@@ -123,7 +124,9 @@ std::vector<Eigen::Vector2d> builtin_route() {
 Eigen::Vector3d builtin_route_start() { return {-4.0, -13.0, 1.5707963267948966}; }
 
 TriangleMesh load_world(const std::string& world) {
-  return world == "builtin" ? make_builtin_world() : mapping::load_mesh(world);
+  if (world == "builtin") return make_builtin_world();
+  if (const auto outdoor = parse_outdoor_spec(world)) return OutdoorWorld(*outdoor).mesh();
+  return mapping::load_mesh(world);
 }
 
 std::unique_ptr<octomap::OcTree> make_builtin_octree(double resolution_m) {

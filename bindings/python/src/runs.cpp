@@ -5,6 +5,7 @@
 
 #include "convert.hpp"
 #include "incline/eval/evaluate.hpp"
+#include "incline/eval/outdoor_world.hpp"
 #include "incline/eval/run.hpp"
 #include "incline/eval/simulator.hpp"
 
@@ -216,7 +217,7 @@ RunPtr simulate(const py::object& world_path, const py::object& route, const std
                 std::uint64_t seed, double speed, const py::object& out) {
   const eval::SimulationParams params = eval::simulation_params(sensors, speed, seed);
   const std::string world = path_string(world_path);
-  if (world != "builtin") existing_path(world, "world");
+  if (world != "builtin" && !eval::parse_outdoor_spec(world)) existing_path(world, "world");
   std::string route_file;
   std::vector<Eigen::Vector2d> points;
   if (py::isinstance<py::str>(route) || py::hasattr(route, "__fspath__")) {
@@ -293,7 +294,7 @@ py::object evaluate(eval::EvaluateOptions o, const py::object& route, const py::
     o.waypoints = waypoints_of(route);
     o.route = "<array>";
   }
-  if (o.world != "builtin") existing_path(o.world, "world");
+  if (o.world != "builtin" && !eval::parse_outdoor_spec(o.world)) existing_path(o.world, "world");
   if (o.map != "auto") existing_path(o.map, "map");
   if (!o.config.empty()) existing_path(o.config, "config");
   eval::EvaluateCallbacks callbacks;

@@ -30,6 +30,11 @@ std::vector<Eigen::Vector3f> load_points(const std::filesystem::path& path, doub
 /// missing, unreadable, or holds no triangle.
 TriangleMesh load_mesh(const std::filesystem::path& path);
 
+/// Writes `mesh` as a binary little-endian PLY (vertices, then triangles),
+/// which load_mesh reads back. Throws MapError naming the file when it
+/// cannot be written or the mesh has no triangle.
+void save_mesh_ply(const TriangleMesh& mesh, const std::filesystem::path& path);
+
 /// Points on the triangles of `mesh`, no farther than `spacing_m` apart along
 /// any edge.
 std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double spacing_m);

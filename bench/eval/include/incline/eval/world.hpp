@@ -19,8 +19,10 @@ class OcTree;
 
 namespace incline::eval {
 
-/// "builtin" (`make_builtin_world`) or a mesh file read with Assimp
-/// (mapping::load_mesh). Throws MapError naming a file it cannot read.
+/// "builtin" (`make_builtin_world`), "outdoor:SIZE_M:SEED" (a generated
+/// outdoor world, outdoor_world.hpp) or a mesh file read with Assimp
+/// (mapping::load_mesh). Throws MapError naming a file it cannot read,
+/// std::invalid_argument naming a malformed outdoor spec.
 TriangleMesh load_world(const std::string& world);
 
 /// The built-in world, about 60 x 60 m: rolling terrain with a hill and a
