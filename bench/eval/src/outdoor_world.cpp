@@ -1,6 +1,7 @@
 #include "incline/eval/outdoor_world.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -430,20 +431,16 @@ OutdoorWorld::OutdoorWorld(const OutdoorWorldParams& p) : params_(p) {
     const bool along_x = things.uniform() < 0.5;
     const double x = things.uniform(-t.half + len, t.half - len);
     const double y = things.uniform(-t.half + len, t.half - len);
-    const double ex = along_x ? x + len : x;
-    const double ey = along_x ? y : y + len;
+    // 2.5 m segments from (x, y) along the run; placed only if every end is free.
+    std::vector<std::array<double, 4>> segments;
     for (double s = 0.0; s < len; s += 2.5) {
-      const double ax = along_x ? x + s : x, ay = along_x ? y : y + s;
-      const double bx = along_x ? std::min(x + s + 2.5, ex) : x;
-      const double by = along_x ? y : std::min(y + s + 2.5, ey);
-      if (!free_spot(ax, ay, 1.0) || !free_spot(bx, by, 1.0)) return false;
+      const double e = std::min(s + 2.5, len);
+      segments.push_back(along_x ? std::array{x + s, y, x + e, y} : std::array{x, y + s, x, y + e});
     }
-    for (double s = 0.0; s < len; s += 2.5) {
-      const double ax = along_x ? x + s : x, ay = along_x ? y : y + s;
-      const double bx = along_x ? std::min(x + s + 2.5, ex) : x;
-      const double by = along_x ? y : std::min(y + s + 2.5, ey);
-      segment(ax, ay, bx, by);
+    for (const auto& g : segments) {
+      if (!free_spot(g[0], g[1], 1.0) || !free_spot(g[2], g[3], 1.0)) return false;
     }
+    for (const auto& g : segments) segment(g[0], g[1], g[2], g[3]);
     return true;
   };
   const int fences = static_cast<int>(area_ha * 0.8) + 1;

@@ -30,7 +30,7 @@ struct Simulation::Impl {
 #endif
   SimulationParams params;
   BeamPattern laser_pattern{beam_pattern("hokuyo-ut")};
-  BeamPattern lidar_pattern{beam_pattern("vlp16")};
+  BeamPattern lidar_pattern;  ///< SimulationParams::lidar_pattern, set by the constructor
 
   /// The ground height under (x, y), searched downward from `from_z`.
   [[nodiscard]] std::optional<double> ground(double x, double y, double from_z) const {
