@@ -15,8 +15,8 @@ Preset default_preset() {
   // ground returns (grazing, 2-5 degrees) are cut at 20 m.
   p.cloud.effective_readings = 300.0;
   p.cloud.max_perception_distance = 20.0;
-  // Half a VLP-16's scan: as accurate as the whole one on the paper world,
-  // twice as fast; a denser lidar costs the same.
+  // Half a VLP-16's scan: as accurate as the whole one on the paper world
+  // and the demo, 22 % less time per correction; a denser lidar costs the same.
   p.cloud.max_readings = 15000;
   return p;
 }

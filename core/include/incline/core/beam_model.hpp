@@ -30,7 +30,7 @@ struct SourceParams {
   double min_perception_distance{0.0};  ///< m, point clouds: nearer points are skipped; upstream
   int point_step{1};                    ///< use every k-th usable reading; upstream
   /// At most this many readings per scan, evenly spread (after point_step;
-  /// 0 = all): the cast cost of a denser sensor stays a VLP-16's; measured
+  /// 0 = all): the cost of a correction stays bounded whatever the lidar; measured
   int max_readings{0};
   /// One correction counts as at most this many independent readings, its
   /// log-likelihood scaled by min(1, this / readings used) (0 = no scaling); measured
