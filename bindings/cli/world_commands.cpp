@@ -29,6 +29,10 @@ int run_generate(const WorldOptions& o) {
   std::cerr << "writing " << o.out << " ...\n";
   mapping::save_mesh_ply(world.mesh(), o.out);
   const eval::OutdoorWorld::Counts& c = world.counts();
+  nlohmann::json roads = nlohmann::json::array();
+  for (const eval::OutdoorWorld::RoadLine& r : world.roads()) {
+    roads.push_back({{"along", r.along_x ? "x" : "y"}, {"at_m", r.at}});
+  }
   const nlohmann::json j = {{"size_m", p.size_m},
                             {"seed", p.seed},
                             {"ground_step_m", p.ground_step_m},
@@ -39,6 +43,7 @@ int run_generate(const WorldOptions& o) {
                             {"buildings", c.buildings},
                             {"two_level_buildings", c.two_level_buildings},
                             {"roads", c.roads},
+                            {"road_lines", roads},
                             {"trees", c.trees},
                             {"poles", c.poles},
                             {"fences", c.fences},

@@ -177,7 +177,7 @@ set_tests_properties(cli.map_build_outdoor_ply PROPERTIES DEPENDS cli.world_gene
 if(Python3_FOUND)
   add_test(NAME cli.world_generate_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/outdoor.json
-            spec triangles buildings roads trees poles fences walls vehicles)
+            spec triangles buildings roads road_lines trees poles fences walls vehicles)
   set_tests_properties(cli.world_generate_json_keys PROPERTIES DEPENDS cli.world_generate)
 endif()
 incline_cli_error(world_generate_not_ply "--out must name a .ply file"

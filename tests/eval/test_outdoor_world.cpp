@@ -3,10 +3,12 @@
 
 #include "incline/eval/outdoor_world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -75,6 +77,22 @@ TEST(OutdoorWorld, ALargeWorldHasEveryKindOfObject) {
   EXPECT_GT(c.fences, 5);
   EXPECT_GT(c.walls, 5);
   EXPECT_GT(c.vehicles, 10);
+  // Roads are level across: the ground 2.5 m either side of a centre line
+  // is as high as on it.
+  const std::vector<OutdoorWorld::RoadLine> roads = w.roads();
+  ASSERT_EQ(roads.size(), static_cast<std::size_t>(c.roads));
+  for (const OutdoorWorld::RoadLine& r : roads) {
+    for (double s = -400; s <= 400; s += 37) {
+      const double x = r.along_x ? s : r.at, y = r.along_x ? r.at : s;
+      const double dx = r.along_x ? 0.0 : 2.5, dy = r.along_x ? 2.5 : 0.0;
+      const bool crossing = std::any_of(roads.begin(), roads.end(), [&](const auto& o) {
+        return o.along_x != r.along_x && std::abs(s - o.at) < 8.0;
+      });
+      if (crossing) continue;
+      EXPECT_NEAR(w.ground_z(x - dx, y - dy), w.ground_z(x, y), 1e-9) << r.at << " " << s;
+      EXPECT_NEAR(w.ground_z(x + dx, y + dy), w.ground_z(x, y), 1e-9) << r.at << " " << s;
+    }
+  }
   // The height field alone is 2 x 500^2 triangles; the objects add more.
   EXPECT_GT(w.mesh().triangles.size(), 2U * 500U * 500U);
   for (const Eigen::Vector3f& v : w.mesh().vertices) {

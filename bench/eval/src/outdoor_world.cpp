@@ -299,7 +299,7 @@ OutdoorWorld::OutdoorWorld(const OutdoorWorldParams& p) : params_(p) {
     double relief;
   };
   std::optional<Candidate> gentlest;
-  const int tries = std::max(8, static_cast<int>(area_ha * 6.0));
+  const int tries = std::max(60, static_cast<int>(area_ha * 6.0));
   for (int i = 0; i < tries; ++i) {
     const bool two = layout.uniform() < 0.35;
     const double w = two ? layout.uniform(18.0, 24.0) : layout.uniform(8.0, 16.0);
@@ -307,7 +307,7 @@ OutdoorWorld::OutdoorWorld(const OutdoorWorldParams& p) : params_(p) {
     const double cx = layout.uniform(-t.half + w, t.half - w);
     const double cy = layout.uniform(-t.half + d, t.half - d);
     const Rect r{cx - 0.5 * w, cy - 0.5 * d, cx + 0.5 * w, cy + 0.5 * d};
-    if (near_road(r, 2.0)) continue;
+    if (near_road(r, 14.0)) continue;  // the pad (3 m) and its blend (10 m) stay off the road
     if (std::any_of(footprints.begin(), footprints.end(),
                     [&](const Rect& o) { return r.overlaps(o, 20.0); })) {
       continue;
@@ -489,6 +489,12 @@ OutdoorWorld::OutdoorWorld(OutdoorWorld&&) noexcept = default;
 OutdoorWorld& OutdoorWorld::operator=(OutdoorWorld&&) noexcept = default;
 
 double OutdoorWorld::ground_z(double x, double y) const { return terrain_->ground(x, y); }
+
+std::vector<OutdoorWorld::RoadLine> OutdoorWorld::roads() const {
+  std::vector<RoadLine> out;
+  for (const Terrain::Road& r : terrain_->roads) out.push_back({r.along_x, r.at});
+  return out;
+}
 
 std::optional<OutdoorWorldParams> parse_outdoor_spec(std::string_view spec) {
   constexpr std::string_view kPrefix = "outdoor:";

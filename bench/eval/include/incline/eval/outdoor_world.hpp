@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "incline/core/mesh.hpp"
 
@@ -41,6 +42,13 @@ class OutdoorWorld {
         roads{0};
   };
   [[nodiscard]] const Counts& counts() const { return counts_; }
+  /// A road's centre line: along x at y = `at`, or along y at x = `at`;
+  /// 6 m wide, level across, curbs at its edges.
+  struct RoadLine {
+    bool along_x;
+    double at;
+  };
+  [[nodiscard]] std::vector<RoadLine> roads() const;
 
  private:
   struct Terrain;
