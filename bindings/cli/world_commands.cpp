@@ -1,5 +1,6 @@
 #include "world_commands.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -29,6 +30,10 @@ int run_generate(const WorldOptions& o) {
   std::cerr << "writing " << o.out << " ...\n";
   mapping::save_mesh_ply(world.mesh(), o.out);
   const eval::OutdoorWorld::Counts& c = world.counts();
+  // The spec that makes this world again: the size in its shortest exact form.
+  char size[32];
+  const auto end = std::to_chars(size, size + sizeof size, p.size_m).ptr;
+  const std::string spec = "outdoor:" + std::string(size, end) + ":" + std::to_string(p.seed);
   nlohmann::json roads = nlohmann::json::array();
   for (const eval::OutdoorWorld::RoadLine& r : world.roads()) {
     roads.push_back({{"along", r.along_x ? "x" : "y"}, {"at_m", r.at}});
@@ -36,8 +41,7 @@ int run_generate(const WorldOptions& o) {
   const nlohmann::json j = {{"size_m", p.size_m},
                             {"seed", p.seed},
                             {"ground_step_m", p.ground_step_m},
-                            {"spec", "outdoor:" + std::to_string(static_cast<long long>(p.size_m)) +
-                                         ":" + std::to_string(p.seed)},
+                            {"spec", spec},
                             {"vertices", world.mesh().vertices.size()},
                             {"triangles", world.mesh().triangles.size()},
                             {"buildings", c.buildings},

@@ -168,7 +168,7 @@ incline_cli_error(preset_and_config "preset: give a preset or a config file"
 
 # Generated outdoor worlds: written as PLY, read back as a world and a map input.
 add_test(NAME cli.world_generate
-  COMMAND ${cli} world generate --size-m 80 --seed 3 --out ${out}/outdoor.ply --json ${out}/outdoor.json)
+  COMMAND ${cli} world generate --size-m 80.5 --seed 3 --out ${out}/outdoor.ply --json ${out}/outdoor.json)
 add_test(NAME cli.map_build_outdoor
   COMMAND ${cli} map build --input outdoor:60:1 --resolution 0.2 --seed 0,0 --out ${out}/outdoor_map/o.yaml)
 add_test(NAME cli.map_build_outdoor_ply
@@ -177,7 +177,7 @@ set_tests_properties(cli.map_build_outdoor_ply PROPERTIES DEPENDS cli.world_gene
 if(Python3_FOUND)
   add_test(NAME cli.world_generate_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/outdoor.json
-            spec triangles buildings roads road_lines trees poles fences walls vehicles)
+            spec=outdoor:80.5:3 triangles buildings roads road_lines trees poles fences walls vehicles)
   set_tests_properties(cli.world_generate_json_keys PROPERTIES DEPENDS cli.world_generate)
 endif()
 incline_cli_error(world_generate_not_ply "--out must name a .ply file"
