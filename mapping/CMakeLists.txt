@@ -5,6 +5,7 @@ incline_add_module(mapping
   src/octree_io.cpp
   src/pgm.cpp
   src/map.cpp
+  src/voxelise.cpp
   src/elevation_builder.cpp
   src/map_compare.cpp
   src/point_source.cpp
@@ -14,7 +15,7 @@ incline_add_module(mapping
   src/localizer_config.cpp
   src/map_localizer.cpp)
 target_link_libraries(incline_mapping PUBLIC incline::core incline::raycast incline::octomap
-                      PRIVATE yaml-cpp assimp::assimp ${PCL_LIBRARIES})
+                      PRIVATE yaml-cpp assimp::assimp TBB::tbb ${PCL_LIBRARIES})
 if(INCLINE_WITH_EMBREE)
   target_compile_definitions(incline_mapping PRIVATE INCLINE_HAVE_EMBREE)
 endif()

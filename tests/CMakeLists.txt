@@ -28,17 +28,19 @@ incline_add_test(test_core LINK incline::core SOURCES
 incline_add_test(test_raycast LINK incline::raycast incline::octomap SOURCES
   raycast/test_conformance.cpp raycast/test_voxel_grid.cpp raycast/test_agreement.cpp
   raycast/test_surface.cpp)
-incline_add_test(test_mapping LINK incline::mapping incline::octomap SOURCES
+incline_add_test(test_mapping LINK incline::mapping incline::octomap TBB::tbb SOURCES
   mapping/test_octree_io.cpp mapping/test_map.cpp mapping/test_elevation_builder.cpp
   mapping/test_localizer_config.cpp mapping/test_ground_surface.cpp
-  mapping/test_terrain_on_grid.cpp mapping/test_map_localizer.cpp mapping/test_mesh_io.cpp)
+  mapping/test_terrain_on_grid.cpp mapping/test_map_localizer.cpp mapping/test_mesh_io.cpp
+  mapping/test_voxelise.cpp)
 incline_add_test(test_localizer LINK incline::mapping incline::octomap SOURCES
   mapping/test_localizer.cpp)
 incline_add_test(test_eval_maps LINK incline::eval incline::octomap SOURCES
   eval/test_workload.cpp eval/test_shared_map_agreement.cpp eval/test_render.cpp)
 if(INCLINE_WITH_EMBREE)  # the simulator casts with Embree
   incline_add_test(test_eval LINK incline::eval SOURCES
-    eval/test_run.cpp eval/test_simulator.cpp eval/test_evaluate.cpp eval/test_outdoor_world.cpp)
+    eval/test_run.cpp eval/test_simulator.cpp eval/test_evaluate.cpp eval/test_outdoor_world.cpp
+    eval/test_auto_route.cpp)
 endif()
 
 add_subdirectory(cli)

@@ -58,14 +58,13 @@ int run_build(const MapOptions& o) {
   }
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  std::cerr << "[1/3] reading " << o.input << " ...\n";
+  std::cerr << "[1/4] reading and voxelising " << o.input << " at " << o.resolution_m << " m ...\n";
   const bool generated = o.input == "builtin" || eval::parse_outdoor_spec(o.input).has_value();
-  const auto points =
-      generated ? mapping::sample_triangles(eval::load_world(o.input), o.resolution_m / 3.0)
-                : mapping::load_points(o.input, o.resolution_m);
-  std::cerr << "      " << points.size() << " points (" << elapsed() << " s)\n";
-  std::cerr << "[2/3] voxelising at " << o.resolution_m
-            << " m and flood-filling the elevation from the seed ...\n";
+  mapping::OccupiedVoxels voxels =
+      generated ? mapping::voxelise_triangles(eval::load_world(o.input), o.resolution_m)
+                : mapping::voxelise_file(o.input, o.resolution_m);
+  std::cerr << "      " << voxels.size() << " occupied voxels (" << elapsed() << " s)\n";
+  std::cerr << "[2/4] flood-filling the elevation from the seed ...\n";
   mapping::ElevationBuildParams params;
   params.seed_x_m = o.seed[0];
   params.seed_y_m = o.seed[1];
@@ -73,10 +72,16 @@ int run_build(const MapOptions& o) {
   params.step_m = o.step_m;
   params.clearance_m = o.clearance_m;
   params.robot_height_m = o.robot_height_m;
-  const mapping::Map map = mapping::build_map(points, o.resolution_m, params);
-  std::cerr << "      " << map.octree->size() << " octree nodes, " << map.grid.geometry.width
-            << " x " << map.grid.geometry.height << " cells (" << elapsed() << " s)\n";
-  std::cerr << "[3/3] writing " << o.out << " ...\n";
+  mapping::Map map;
+  map.grid = mapping::build_elevation(voxels, params);
+  map.source.has_elevation = true;
+  std::cerr << "      " << map.grid.geometry.width << " x " << map.grid.geometry.height
+            << " cells (" << elapsed() << " s)\n";
+  std::cerr << "[3/4] building the octree ...\n";
+  map.octree = mapping::octree_from_voxels(voxels);
+  voxels = {};
+  std::cerr << "      " << map.octree->size() << " octree nodes (" << elapsed() << " s)\n";
+  std::cerr << "[4/4] writing " << o.out << " ...\n";
   if (const auto parent = std::filesystem::path(o.out).parent_path(); !parent.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);  // save_map names the file if this failed

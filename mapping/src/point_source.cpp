@@ -23,20 +23,6 @@ namespace fs = std::filesystem;
 
 Eigen::Vector3f to_eigen(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
-/// A barycentric grid over triangle (a, b, c), `n` steps along each edge.
-void sample_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                     double spacing, std::vector<Eigen::Vector3f>& out) {
-  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-  const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-  for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j <= n - i; ++j) {
-      const float u = static_cast<float>(i) / static_cast<float>(n);
-      const float v = static_cast<float>(j) / static_cast<float>(n);
-      out.push_back(a + u * (b - a) + v * (c - a));
-    }
-  }
-}
-
 /// Reads `path` with node transforms applied and faces triangulated; throws
 /// MapError naming the file when Assimp cannot.
 const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
@@ -52,36 +38,35 @@ const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> sample_mesh(const fs::path& path, double spacing_m) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw MapError(path, "file not found");
-  if (!(spacing_m > 0.0)) throw MapError(path, "sampling spacing must be > 0");
-  Assimp::Importer importer;
-  const aiScene* scene = import_scene(importer, path);
-  std::vector<Eigen::Vector3f> points;
+/// Everything `scene` holds: triangles, lines and points as degenerate
+/// triangles (a, b, b) and (a, a, a); or, when no mesh of it has a face,
+/// its vertices as a point cloud in `cloud`.
+void collect_geometry(const aiScene* scene, TriangleMesh& mesh,
+                      std::vector<Eigen::Vector3f>& cloud) {
+  bool faces = false;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    faces = faces || scene->mMeshes[m]->mNumFaces > 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices == 3) {
-        sample_triangle(to_eigen(mesh->mVertices[face.mIndices[0]]),
-                        to_eigen(mesh->mVertices[face.mIndices[1]]),
-                        to_eigen(mesh->mVertices[face.mIndices[2]]), spacing_m, points);
-      } else if (face.mNumIndices == 2) {
-        const Eigen::Vector3f a = to_eigen(mesh->mVertices[face.mIndices[0]]);
-        const Eigen::Vector3f b = to_eigen(mesh->mVertices[face.mIndices[1]]);
-        sample_triangle(a, b, b, spacing_m, points);
-      } else if (face.mNumIndices == 1) {
-        points.push_back(to_eigen(mesh->mVertices[face.mIndices[0]]));
-      }
+    const aiMesh* in = scene->mMeshes[m];
+    if (!faces) {
+      for (unsigned v = 0; v < in->mNumVertices; ++v) cloud.push_back(to_eigen(in->mVertices[v]));
+      continue;
     }
-    if (mesh->mNumFaces == 0) {  // a bare point cloud
-      for (unsigned v = 0; v < mesh->mNumVertices; ++v)
-        points.push_back(to_eigen(mesh->mVertices[v]));
+    const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+    for (unsigned v = 0; v < in->mNumVertices; ++v)
+      mesh.vertices.push_back(to_eigen(in->mVertices[v]));
+    for (unsigned f = 0; f < in->mNumFaces; ++f) {
+      const aiFace& face = in->mFaces[f];
+      if (face.mNumIndices == 0 || face.mNumIndices > 3) continue;
+      const unsigned last = face.mNumIndices - 1;
+      mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[std::min(1U, last)],
+                                  base + face.mIndices[last]);
+    }
+    if (in->mNumFaces == 0) {  // a bare cloud beside meshes: its points as points
+      for (unsigned v = 0; v < in->mNumVertices; ++v)
+        mesh.triangles.emplace_back(base + v, base + v, base + v);
     }
   }
-  if (points.empty()) throw MapError(path, "the file holds no geometry");
-  return points;
 }
 
 TriangleMesh load_mesh(const fs::path& path) {
@@ -106,34 +91,39 @@ TriangleMesh load_mesh(const fs::path& path) {
   return out;
 }
 
-std::vector<Eigen::Vector3f> load_points(const fs::path& path, double resolution_m) {
+OccupiedVoxels voxelise_file(const fs::path& path, double resolution_m) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw MapError(path, "file not found");
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
+    throw MapError(path, "the resolution must be > 0");
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".dae" || ext == ".obj" || ext == ".stl" || ext == ".ply") {
-    return sample_mesh(path, resolution_m / 3.0);
-  }
   if (ext == ".pcd") {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw MapError(path, "file not found");
-    auto points = detail::read_pcd(path);
-    if (std::none_of(points.begin(), points.end(),
-                     [](const Eigen::Vector3f& p) { return p.allFinite(); })) {
+    const auto points = detail::read_pcd(path);
+    try {
+      return voxelise_points(points, resolution_m);
+    } catch (const std::invalid_argument&) {
       throw MapError(path, "the point cloud has no finite points");
     }
-    return points;
   }
-  throw MapError(path, "unsupported input type '" + ext +
-                           "' (point clouds: .pcd; meshes or clouds: .dae .obj .stl .ply)");
-}
-
-std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double spacing_m) {
-  std::vector<Eigen::Vector3f> points;
-  for (const auto& t : mesh.triangles) {
-    sample_triangle(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], spacing_m,
-                    points);
+  if (ext != ".dae" && ext != ".obj" && ext != ".stl" && ext != ".ply") {
+    throw MapError(path, "unsupported input type '" + ext +
+                             "' (point clouds: .pcd; meshes or clouds: .dae .obj .stl .ply)");
   }
-  return points;
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3f> cloud;
+  {
+    Assimp::Importer importer;
+    collect_geometry(import_scene(importer, path), mesh, cloud);
+  }
+  try {
+    if (!cloud.empty()) return voxelise_points(cloud, resolution_m);
+    if (!mesh.triangles.empty()) return voxelise_triangles(mesh, resolution_m);
+  } catch (const std::invalid_argument& e) {
+    throw MapError(path, std::string("cannot voxelise: ") + e.what());
+  }
+  throw MapError(path, "the file holds no geometry");
 }
 
 void save_mesh_ply(const TriangleMesh& mesh, const fs::path& path) {

@@ -197,16 +197,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(SurfaceHeights, PlaceTheGroundInsideItsTopVoxel) {
+TEST(VoxelTops, PlaceTheGroundInsideItsTopVoxel) {
   // A floor sampled at z = 0.03: voxel top is 0.1, the surface 0.03.
   std::vector<Eigen::Vector3f> points;
   for (float x = -1.0F; x < 1.0F; x += 0.03F) {
     for (float y = -1.0F; y < 1.0F; y += 0.03F) points.emplace_back(x, y, 0.03F);
   }
   const auto tree = octree_from_points(points, 0.1);
-  const SurfaceHeights surface(points, *tree);
   const ElevationGrid coarse = build_elevation(*tree, {});
-  const ElevationGrid fine = build_elevation(*tree, {}, &surface);
+  const ElevationGrid fine = build_elevation(voxelise_points(points, 0.1), {});
   EXPECT_NEAR(coarse.ground_at(0.25, 0.25).z_m, 0.1, 1e-6);
   EXPECT_NEAR(fine.ground_at(0.25, 0.25).z_m, 0.03, 1e-6);
 }
@@ -221,25 +220,28 @@ TEST(MeshSampling, ObjFloorAndBlockBecomeAMap) {
          "v 1 1 1\nv 2 1 1\nv 2 2 1\nv 1 2 1\n"
          "f 1 2 3 4\n"
          "f 5 6 10 9\nf 6 7 11 10\nf 7 8 12 11\nf 8 5 9 12\nf 9 10 11 12\n";
-  const auto points = load_points(dir / "world.obj", 0.1);
-  EXPECT_GT(points.size(), 4000U);
-  for (const auto& p : points) {
-    ASSERT_GE(p.z(), -1e-4F);
-    ASSERT_LE(p.z(), 1.0F + 1e-4F);
+  const OccupiedVoxels voxels = voxelise_file(dir / "world.obj", 0.1);
+  // A point on a voxel boundary is in the voxel above it, so the closed
+  // 4 m floor covers 41 x 41 columns and the 1 m cube's faces the shell of
+  // 11 x 11 x 11 voxels: its top 11 x 11 one layer up (z = 1 is that
+  // layer's floor), its sides 40 columns round in the 9 layers between the
+  // floor's and the top's.
+  EXPECT_EQ(voxels.size(), 41U * 41U + 11U * 11U + 40U * 9U);
+  for (const float top : voxels.top_z_m) {
+    ASSERT_GE(top, -1e-4F);
+    ASSERT_LE(top, 1.0F + 1e-4F);
   }
-  const auto tree = octree_from_points(points, 0.1);
-  const SurfaceHeights surface(points, *tree);
   ElevationBuildParams params;
   params.seed_x_m = -1.0;
   params.seed_y_m = -1.0;
-  const ElevationGrid g = build_elevation(*tree, params, &surface);
+  const ElevationGrid g = build_elevation(voxels, params);
   EXPECT_EQ(g.ground_at(-1.0, 0.5).status, GroundStatus::kTraversable);
   EXPECT_NEAR(g.ground_at(-1.0, 0.5).z_m, 0.0, 1e-4);
   EXPECT_EQ(g.ground_at(1.05, 1.5).status, GroundStatus::kNotTraversable);  // the cube's side
-  EXPECT_THROW((void)load_points(dir / "absent.obj", 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(dir / "absent.obj", 0.1), MapError);
   std::ofstream(dir / "junk.stl") << "this is not a mesh";
-  EXPECT_THROW((void)load_points(dir / "junk.stl", 0.1), MapError);
-  EXPECT_THROW((void)load_points(dir / "cloud.xyz", 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(dir / "junk.stl", 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(dir / "cloud.xyz", 0.1), MapError);
   fs::remove_all(dir);
 }
 
@@ -260,30 +262,28 @@ TEST(PointClouds, PcdLoadsAndBadCloudsAreErrors) {
     for (int j = 0; j < 20; ++j, ++n)
       floor += std::to_string(0.1 * i + 0.05) + " " + std::to_string(0.1 * j + 0.05) + " 0.02\n";
   }
-  const auto points = load_points(pcd("floor.pcd", floor, n), 0.1);
-  ASSERT_EQ(points.size(), 400U);
-  const auto tree = octree_from_points(points, 0.1);
-  const SurfaceHeights surface(points, *tree);
+  const OccupiedVoxels voxels = voxelise_file(pcd("floor.pcd", floor, n), 0.1);
+  ASSERT_EQ(voxels.size(), 400U);  // one point per voxel
   ElevationBuildParams params;
   params.seed_x_m = 1.0;
   params.seed_y_m = 1.0;
-  const ElevationGrid g = build_elevation(*tree, params, &surface);
+  const ElevationGrid g = build_elevation(voxels, params);
   EXPECT_NEAR(g.ground_at(0.55, 1.85).z_m, 0.02, 1e-5);
   EXPECT_EQ(g.ground_at(0.55, 1.85).status, GroundStatus::kTraversable);
   try {
-    (void)load_points(pcd("nan.pcd", "nan nan nan\nnan nan nan\n", 2), 0.1);
+    (void)voxelise_file(pcd("nan.pcd", "nan nan nan\nnan nan nan\n", 2), 0.1);
     ADD_FAILURE() << "expected an error";
   } catch (const MapError& e) {
     EXPECT_NE(std::string(e.what()).find("no finite points"), std::string::npos);
   }
-  EXPECT_THROW((void)load_points(pcd("short.pcd", "1 2 3\n", 5), 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(pcd("short.pcd", "1 2 3\n", 5), 0.1), MapError);
   std::ofstream(dir / "cut.pcd")
       << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
          "WIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\nabcdefgh";
-  EXPECT_THROW((void)load_points(dir / "cut.pcd", 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(dir / "cut.pcd", 0.1), MapError);
   std::ofstream(dir / "junk.pcd") << "hello";  // PCL's own reader crashes on this one
-  EXPECT_THROW((void)load_points(dir / "junk.pcd", 0.1), MapError);
-  EXPECT_THROW((void)load_points(dir / "absent.pcd", 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(dir / "junk.pcd", 0.1), MapError);
+  EXPECT_THROW((void)voxelise_file(dir / "absent.pcd", 0.1), MapError);
   fs::remove_all(dir);
 }
 
@@ -297,10 +297,7 @@ TEST(PaperWorld, BuildsCloseToThePapersMap) {
   const fs::path dae = fs::path(INCLINE_SHARED_DATA_DIR) / "worlds/simple_uneven_house.dae";
   const fs::path yaml = fs::path(INCLINE_SHARED_DATA_DIR) / "maps/simple_uneven_house.yaml";
   if (!fs::exists(dae) || !fs::exists(yaml)) GTEST_SKIP() << "shared data absent: " << dae;
-  const auto points = load_points(dae, 0.1);
-  const auto tree = octree_from_points(points, 0.1);
-  const SurfaceHeights surface(points, *tree);
-  const ElevationGrid built = build_elevation(*tree, {}, &surface);
+  const ElevationGrid built = build_elevation(voxelise_file(dae, 0.1), {});
   MapLoadOptions no_octomap;
   no_octomap.octomap = false;
   const ElevationGrid reference = load_map(yaml, no_octomap).grid;

@@ -41,6 +41,7 @@ MapPtr build(const py::object& source, double resolution, const py::object& seed
     bad_argument("robot_height", "must be above clearance");
   }
   std::vector<Eigen::Vector3f> points;
+  mapping::OccupiedVoxels voxels;
   std::string file;
   if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
     file = path_string(source);
@@ -51,11 +52,13 @@ MapPtr build(const py::object& source, double resolution, const py::object& seed
   auto handle = std::make_shared<MapHandle>();
   py::gil_scoped_release release;
   if (file == "builtin") {
-    points = mapping::sample_triangles(eval::make_builtin_world(), resolution / 3.0);
+    voxels = mapping::voxelise_triangles(eval::make_builtin_world(), resolution);
   } else if (!file.empty()) {
-    points = mapping::load_points(file, resolution);
+    voxels = mapping::voxelise_file(file, resolution);
+  } else {
+    voxels = mapping::voxelise_points(points, resolution);
   }
-  handle->map = mapping::build_map(points, resolution, params);
+  handle->map = mapping::build_map(std::move(voxels), params);
   return handle;
 }
 

@@ -7,12 +7,12 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <unordered_map>
 
 #include <Eigen/Core>
 
 #include "incline/core/mesh.hpp"
 #include "incline/mapping/map.hpp"
+#include "incline/mapping/voxelise.hpp"
 
 namespace octomap {
 class OcTree;
@@ -47,22 +47,8 @@ struct ElevationBuildParams {
   bool mark_drop_offs{true};
 };
 
-/// The highest point that fell in each voxel: places the ground inside its
-/// top voxel instead of at the voxel's top face (half a voxel too high on
-/// average).
-class SurfaceHeights {
- public:
-  /// Keys `points` as `tree` would (its resolution).
-  SurfaceHeights(std::span<const Eigen::Vector3f> points, const octomap::OcTree& tree);
-  /// The highest point in voxel (kx, ky, kz), or nothing.
-  [[nodiscard]] std::optional<double> top(unsigned kx, unsigned ky, unsigned kz) const;
-
- private:
-  std::unordered_map<std::uint64_t, float> max_z_;
-};
-
-/// Flood-fills the ground of `tree` from the seed. Grid cells are the tree's
-/// voxel columns over the bounding box of its occupied voxels. A neighbour
+/// Flood-fills the ground of `voxels` from the seed. Grid cells are the
+/// voxel columns over the bounding box of the occupied voxels. A neighbour
 /// cell is accepted when it has a ground surface (the top of an occupied
 /// voxel with free space above) within `step_m` of the current cell's; it is
 /// an obstacle (occupied, with the elevation of its ground, and the fill goes
@@ -72,22 +58,26 @@ class SurfaceHeights {
 /// Obstacles never change elevation. Cells the fill does
 /// not reach are unknown (NaN elevation, occupancy kUnknown). Throws
 /// std::invalid_argument naming the seed when it is off the map, has no
-/// ground, or stands inside an obstacle.
-/// With `surface`, a ground voxel's height is the highest point in it
-/// rather than its top face.
-ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params,
-                              const SurfaceHeights* surface = nullptr);
+/// ground, or stands inside an obstacle. A ground voxel's height is the
+/// highest point in it (`OccupiedVoxels::top_z_m`), or its top face where
+/// that is unknown. Memory: the grid and one index per cell, beside `voxels`.
+ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuildParams& params);
 
-/// A whole map from a point set, as `incline map build` makes it: the points
-/// voxelised at `resolution_m`, then the elevation flood-filled with
-/// `params`, each ground voxel at the highest point in it. Throws what
-/// `octree_from_points` and `build_elevation` throw.
+/// The same over the occupied voxels of `tree`, the ground at voxel tops.
+ElevationGrid build_elevation(const octomap::OcTree& tree, const ElevationBuildParams& params);
+
+/// A whole map, as `incline map build` makes it: the elevation flood-filled
+/// over `voxels` with `params`, and the OcTree of the same voxels. Throws
+/// what `build_elevation` and `octree_from_voxels` throw.
+Map build_map(OccupiedVoxels voxels, const ElevationBuildParams& params);
+
+/// The same from a point set voxelised at `resolution_m` (voxelise_points).
 Map build_map(std::span<const Eigen::Vector3f> points, double resolution_m,
               const ElevationBuildParams& params);
 
 /// Builds a map (OctoMap + elevation grid) from `mesh` as `incline map build`
-/// does: triangles sampled at a third of `resolution_m`, voxelised, the
-/// elevation flood-filled from (seed_x, seed_y). Throws MapError /
+/// does: triangles voxelised exactly at `resolution_m` (voxelise_triangles),
+/// the elevation flood-filled from (seed_x, seed_y). Throws
 /// std::invalid_argument as those steps do.
 Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double seed_x_m,
                         double seed_y_m);

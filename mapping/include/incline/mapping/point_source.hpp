@@ -1,8 +1,7 @@
 #pragma once
 /// \file
-/// Points from the files users have: point clouds (PCD via PCL) and triangle
-/// meshes (DAE, OBJ, STL, PLY via Assimp) sampled densely enough to mark every
-/// voxel their surface crosses.
+/// What users have, read: point clouds (PCD via PCL) and triangle meshes
+/// (DAE, OBJ, STL, PLY via Assimp), voxelised or as triangles.
 
 #include <filesystem>
 #include <vector>
@@ -10,20 +9,18 @@
 #include <Eigen/Core>
 
 #include "incline/core/mesh.hpp"
+#include "incline/mapping/voxelise.hpp"
 
 namespace incline::mapping {
 
-/// Points on the surface of the mesh in `path`, no farther than `spacing_m`
-/// apart along any triangle edge (node transforms applied; COLLADA files keep
-/// their Z-up axes). Point and line primitives are kept as they are. Throws
-/// MapError naming the file when Assimp cannot read it or it has no geometry.
-std::vector<Eigen::Vector3f> sample_mesh(const std::filesystem::path& path, double spacing_m);
-
-/// The points to voxelise at `resolution_m` from `path`: a PCD point cloud
-/// (via PCL) as it is, a mesh (or a PLY point cloud) through Assimp, meshes
-/// sampled at a third of the resolution. Throws MapError naming the file for
-/// an unsupported type, a file it cannot read, or a cloud with no finite point.
-std::vector<Eigen::Vector3f> load_points(const std::filesystem::path& path, double resolution_m);
+/// The occupied voxels at `resolution_m` of what `path` holds: a mesh (DAE,
+/// OBJ, STL, PLY via Assimp; node transforms applied, COLLADA's Z up kept)
+/// voxelised exactly, its lines and points included (voxelise_triangles);
+/// a point cloud (PCD via PCL, or a PLY without faces) point by point
+/// (voxelise_points). No points are sampled: memory follows the voxels.
+/// Throws MapError naming the file for an unsupported type, a file it cannot
+/// read, or one with no usable geometry (no finite point).
+OccupiedVoxels voxelise_file(const std::filesystem::path& path, double resolution_m);
 
 /// The triangles of the mesh in `path` (DAE, OBJ, STL, PLY; node transforms
 /// applied, COLLADA's Z up kept). Throws MapError naming the file when it is
@@ -34,9 +31,5 @@ TriangleMesh load_mesh(const std::filesystem::path& path);
 /// which load_mesh reads back. Throws MapError naming the file when it
 /// cannot be written or the mesh has no triangle.
 void save_mesh_ply(const TriangleMesh& mesh, const std::filesystem::path& path);
-
-/// Points on the triangles of `mesh`, no farther than `spacing_m` apart along
-/// any edge.
-std::vector<Eigen::Vector3f> sample_triangles(const TriangleMesh& mesh, double spacing_m);
 
 }  // namespace incline::mapping

@@ -1,0 +1,82 @@
+#pragma once
+/// \file
+/// Voxelising what users have into the occupied voxels of a map, without
+/// materialising points: triangles are rasterised exactly (every voxel a
+/// triangle touches, none it does not), point clouds keyed point by point.
+/// The result is a sorted list of voxels, column by column, from which the
+/// OcTree and the elevation grid are both built (elevation_builder.hpp).
+/// Memory is 12 bytes per occupied voxel, whatever the number of points or
+/// the size of the triangles.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "incline/core/mesh.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace incline::mapping {
+
+/// The occupied voxels of a map at one resolution, keyed as OctoMap keys
+/// them (`OcTree::coordToKey`), sorted by column: y key, then x key, then z
+/// key, so each (x, y) column's voxels are contiguous and ascending. With
+/// each voxel, the highest input point that fell in it (NaN when unknown,
+/// e.g. voxels read back from an OcTree).
+struct OccupiedVoxels {
+  double resolution_m{0.1};
+  std::vector<std::uint64_t> keys;  ///< pack(kx, ky, kz), ascending
+  std::vector<float> top_z_m;       ///< m, same order as `keys`
+
+  [[nodiscard]] std::size_t size() const { return keys.size(); }
+  [[nodiscard]] bool empty() const { return keys.empty(); }
+
+  /// y key in bits 32-47, x key in 16-31, z key in 0-15: sorting the packed
+  /// keys sorts by column, then height.
+  [[nodiscard]] static constexpr std::uint64_t pack(unsigned kx, unsigned ky, unsigned kz) {
+    return (static_cast<std::uint64_t>(ky) << 32U) | (static_cast<std::uint64_t>(kx) << 16U) |
+           static_cast<std::uint64_t>(kz);
+  }
+  [[nodiscard]] static constexpr unsigned kx(std::uint64_t key) {
+    return static_cast<unsigned>((key >> 16U) & 0xFFFFU);
+  }
+  [[nodiscard]] static constexpr unsigned ky(std::uint64_t key) {
+    return static_cast<unsigned>((key >> 32U) & 0xFFFFU);
+  }
+  [[nodiscard]] static constexpr unsigned kz(std::uint64_t key) {
+    return static_cast<unsigned>(key & 0xFFFFU);
+  }
+};
+
+/// Every voxel at `resolution_m` that a triangle of `mesh` touches: the
+/// triangle is clipped to each voxel column it crosses, and the column's
+/// voxels from the lowest to the highest point of the clipped piece are
+/// occupied. A point on a voxel boundary belongs to the voxel above it, as
+/// OctoMap's keys floor. Degenerate triangles (a segment, a point) mark
+/// what they touch too. Triangles with a non-finite vertex or outside the
+/// addressable range (+-32768 voxels) are skipped. Runs in parallel over
+/// bands of rows; the result does not depend on the number of threads.
+/// Throws std::invalid_argument when the resolution is not > 0 or no
+/// triangle is usable.
+[[nodiscard]] OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m);
+
+/// Every voxel at `resolution_m` holding a finite point of `points` (others
+/// skipped), with the highest point in it. Throws std::invalid_argument when
+/// the resolution is not > 0 or no point is usable.
+[[nodiscard]] OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points,
+                                             double resolution_m);
+
+/// The occupied voxels of `tree` at its finest resolution (coarse leaves
+/// expanded), with unknown tops.
+[[nodiscard]] OccupiedVoxels voxels_of(const octomap::OcTree& tree);
+
+/// An OcTree with exactly `voxels` occupied (maximum likelihood, pruned).
+/// Throws std::invalid_argument when there is no voxel.
+[[nodiscard]] std::unique_ptr<octomap::OcTree> octree_from_voxels(const OccupiedVoxels& voxels);
+
+}  // namespace incline::mapping

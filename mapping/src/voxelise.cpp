@@ -1,0 +1,308 @@
+#include "incline/mapping/voxelise.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <octomap/OcTree.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "occupied_leaves.hpp"
+
+namespace incline::mapping {
+namespace {
+
+constexpr double kHalfRange = 32768.0;  // OctoMap's tree_max_val at depth 16
+constexpr int kBandRows = 32;           // voxel rows per parallel work item
+
+/// One voxel and the highest point seen in it, before duplicates are merged.
+struct Entry {
+  std::uint64_t key;
+  float top_z;
+};
+
+/// Sorts `entries` by key and merges duplicates, keeping the highest top.
+void sort_and_merge(std::vector<Entry>& entries) {
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (out > 0 && entries[out - 1].key == entries[i].key) {
+      entries[out - 1].top_z = std::max(entries[out - 1].top_z, entries[i].top_z);
+    } else {
+      entries[out++] = entries[i];
+    }
+  }
+  entries.resize(out);
+}
+
+/// A convex polygon in voxel units (x, y, z divided by the resolution, not
+/// offset): a triangle clipped by at most four planes has at most 7 vertices.
+struct Polygon {
+  std::array<Eigen::Vector3d, 8> v;
+  int n{0};
+};
+
+/// Sutherland-Hodgman against the half-space coordinate `axis` >= `bound`
+/// (`keep_above`) or <= `bound`. A vertex made by the cut gets exactly
+/// `bound`, so that "on the boundary" tests below are exact. Works for
+/// degenerate polygons (a segment given as a, b, b) too.
+void clip(const Polygon& in, int axis, double bound, bool keep_above, Polygon& out) {
+  out.n = 0;
+  auto inside = [&](const Eigen::Vector3d& p) {
+    return keep_above ? p[axis] >= bound : p[axis] <= bound;
+  };
+  for (int i = 0; i < in.n; ++i) {
+    const Eigen::Vector3d& a = in.v[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d& b = in.v[static_cast<std::size_t>((i + 1) % in.n)];
+    const bool ia = inside(a);
+    const bool ib = inside(b);
+    if (ia) out.v[static_cast<std::size_t>(out.n++)] = a;
+    if (ia != ib) {
+      const double t = (bound - a[axis]) / (b[axis] - a[axis]);
+      Eigen::Vector3d p = a + t * (b - a);
+      p[axis] = bound;
+      out.v[static_cast<std::size_t>(out.n++)] = p;
+    }
+  }
+}
+
+/// Whether every vertex of `p` lies on the plane `axis` = `bound`.
+bool all_on(const Polygon& p, int axis, double bound) {
+  for (int i = 0; i < p.n; ++i) {
+    if (p.v[static_cast<std::size_t>(i)][axis] != bound) return false;
+  }
+  return true;
+}
+
+std::pair<double, double> range_of(const Polygon& p, int axis) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (int i = 0; i < p.n; ++i) {
+    lo = std::min(lo, p.v[static_cast<std::size_t>(i)][axis]);
+    hi = std::max(hi, p.v[static_cast<std::size_t>(i)][axis]);
+  }
+  return {lo, hi};
+}
+
+/// Floor of a coordinate in voxel units as an OctoMap key.
+unsigned key_of(double units) {
+  return static_cast<unsigned>(static_cast<int>(std::floor(units)) + static_cast<int>(kHalfRange));
+}
+
+/// Appends the voxels of `tri` (voxel units) in rows [row_lo, row_hi] (keys).
+void rasterise(const Polygon& tri, unsigned row_lo, unsigned row_hi, double resolution,
+               std::vector<Entry>& out) {
+  const auto [v_lo, v_hi] = range_of(tri, 1);
+  const unsigned r0 = std::max(row_lo, key_of(v_lo));
+  const unsigned r1 = std::min(row_hi, key_of(v_hi));
+  Polygon a;
+  Polygon row;
+  Polygon b;
+  Polygon cell;
+  for (unsigned ky = r0; ky <= r1; ++ky) {
+    const double y0 = static_cast<double>(ky) - kHalfRange;
+    clip(tri, 1, y0, true, a);
+    clip(a, 1, y0 + 1.0, false, row);
+    // A point on the row's upper boundary belongs to the next row.
+    if (row.n == 0 || all_on(row, 1, y0 + 1.0)) continue;
+    const auto [u_lo, u_hi] = range_of(row, 0);
+    for (unsigned kx = key_of(u_lo), kx1 = key_of(u_hi); kx <= kx1; ++kx) {
+      const double x0 = static_cast<double>(kx) - kHalfRange;
+      clip(row, 0, x0, true, b);
+      clip(b, 0, x0 + 1.0, false, cell);
+      if (cell.n == 0 || all_on(cell, 0, x0 + 1.0) || all_on(cell, 1, y0 + 1.0)) continue;
+      const auto [w_lo, w_hi] = range_of(cell, 2);
+      const unsigned kz1 = key_of(w_hi);
+      for (unsigned kz = key_of(w_lo); kz <= kz1; ++kz) {
+        // The highest point of the piece inside this voxel: its top face,
+        // or the piece's own top in the highest voxel.
+        const double top = kz == kz1 ? w_hi : static_cast<double>(kz) + 1.0 - kHalfRange;
+        out.push_back({OccupiedVoxels::pack(kx, ky, kz), static_cast<float>(top * resolution)});
+      }
+    }
+  }
+}
+
+void check_resolution(double resolution_m, const char* what) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    throw std::invalid_argument(std::string(what) + ": resolution must be > 0");
+  }
+}
+
+OccupiedVoxels from_entries(std::vector<Entry>&& entries, double resolution_m) {
+  OccupiedVoxels voxels;
+  voxels.resolution_m = resolution_m;
+  voxels.keys.reserve(entries.size());
+  voxels.top_z_m.reserve(entries.size());
+  for (const Entry& e : entries) {
+    voxels.keys.push_back(e.key);
+    voxels.top_z_m.push_back(e.top_z);
+  }
+  std::vector<Entry>().swap(entries);
+  return voxels;
+}
+
+}  // namespace
+
+OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m) {
+  check_resolution(resolution_m, "voxelise_triangles");
+  const double inv = 1.0 / resolution_m;
+  // The usable triangles in voxel units, and the rows each spans.
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<std::uint32_t> usable;
+  std::vector<std::pair<unsigned, unsigned>> rows;
+  unsigned row_min = 0xFFFFU;
+  unsigned row_max = 0;
+  auto units = [&](std::uint32_t i) {
+    return Eigen::Vector3d(inv * static_cast<double>(mesh.vertices[i].x()),
+                           inv * static_cast<double>(mesh.vertices[i].y()),
+                           inv * static_cast<double>(mesh.vertices[i].z()));
+  };
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    if (tri[0] >= nv || tri[1] >= nv || tri[2] >= nv) {
+      throw std::invalid_argument("voxelise_triangles: triangle " + std::to_string(t) +
+                                  " indexes past the " + std::to_string(nv) + " vertices");
+    }
+    bool ok = true;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (int k = 0; k < 3 && ok; ++k) {
+      const Eigen::Vector3d p = units(tri[k]);
+      ok = p.allFinite() && (p.array() >= -kHalfRange).all() && (p.array() < kHalfRange).all();
+      lo = std::min(lo, p.y());
+      hi = std::max(hi, p.y());
+    }
+    if (!ok) continue;
+    usable.push_back(static_cast<std::uint32_t>(t));
+    rows.emplace_back(key_of(lo), key_of(hi));
+    row_min = std::min(row_min, rows.back().first);
+    row_max = std::max(row_max, rows.back().second);
+  }
+  if (usable.empty()) {
+    throw std::invalid_argument("voxelise_triangles: no triangle with finite vertices in range");
+  }
+  // Triangles by band of rows (counted, then filled: one array).
+  const std::size_t bands = (row_max - row_min) / kBandRows + 1;
+  std::vector<std::size_t> start(bands + 1, 0);
+  for (const auto& [r0, r1] : rows) {
+    for (unsigned b = (r0 - row_min) / kBandRows; b <= (r1 - row_min) / kBandRows; ++b)
+      ++start[b + 1];
+  }
+  for (std::size_t b = 0; b < bands; ++b) start[b + 1] += start[b];
+  std::vector<std::uint32_t> members(start[bands]);
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < usable.size(); ++i) {
+      const auto [r0, r1] = rows[i];
+      for (unsigned b = (r0 - row_min) / kBandRows; b <= (r1 - row_min) / kBandRows; ++b)
+        members[fill[b]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+  std::vector<std::vector<Entry>> per_band(bands);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bands, 1), [&](const auto& range) {
+    for (std::size_t b = range.begin(); b != range.end(); ++b) {
+      const auto lo = static_cast<unsigned>(row_min + b * kBandRows);
+      const unsigned hi = lo + kBandRows - 1;
+      std::vector<Entry>& out = per_band[b];
+      Polygon tri;
+      tri.n = 3;
+      for (std::size_t m = start[b]; m < start[b + 1]; ++m) {
+        const auto& t = mesh.triangles[usable[members[m]]];
+        for (int k = 0; k < 3; ++k) tri.v[static_cast<std::size_t>(k)] = units(t[k]);
+        rasterise(tri, lo, hi, resolution_m, out);
+      }
+      sort_and_merge(out);
+    }
+  });
+  // Bands hold disjoint, ascending rows: concatenated, they are sorted.
+  std::size_t total = 0;
+  for (const auto& band : per_band) total += band.size();
+  OccupiedVoxels voxels;
+  voxels.resolution_m = resolution_m;
+  voxels.keys.reserve(total);
+  voxels.top_z_m.reserve(total);
+  for (auto& band : per_band) {
+    for (const Entry& e : band) {
+      voxels.keys.push_back(e.key);
+      voxels.top_z_m.push_back(e.top_z);
+    }
+    std::vector<Entry>().swap(band);
+  }
+  return voxels;
+}
+
+OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points, double resolution_m) {
+  check_resolution(resolution_m, "voxelise_points");
+  const double inv = 1.0 / resolution_m;
+  // In chunks, each merged into what came before: memory follows the
+  // voxels, not the points.
+  constexpr std::size_t kChunk = std::size_t{1} << 22U;
+  std::vector<Entry> merged;
+  std::vector<Entry> chunk;
+  std::vector<Entry> next;
+  for (std::size_t first = 0; first < points.size(); first += kChunk) {
+    chunk.clear();
+    const std::size_t last = std::min(points.size(), first + kChunk);
+    for (std::size_t i = first; i < last; ++i) {
+      const Eigen::Vector3f& p = points[i];
+      const Eigen::Vector3d u = inv * p.cast<double>();
+      if (!u.allFinite() || !(u.array() >= -kHalfRange).all() || !(u.array() < kHalfRange).all())
+        continue;
+      chunk.push_back({OccupiedVoxels::pack(key_of(u.x()), key_of(u.y()), key_of(u.z())), p.z()});
+    }
+    tbb::parallel_sort(chunk.begin(), chunk.end(), [](const Entry& a, const Entry& b) {
+      return a.key < b.key || (a.key == b.key && a.top_z < b.top_z);
+    });
+    next.clear();
+    next.reserve(merged.size() + chunk.size());
+    std::merge(merged.begin(), merged.end(), chunk.begin(), chunk.end(), std::back_inserter(next),
+               [](const Entry& a, const Entry& b) { return a.key < b.key; });
+    sort_and_merge(next);  // already sorted: merges the duplicates
+    merged.swap(next);
+  }
+  if (merged.empty()) {
+    throw std::invalid_argument("voxelise_points: the point cloud has no finite points");
+  }
+  return from_entries(std::move(merged), resolution_m);
+}
+
+OccupiedVoxels voxels_of(const octomap::OcTree& tree) {
+  std::vector<Entry> entries;
+  const float unknown = std::numeric_limits<float>::quiet_NaN();
+  detail::for_each_occupied_leaf(tree, [&](const octomap::OcTreeKey& lo, int size, float) {
+    for (int dy = 0; dy < size; ++dy) {
+      for (int dx = 0; dx < size; ++dx) {
+        for (int dz = 0; dz < size; ++dz) {
+          entries.push_back({OccupiedVoxels::pack(lo[0] + dx, lo[1] + dy, lo[2] + dz), unknown});
+        }
+      }
+    }
+  });
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  return from_entries(std::move(entries), tree.getResolution());
+}
+
+std::unique_ptr<octomap::OcTree> octree_from_voxels(const OccupiedVoxels& voxels) {
+  check_resolution(voxels.resolution_m, "octree_from_voxels");
+  if (voxels.empty()) throw std::invalid_argument("octree_from_voxels: no occupied voxel");
+  auto tree = std::make_unique<octomap::OcTree>(voxels.resolution_m);
+  for (const std::uint64_t k : voxels.keys) {
+    const octomap::OcTreeKey key(static_cast<octomap::key_type>(OccupiedVoxels::kx(k)),
+                                 static_cast<octomap::key_type>(OccupiedVoxels::ky(k)),
+                                 static_cast<octomap::key_type>(OccupiedVoxels::kz(k)));
+    tree->updateNode(key, true, /*lazy_eval=*/true);
+  }
+  tree->updateInnerOccupancy();
+  tree->toMaxLikelihood();
+  tree->prune();
+  return tree;
+}
+
+}  // namespace incline::mapping

@@ -1,0 +1,225 @@
+// The exact voxeliser: against an independent triangle-box overlap test,
+// on voxel boundaries, for degenerate and bad triangles, and its
+// determinism across thread counts.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+#include <tbb/global_control.h>
+#include <Eigen/Geometry>
+
+#include "incline/mapping/voxelise.hpp"
+
+namespace incline::mapping {
+namespace {
+
+using V = Eigen::Vector3d;
+constexpr int kZero = 32768;
+
+/// Separating-axis test of triangle (a, b, c) against the box [lo, hi]
+/// (the 13 axes of Akenine-Moller's test): true when they overlap.
+bool triangle_box_overlap(V a, V b, V c, const V& lo, const V& hi) {
+  const V centre = 0.5 * (lo + hi);
+  const V half = 0.5 * (hi - lo);
+  a -= centre;
+  b -= centre;
+  c -= centre;
+  const V e[3] = {b - a, c - b, a - c};
+  auto separated = [&](const V& axis) {
+    if (axis.squaredNorm() < 1e-30) return false;
+    const double pa = a.dot(axis);
+    const double pb = b.dot(axis);
+    const double pc = c.dot(axis);
+    const double r = half.x() * std::abs(axis.x()) + half.y() * std::abs(axis.y()) +
+                     half.z() * std::abs(axis.z());
+    return std::min({pa, pb, pc}) > r || std::max({pa, pb, pc}) < -r;
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (separated(V::Unit(i))) return false;
+    for (int j = 0; j < 3; ++j) {
+      if (separated(V(V::Unit(i)).cross(e[j]))) return false;
+    }
+  }
+  return !separated(e[0].cross(e[1]));
+}
+
+std::set<std::uint64_t> key_set(const OccupiedVoxels& v) { return {v.keys.begin(), v.keys.end()}; }
+
+TEST(Voxelise, MarksExactlyTheVoxelsATriangleTouches) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> coord(-1.3F, 1.3F);
+  const double res = 0.1;
+  for (int trial = 0; trial < 60; ++trial) {
+    TriangleMesh mesh;
+    const Eigen::Vector3f a(coord(rng), coord(rng), coord(rng));
+    Eigen::Vector3f b(coord(rng), coord(rng), coord(rng));
+    Eigen::Vector3f c(coord(rng), coord(rng), coord(rng));
+    if (trial % 3 == 1) c.head<2>() = a.head<2>() + 0.37F * (b - a).head<2>();  // vertical
+    if (trial % 3 == 2) c.z() = b.z() = a.z();                                  // horizontal
+    mesh.add_triangle(a, b, c);
+    const OccupiedVoxels got = voxelise_triangles(mesh, res);
+    ASSERT_TRUE(std::is_sorted(got.keys.begin(), got.keys.end()));
+    const std::set<std::uint64_t> marked = key_set(got);
+    ASSERT_EQ(marked.size(), got.size()) << "duplicate keys";
+    // Every voxel that overlaps the triangle with margin is marked; every
+    // marked voxel overlaps it within a hair (boundaries are measure zero).
+    for (int kx = -14; kx < 14; ++kx) {
+      for (int ky = -14; ky < 14; ++ky) {
+        for (int kz = -14; kz < 14; ++kz) {
+          const V lo = res * V(kx, ky, kz);
+          const V hi = lo + V::Constant(res);
+          const V m = V::Constant(1e-7);
+          const bool inner = triangle_box_overlap(a.cast<double>(), b.cast<double>(),
+                                                  c.cast<double>(), lo + m, hi - m);
+          const bool outer = triangle_box_overlap(a.cast<double>(), b.cast<double>(),
+                                                  c.cast<double>(), lo - m, hi + m);
+          const bool is =
+              marked.count(OccupiedVoxels::pack(kx + kZero, ky + kZero, kz + kZero)) > 0;
+          if (inner) {
+            EXPECT_TRUE(is) << "trial " << trial << " missed " << kx << " " << ky << " " << kz;
+          }
+          if (!outer) {
+            EXPECT_FALSE(is) << "trial " << trial << " extra " << kx << " " << ky << " " << kz;
+          }
+        }
+      }
+    }
+    // The top of each voxel is the triangle's highest point inside it.
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const double floor_z = (static_cast<int>(OccupiedVoxels::kz(got.keys[i])) - kZero) * res;
+      EXPECT_GE(got.top_z_m[i], floor_z - 1e-5);
+      EXPECT_LE(got.top_z_m[i], floor_z + res + 1e-5);
+      EXPECT_LE(got.top_z_m[i], std::max({a.z(), b.z(), c.z()}) + 1e-5F);
+    }
+  }
+}
+
+TEST(Voxelise, APointOnABoundaryBelongsToTheVoxelAboveIt) {
+  TriangleMesh floor;
+  floor.add_quad({0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 0.0F}, {1.0F, 1.0F, 0.0F}, {0.0F, 1.0F, 0.0F});
+  const OccupiedVoxels v = voxelise_triangles(floor, 0.1);
+  // x and y 0 .. 1 closed: 11 columns each way; z = 0: the layer above it.
+  ASSERT_EQ(v.size(), 121U);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    EXPECT_EQ(OccupiedVoxels::kz(v.keys[i]), static_cast<unsigned>(kZero));
+    EXPECT_EQ(v.top_z_m[i], 0.0F);
+  }
+  EXPECT_EQ(OccupiedVoxels::kx(v.keys.front()), static_cast<unsigned>(kZero));
+  EXPECT_EQ(OccupiedVoxels::kx(v.keys.back()), static_cast<unsigned>(kZero + 10));
+}
+
+TEST(Voxelise, LargeTrianglesCostTheirVoxelsNotSamples) {
+  TriangleMesh field;  // 400 x 400 m at 0.5 m: 801^2 voxels from two triangles
+  field.add_quad({-200.0F, -200.0F, 0.25F}, {200.0F, -200.0F, 0.25F}, {200.0F, 200.0F, 0.25F},
+                 {-200.0F, 200.0F, 0.25F});
+  const OccupiedVoxels v = voxelise_triangles(field, 0.5);
+  EXPECT_EQ(v.size(), 801U * 801U);
+  EXPECT_TRUE(std::all_of(v.top_z_m.begin(), v.top_z_m.end(), [](float z) { return z == 0.25F; }));
+}
+
+TEST(Voxelise, SegmentsAndPointsMarkWhatTheyTouch) {
+  TriangleMesh mesh;
+  mesh.vertices = {{0.05F, 0.05F, 0.05F}, {0.05F, 0.05F, 0.95F}, {0.55F, 0.35F, 0.15F}};
+  mesh.triangles.emplace_back(0, 1, 1);  // a vertical segment: one column, 10 voxels
+  mesh.triangles.emplace_back(2, 2, 2);  // a point
+  const OccupiedVoxels v = voxelise_triangles(mesh, 0.1);
+  ASSERT_EQ(v.size(), 11U);
+  EXPECT_NEAR(v.top_z_m[9], 0.95F, 1e-6F);  // the segment's top voxel
+  const std::uint64_t point = OccupiedVoxels::pack(kZero + 5, kZero + 3, kZero + 1);
+  EXPECT_EQ(v.keys.back(), point);
+}
+
+TEST(Voxelise, BadTrianglesAreSkippedOrRefused) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  TriangleMesh mesh;
+  mesh.add_triangle({0.0F, 0.0F, 0.0F}, {0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F});
+  mesh.add_triangle({nan, 0.0F, 0.0F}, {0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F});
+  mesh.add_triangle({1e30F, 0.0F, 0.0F}, {0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F});
+  const OccupiedVoxels ok = voxelise_triangles(mesh, 0.1);
+  EXPECT_EQ(ok.size(), 10U);  // the first triangle's: 4 + 3 + 2 + 1 columns
+  TriangleMesh none;
+  none.add_triangle({nan, 0.0F, 0.0F}, {0.3F, 0.0F, 0.0F}, {0.0F, 0.3F, 0.0F});
+  EXPECT_THROW((void)voxelise_triangles(none, 0.1), std::invalid_argument);
+  TriangleMesh past = mesh;
+  past.triangles.emplace_back(0, 1, 99);
+  try {
+    (void)voxelise_triangles(past, 0.1);
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("indexes past"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)voxelise_triangles(mesh, 0.0), std::invalid_argument);
+  EXPECT_THROW((void)voxelise_triangles(mesh, nan), std::invalid_argument);
+}
+
+TEST(Voxelise, SameVoxelsOnOneThreadOrMany) {
+  TriangleMesh hills;  // a rolling 60 x 60 m sheet, 1 m triangles
+  const int n = 60;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      hills.vertices.emplace_back(static_cast<float>(i), static_cast<float>(j),
+                                  static_cast<float>(2.0 * std::sin(0.2 * i) * std::cos(0.15 * j)));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const auto v = static_cast<std::uint32_t>(i * (n + 1) + j);
+      hills.triangles.emplace_back(v, v + n + 1, v + n + 2);
+      hills.triangles.emplace_back(v, v + n + 2, v + 1);
+    }
+  }
+  const OccupiedVoxels many = voxelise_triangles(hills, 0.1);
+  OccupiedVoxels one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = voxelise_triangles(hills, 0.1);
+  }
+  EXPECT_EQ(one.keys, many.keys);
+  EXPECT_EQ(one.top_z_m, many.top_z_m);
+  // A continuous sheet: every column of the 60 m square is covered.
+  std::set<std::pair<unsigned, unsigned>> columns;
+  for (const std::uint64_t k : many.keys)
+    columns.emplace(OccupiedVoxels::kx(k), OccupiedVoxels::ky(k));
+  EXPECT_EQ(columns.size(), 601U * 601U);
+}
+
+TEST(VoxelisePoints, KeepsTheHighestPointOfEachVoxelAcrossChunks) {
+  // More points than one chunk (2^22), all in 1000 voxels.
+  std::vector<Eigen::Vector3f> points;
+  const std::size_t n = (std::size_t{1} << 22U) + 123456U;
+  points.reserve(n + 1);
+  std::vector<float> highest(1000, -1.0F);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t v = i % 1000U;
+    const float z = 0.005F + 0.09F * static_cast<float>(i % 7919U) / 7919.0F;
+    points.emplace_back(0.1F * static_cast<float>(v) + 0.005F, 0.005F, z);
+    highest[v] = std::max(highest[v], z);
+  }
+  points.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.0F, 0.0F);
+  const OccupiedVoxels v = voxelise_points(points, 0.1);
+  ASSERT_EQ(v.size(), 1000U);
+  EXPECT_TRUE(std::is_sorted(v.keys.begin(), v.keys.end()));
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    EXPECT_EQ(OccupiedVoxels::kx(v.keys[i]), static_cast<unsigned>(kZero) + i);
+    EXPECT_EQ(v.top_z_m[i], highest[i]);
+  }
+  const std::vector<Eigen::Vector3f> none{{std::numeric_limits<float>::infinity(), 0.0F, 0.0F}};
+  EXPECT_THROW((void)voxelise_points(none, 0.1), std::invalid_argument);
+}
+
+TEST(OctreeFromVoxels, HoldsExactlyTheVoxels) {
+  TriangleMesh mesh;
+  mesh.add_box({-0.5F, -0.5F, 0.0F}, {0.5F, 0.5F, 0.8F});
+  const OccupiedVoxels v = voxelise_triangles(mesh, 0.1);
+  const auto tree = octree_from_voxels(v);
+  EXPECT_EQ(voxels_of(*tree).keys, v.keys);
+  EXPECT_THROW((void)octree_from_voxels(OccupiedVoxels{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace incline::mapping
