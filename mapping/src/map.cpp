@@ -268,8 +268,6 @@ void save_map(const Map& map, const fs::path& yaml_path) {
   const std::string ele_name = stem + "_ele.pgm";
   const std::string octo_name = stem + (map.source.binary_octomap ? "_octo.bt" : "_octo.ot");
 
-  GrayImage occ{g.width, g.height, 255, std::vector<std::uint16_t>(g.cells())};
-  GrayImage ele{g.width, g.height, 255, std::vector<std::uint16_t>(g.cells())};
   float zmin = std::numeric_limits<float>::infinity();
   float zmax = -zmin;
   for (const float z : grid.elevation_m) {
@@ -280,6 +278,12 @@ void save_map(const Map& map, const fs::path& yaml_path) {
   }
   if (!(zmin <= zmax)) zmin = zmax = 0.0F;
   const double span = static_cast<double>(zmax) - zmin;
+  // Eight bits, as upstream writes, while they step at most a centimetre;
+  // sixteen beyond (hilly or large maps: 11 m of relief would step 4.5 cm).
+  constexpr double kMaxStep8BitM = 0.01;
+  const int ele_max = span / 255.0 > kMaxStep8BitM ? 65535 : 255;
+  GrayImage occ{g.width, g.height, 255, std::vector<std::uint16_t>(g.cells())};
+  GrayImage ele{g.width, g.height, ele_max, std::vector<std::uint16_t>(g.cells())};
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
       const std::size_t i = grid.index(c, r);
@@ -289,7 +293,7 @@ void save_map(const Map& map, const fs::path& yaml_path) {
       const float z = grid.elevation_m[i];
       // z = min + (1 - v) (max - min), so v = 1 - (z - min) / (max - min).
       const double v = span > 0.0 && std::isfinite(z) ? 1.0 - (z - zmin) / span : 1.0;
-      ele.pixels[px] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+      ele.pixels[px] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * ele_max));
     }
   }
   write_pgm(dir / image_name, occ);

@@ -76,10 +76,14 @@ class ElevationGrid final : public ElevationMap {
 
 /// How a square of four ground cell centres a (c, r), b (c + 1, r),
 /// e (c + 1, r + 1), d (c, r + 1) is cut into two triangles: along a-e when
-/// that diagonal rises less than b-d, else along b-d. `ground_surface` and
-/// `ElevationGrid::surface_at` both follow it.
+/// that diagonal rises less than b-d and the two cuts differ by more than a
+/// millimetre (at the square's centre they differ by half the twist
+/// |za + ze - zb - zd|); else along b-d, the cut of Embree's grid geometry,
+/// so that smooth ground goes into grids (raycast/surface.hpp).
+/// `terrain_surface` and `ElevationGrid::surface_at` both follow it.
 [[nodiscard]] inline bool splits_along_ae(float za, float zb, float ze, float zd) {
-  return std::abs(za - ze) <= std::abs(zb - zd);
+  constexpr float kTwistM = 0.002F;
+  return std::abs(za - ze) < std::abs(zb - zd) && std::abs(za + ze - zb - zd) > kTwistM;
 }
 
 /// What a map YAML said, kept so that a map saves back as it came.
@@ -120,9 +124,9 @@ Map load_map(const std::filesystem::path& yaml_path, const MapLoadOptions& optio
 
 /// Writes `map` as `<yaml_path>` plus `<stem>.pgm`, `<stem>_ele.pgm` and
 /// `<stem>_octo.ot` (`.bt` when `source.binary_octomap`), in the same format:
-/// trinary occupancy (free 254, occupied 0, unknown 205) and 8-bit elevation
-/// over the finite elevation range. Throws MapError when a file cannot be
-/// written.
+/// trinary occupancy (free 254, occupied 0, unknown 205) and the elevation
+/// over its finite range, 8-bit while that steps at most 1 cm, else 16-bit.
+/// Throws MapError when a file cannot be written.
 void save_map(const Map& map, const std::filesystem::path& yaml_path);
 
 /// The facts `incline map info` reports.
