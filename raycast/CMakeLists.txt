@@ -6,7 +6,8 @@ incline_add_module(raycast
   src/voxel_grid.cpp
   src/octomap_caster.cpp
   src/agreement.cpp
-  src/octree_boxes.cpp)
+  src/octree_boxes.cpp
+  src/surface.cpp)
 target_link_libraries(incline_raycast PUBLIC incline::core incline::octomap PRIVATE TBB::tbb)
 if(INCLINE_WITH_EMBREE)
   target_sources(incline_raycast PRIVATE

@@ -1,5 +1,6 @@
 #include "incline/mapping/ground_surface.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -27,101 +28,129 @@ std::vector<bool> interior_ground(const ElevationGrid& grid) {
   return inside;
 }
 
-TriangleMesh ground_surface(const ElevationGrid& grid) {
+raycast::Surface terrain_surface(const ElevationGrid& grid) {
   const int w = grid.geometry.width;
   const int h = grid.geometry.height;
-  constexpr std::uint32_t kNone = 0xFFFFFFFFU;
-  TriangleMesh mesh;
-  std::vector<std::uint32_t> vertex(grid.geometry.cells(), kNone);
+  raycast::Surface out;
+  // One grid vertex per cell centre, at its elevation (0 where no ground:
+  // no patch uses those).
+  out.grid_width = static_cast<std::uint32_t>(w);
+  out.grid_vertices.resize(grid.geometry.cells());
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const std::size_t i = grid.index(c, r);
-      if (!grid.traversable(i)) continue;
       const Eigen::Vector2d xy = grid.geometry.cell_centre(c, r);
-      vertex[i] = static_cast<std::uint32_t>(mesh.vertices.size());
-      mesh.vertices.emplace_back(static_cast<float>(xy.x()), static_cast<float>(xy.y()),
-                                 grid.elevation_m[i]);
+      out.grid_vertices[i] = Eigen::Vector3f(static_cast<float>(xy.x()), static_cast<float>(xy.y()),
+                                             grid.traversable(i) ? grid.elevation_m[i] : 0.0F);
     }
   }
-  using Tri = Eigen::Matrix<std::uint32_t, 3, 1>;
-  // Square (c, r) spans the centres of cells (c, r) .. (c + 1, r + 1). A flat
-  // square (four ground corners at one height) is merged with its flat
-  // neighbours of the same height into maximal rectangles, two triangles
-  // each: floors and plateaus then cost a few triangles instead of two per
-  // cell. Their edges meet the finer triangles beside them along straight
-  // lines through shared heights, so the surface has no cracks.
+  // Square (c, r) spans the centres of cells (c, r) .. (c + 1, r + 1).
   const int sw = w - 1;
   const int sh = h - 1;
-  if (sw <= 0 || sh <= 0) return mesh;
-  const auto corner = [&](int c, int r) { return vertex[grid.index(c, r)]; };
+  if (sw <= 0 || sh <= 0) return out;
+  const auto corner = [&](int c, int r) -> const Eigen::Vector3f* {
+    const std::size_t i = grid.index(c, r);
+    return grid.traversable(i) ? &out.grid_vertices[i] : nullptr;
+  };
   const auto flat_height = [&](int c, int r, float& z) {
-    const std::uint32_t a = corner(c, r);
-    const std::uint32_t b = corner(c + 1, r);
-    const std::uint32_t e = corner(c + 1, r + 1);
-    const std::uint32_t d = corner(c, r + 1);
-    if (a == kNone || b == kNone || e == kNone || d == kNone) return false;
-    z = mesh.vertices[a].z();
-    return mesh.vertices[b].z() == z && mesh.vertices[e].z() == z && mesh.vertices[d].z() == z;
+    const Eigen::Vector3f* a = corner(c, r);
+    const Eigen::Vector3f* b = corner(c + 1, r);
+    const Eigen::Vector3f* e = corner(c + 1, r + 1);
+    const Eigen::Vector3f* d = corner(c, r + 1);
+    if (a == nullptr || b == nullptr || e == nullptr || d == nullptr) return false;
+    z = a->z();
+    return b->z() == z && e->z() == z && d->z() == z;
   };
   std::vector<bool> used(static_cast<std::size_t>(sw) * static_cast<std::size_t>(sh), false);
   const auto at = [&](int c, int r) {
     return static_cast<std::size_t>(r) * static_cast<std::size_t>(sw) + static_cast<std::size_t>(c);
   };
+  TriangleMesh& tris = out.triangles;
+  // Flat squares (four ground corners at one height) are merged with their
+  // flat neighbours of the same height into maximal rectangles, two
+  // triangles each: floors and plateaus cost a few triangles instead of two
+  // per cell. Their edges meet the finer triangles beside them along
+  // straight lines through shared heights, so the surface has no cracks.
+  for (int r = 0; r < sh; ++r) {
+    for (int c = 0; c < sw; ++c) {
+      float z = 0.0F;
+      if (used[at(c, r)] || !flat_height(c, r, z)) continue;
+      const auto same = [&](int cc, int rr) {
+        float zz = 0.0F;
+        return !used[at(cc, rr)] && flat_height(cc, rr, zz) && zz == z;
+      };
+      int c1 = c;
+      while (c1 + 1 < sw && same(c1 + 1, r)) ++c1;
+      int r1 = r;
+      for (bool grow = true; grow && r1 + 1 < sh;) {
+        for (int cc = c; cc <= c1 && grow; ++cc) grow = same(cc, r1 + 1);
+        if (grow) ++r1;
+      }
+      for (int rr = r; rr <= r1; ++rr) {
+        for (int cc = c; cc <= c1; ++cc) used[at(cc, rr)] = true;
+      }
+      const Eigen::Vector3f& a = *corner(c, r);
+      const Eigen::Vector3f& b = *corner(c1 + 1, r);
+      const Eigen::Vector3f& e = *corner(c1 + 1, r1 + 1);
+      const Eigen::Vector3f& d = *corner(c, r1 + 1);
+      tris.add_triangle(a, b, e);
+      tris.add_triangle(a, e, d);
+    }
+  }
+  // Squares cut along a-e and squares with three ground corners are
+  // triangles; what is left, whole squares cut along b-d, the grid patches.
+  std::vector<bool> patchable(used.size(), false);
   for (int r = 0; r < sh; ++r) {
     for (int c = 0; c < sw; ++c) {
       if (used[at(c, r)]) continue;
-      float z = 0.0F;
-      if (flat_height(c, r, z)) {
-        const auto same = [&](int cc, int rr) {
-          float zz = 0.0F;
-          return !used[at(cc, rr)] && flat_height(cc, rr, zz) && zz == z;
-        };
-        int c1 = c;
-        while (c1 + 1 < sw && same(c1 + 1, r)) ++c1;
-        int r1 = r;
-        for (bool grow = true; grow && r1 + 1 < sh;) {
-          for (int cc = c; cc <= c1 && grow; ++cc) grow = same(cc, r1 + 1);
-          if (grow) ++r1;
-        }
-        for (int rr = r; rr <= r1; ++rr) {
-          for (int cc = c; cc <= c1; ++cc) used[at(cc, rr)] = true;
-        }
-        const std::uint32_t a = corner(c, r);
-        const std::uint32_t b = corner(c1 + 1, r);
-        const std::uint32_t e = corner(c1 + 1, r1 + 1);
-        const std::uint32_t d = corner(c, r1 + 1);
-        mesh.triangles.push_back(Tri(a, b, e));
-        mesh.triangles.push_back(Tri(a, e, d));
-        continue;
-      }
-      used[at(c, r)] = true;
       // Counter-clockwise seen from above: a, b, e, d.
-      const std::uint32_t a = corner(c, r);
-      const std::uint32_t b = corner(c + 1, r);
-      const std::uint32_t e = corner(c + 1, r + 1);
-      const std::uint32_t d = corner(c, r + 1);
-      const int known = (a != kNone) + (b != kNone) + (e != kNone) + (d != kNone);
-      if (known < 3) continue;
+      const Eigen::Vector3f* a = corner(c, r);
+      const Eigen::Vector3f* b = corner(c + 1, r);
+      const Eigen::Vector3f* e = corner(c + 1, r + 1);
+      const Eigen::Vector3f* d = corner(c, r + 1);
+      const int known = (a != nullptr) + (b != nullptr) + (e != nullptr) + (d != nullptr);
       if (known == 3) {
-        Tri t;
+        std::array<const Eigen::Vector3f*, 3> t{};
         int n = 0;
-        for (std::uint32_t v : {a, b, e, d}) {
-          if (v != kNone) t[n++] = v;
+        for (const Eigen::Vector3f* v : {a, b, e, d}) {
+          if (v != nullptr) t[static_cast<std::size_t>(n++)] = v;
         }
-        mesh.triangles.push_back(t);
-        continue;
-      }
-      if (splits_along_ae(mesh.vertices[a].z(), mesh.vertices[b].z(), mesh.vertices[e].z(),
-                          mesh.vertices[d].z())) {
-        mesh.triangles.push_back(Tri(a, b, e));
-        mesh.triangles.push_back(Tri(a, e, d));
-      } else {
-        mesh.triangles.push_back(Tri(a, b, d));
-        mesh.triangles.push_back(Tri(b, e, d));
+        tris.add_triangle(*t[0], *t[1], *t[2]);
+      } else if (known == 4) {
+        if (splits_along_ae(a->z(), b->z(), e->z(), d->z())) {
+          tris.add_triangle(*a, *b, *e);
+          tris.add_triangle(*a, *e, *d);
+        } else {
+          patchable[at(c, r)] = true;
+        }
       }
     }
   }
-  return mesh;
+  // Maximal rectangles of patchable squares, as the flat ones above.
+  constexpr int kMaxSquares = 32766;  // Embree: at most 32767 vertices a side
+  for (int r = 0; r < sh; ++r) {
+    for (int c = 0; c < sw; ++c) {
+      if (!patchable[at(c, r)]) continue;
+      int c1 = c;
+      while (c1 + 1 < sw && c1 + 1 - c < kMaxSquares && patchable[at(c1 + 1, r)]) ++c1;
+      int r1 = r;
+      for (bool grow = true; grow && r1 + 1 < sh && r1 + 1 - r < kMaxSquares;) {
+        for (int cc = c; cc <= c1 && grow; ++cc) grow = patchable[at(cc, r1 + 1)];
+        if (grow) ++r1;
+      }
+      for (int rr = r; rr <= r1; ++rr) {
+        for (int cc = c; cc <= c1; ++cc) patchable[at(cc, rr)] = false;
+      }
+      out.patches.push_back({static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(r),
+                             static_cast<std::uint16_t>(c1 - c + 2),
+                             static_cast<std::uint16_t>(r1 - r + 2)});
+    }
+  }
+  return out;
+}
+
+TriangleMesh ground_surface(const ElevationGrid& grid) {
+  return raycast::to_triangles(terrain_surface(grid));
 }
 
 std::unique_ptr<octomap::OcTree> without_ground(const octomap::OcTree& tree,

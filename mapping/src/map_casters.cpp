@@ -33,7 +33,7 @@ std::unique_ptr<raycast::OctreeRayCaster> make_map_caster(const std::string& bac
     // at mid-plane read walls half a voxel nearer (CasterParams).
     p.face_inset_voxels = 0.5;
     p.geometry = raycast::CasterParams::Geometry::kMergedQuads;
-    return std::make_unique<raycast::EmbreeCaster>(*voxels, ground_surface(map.grid), p);
+    return std::make_unique<raycast::EmbreeCaster>(*voxels, terrain_surface(map.grid), p);
 #else
     throw std::invalid_argument("backend terrain needs incline built with Embree");
 #endif

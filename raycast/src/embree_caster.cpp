@@ -78,15 +78,8 @@ detail::SceneGeometry voxel_geometry(const octomap::OcTree& tree, const VoxelGri
   return g;
 }
 
-void check_params(const TriangleMesh& surface, const CasterParams& params) {
-  for (const auto& t : surface.triangles) {
-    if (t.maxCoeff() >= surface.vertices.size()) {
-      throw std::invalid_argument("embree: a surface triangle indexes past the vertices");
-    }
-  }
-  for (const Eigen::Vector3f& v : surface.vertices) {
-    if (!v.allFinite()) throw std::invalid_argument("embree: a surface vertex is not finite");
-  }
+void check_params(const Surface& surface, const CasterParams& params) {
+  check_surface(surface);
   if (!(params.face_inset_voxels >= 0.0 && params.face_inset_voxels <= 0.5)) {
     throw std::invalid_argument("embree: face_inset_voxels must be in [0, 0.5]");
   }
@@ -298,18 +291,21 @@ struct EmbreeCaster::Impl {
 };
 
 EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, const CasterParams& params)
-    : EmbreeCaster(tree, TriangleMesh{}, params) {}
+    : EmbreeCaster(tree, Surface{}, params) {}
 
 EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, TriangleMesh surface,
                            const CasterParams& params)
+    : EmbreeCaster(tree, Surface{std::move(surface), {}, 0, {}}, params) {}
+
+EmbreeCaster::EmbreeCaster(const octomap::OcTree& tree, Surface surface, const CasterParams& params)
     : OctreeRayCaster(params.threads) {
   check_params(surface, params);
   const auto t0 = std::chrono::steady_clock::now();
   impl_ = std::make_unique<Impl>(tree, params);
   BuildInfo& info = impl_->info;
   detail::SceneGeometry geometry = voxel_geometry(tree, impl_->grid, params, info.representation);
-  if (!surface.triangles.empty()) info.representation += "+surface";
-  info.primitives = geometry.quads.size() + geometry.boxes.size() + surface.triangles.size();
+  if (!surface.empty()) info.representation += "+surface";
+  info.primitives = geometry.quads.size() + geometry.boxes.size() + surface.triangle_count();
   geometry.surface = std::move(surface);
   impl_->scene = std::make_unique<detail::EmbreeScene>(
       std::move(geometry), impl_->grid.key_space(), params.robust, params.high_quality_bvh,

@@ -100,7 +100,10 @@ EmbreeScene::EmbreeScene(SceneGeometry geometry, const KeySpace& keys, bool robu
   rtcSetSceneBuildQuality(scene_, high_quality ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_MEDIUM);
   if (!geometry_.boxes.empty()) attach_boxes();
   if (!geometry_.quads.empty()) attach_quads(keys);
-  if (!geometry_.surface.triangles.empty()) attach_triangles(device_, scene_, geometry_.surface);
+  if (!geometry_.surface.triangles.triangles.empty()) {
+    attach_triangles(device_, scene_, geometry_.surface.triangles);
+  }
+  if (!geometry_.surface.patches.empty()) attach_grid();
   commit([&] { rtcCommitScene(scene_); });
   if (const RTCError e = rtcGetDeviceError(device_); e != RTC_ERROR_NONE) {
     throw std::runtime_error("embree: scene build failed: " + embree_error_text(e));
@@ -170,10 +173,38 @@ void EmbreeScene::attach_quads(const KeySpace& keys) {
   for (const FaceQuad& f : quads) quad_keys_.push_back(keys_of(f));
 }
 
+void EmbreeScene::attach_grid() {
+  Surface& s = geometry_.surface;
+  const std::size_t vertices = s.grid_vertices.size();
+  // Embree reads the last vertex with a 16-byte load: pad the shared buffer.
+  s.grid_vertices.emplace_back(0.0F, 0.0F, 0.0F);
+  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_GRID);
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                             s.grid_vertices.data(), 0, sizeof(Eigen::Vector3f), vertices);
+  auto* grids = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), s.patches.size()));
+  if (grids == nullptr) {
+    rtcReleaseGeometry(geom);
+    throw std::runtime_error("embree: cannot allocate the grid buffer: " +
+                             embree_error_text(rtcGetDeviceError(device_)));
+  }
+  for (std::size_t i = 0; i < s.patches.size(); ++i) {
+    const Surface::Patch& p = s.patches[i];
+    grids[i].startVertexID = static_cast<unsigned>(std::size_t{p.row} * s.grid_width + p.col);
+    grids[i].stride = s.grid_width;
+    grids[i].width = p.width;
+    grids[i].height = p.height;
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene_, geom);
+  rtcReleaseGeometry(geom);
+}
+
 std::size_t EmbreeScene::memory_bytes() const {
   return static_cast<std::size_t>(std::max(0LL, embree_bytes_.load())) +
          geometry_.quads.capacity() * sizeof(FaceQuad) + quad_keys_.capacity() * sizeof(QuadKeys) +
-         geometry_.boxes.capacity() * sizeof(LeafBox);
+         geometry_.boxes.capacity() * sizeof(LeafBox) +
+         geometry_.surface.grid_vertices.capacity() * sizeof(Eigen::Vector3f);
 }
 
 }  // namespace incline::raycast::detail

@@ -13,6 +13,7 @@
 #include "embree_kernels.hpp"
 #include "face_mesher.hpp"
 #include "incline/core/mesh.hpp"
+#include "incline/raycast/surface.hpp"
 
 namespace octomap {
 class OcTree;
@@ -27,7 +28,7 @@ std::vector<LeafBox> leaf_boxes(const octomap::OcTree& tree, const KeySpace& key
 struct SceneGeometry {
   std::vector<FaceQuad> quads;    ///< exposed voxel faces, or empty
   std::vector<LeafBox> boxes;     ///< occupied leaves, or empty (never both)
-  TriangleMesh surface;           ///< triangles traced with the voxels, or empty
+  Surface surface;                ///< traced with the voxels, or empty
   double face_inset_voxels{0.0};  ///< CasterParams::face_inset_voxels
 };
 
@@ -55,6 +56,7 @@ class EmbreeScene {
   static bool monitor(void* user, ssize_t bytes, bool post);
   void attach_boxes();
   void attach_quads(const KeySpace& keys);
+  void attach_grid();
 
   SceneGeometry geometry_;
   std::vector<QuadKeys> quad_keys_;

@@ -38,8 +38,13 @@ ElevationGrid sloped_grid(int w, int h) {
 TEST(GroundSurface, TrianglesLieOnTheElevationAndFaceUp) {
   const ElevationGrid g = sloped_grid(6, 4);
   const TriangleMesh m = ground_surface(g);
-  EXPECT_EQ(m.vertices.size(), 24U);
   EXPECT_EQ(m.triangles.size(), 2U * 5U * 3U);  // two per 2 x 2 block
+  // A plane: either cut gives it, so the caster gets it as one grid patch.
+  const raycast::Surface s = terrain_surface(g);
+  EXPECT_TRUE(s.triangles.triangles.empty());
+  ASSERT_EQ(s.patches.size(), 1U);
+  EXPECT_EQ(s.patches[0].width, 6U);
+  EXPECT_EQ(s.patches[0].height, 4U);
   for (const Eigen::Vector3f& v : m.vertices) {
     EXPECT_NEAR(v.z(), 0.2F * v.x() + 0.1F * v.y(), 1e-6F);
   }
@@ -71,11 +76,32 @@ TEST(GroundSurface, SkipsCellsThatAreNotGround) {
   ElevationGrid g = sloped_grid(3, 3);
   g.occupancy[g.index(1, 1)] = kOccupied;  // the middle: an obstacle
   const TriangleMesh m = ground_surface(g);
-  EXPECT_EQ(m.vertices.size(), 8U);
   // Each of the four 2 x 2 blocks has three ground cells: one triangle each.
   EXPECT_EQ(m.triangles.size(), 4U);
   g.elevation_m[g.index(0, 0)] = std::nanf("");  // unknown
   EXPECT_EQ(ground_surface(g).triangles.size(), 3U);
+}
+
+TEST(GroundSurface, TwistedSquaresAreTrianglesCutAlongTheFlatterDiagonal) {
+  ElevationGrid g = sloped_grid(4, 3);
+  for (float& z : g.elevation_m) z = 0.0F;
+  // Square (1, 0): a at (1, 0) and e at (2, 1) level at 0, b at 0.2 and d
+  // at 0.3: a-e is flatter and the cuts differ, so it is two triangles cut
+  // along a-e; so is square (0, 1) (a, e at 0, b at 0.3). Square (2, 1) is
+  // flat: a merged rectangle. Squares (0, 0), (2, 0), (1, 1) rise along
+  // a-e: cut along b-d, grid patches.
+  g.elevation_m[g.index(2, 0)] = 0.2F;
+  g.elevation_m[g.index(1, 1)] = 0.3F;
+  const raycast::Surface s = terrain_surface(g);
+  std::size_t patch_squares = 0;
+  for (const auto& p : s.patches) patch_squares += (p.width - 1U) * (p.height - 1U);
+  EXPECT_EQ(patch_squares, 3U);
+  EXPECT_EQ(s.triangles.triangles.size(), 2U + 2U + 2U);
+  const TriangleMesh m = ground_surface(g);
+  EXPECT_EQ(m.triangles.size(), 2U * 6U);
+  // The a-e cut: the middle of square (1, 0) is at a and e's height.
+  const Eigen::Vector2d mid = g.geometry.cell_centre(1, 0) + Eigen::Vector2d(0.05, 0.05);
+  EXPECT_NEAR(g.surface_at(mid.x(), mid.y()).z_m, 0.0F, 1e-6F);
 }
 
 /// The height of `mesh` at (x, y): the triangle whose plan view holds the

@@ -105,6 +105,53 @@ TEST(EmbreeSurface, RejectsABadMesh) {
   EXPECT_THROW(EmbreeCaster(*tree, nan), std::invalid_argument);
 }
 
+TEST(EmbreeSurface, GridPatchesTraceAsTheirTriangles) {
+  // A rolling 40 x 30 heightfield at 0.25 m in three patches (one column
+  // and one row of vertices shared), against the same surface as triangles.
+  Surface grid;
+  grid.grid_width = 40;
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 40; ++c) {
+      const float x = 0.25F * static_cast<float>(c) - 5.0F;
+      const float y = 0.25F * static_cast<float>(r) - 3.75F;
+      grid.grid_vertices.emplace_back(x, y, 0.3F * std::sin(x) * std::cos(0.7F * y));
+    }
+  }
+  grid.patches = {{0, 0, 21, 30}, {20, 0, 20, 16}, {20, 15, 20, 15}};
+  EXPECT_EQ(grid.triangle_count(), 2U * (20U * 29U + 19U * 15U + 19U * 14U));
+  const auto tree = empty_tree();
+  const EmbreeCaster patches(*tree, grid);
+  const EmbreeCaster triangles(*tree, to_triangles(grid));
+  EXPECT_EQ(patches.build_info().primitives, triangles.build_info().primitives);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 400; ++i) {
+    const float a = 0.0157F * static_cast<float>(i);
+    const float el = -0.25F - 0.004F * static_cast<float>(i % 97);
+    rays.push_back({V(0.1F * std::cos(3.0F * a), 0.1F * std::sin(5.0F * a), 1.0F),
+                    V(std::cos(a) * std::cos(el), std::sin(a) * std::cos(el), std::sin(el)),
+                    30.0F});
+  }
+  std::vector<RayResult> a(rays.size());
+  std::vector<RayResult> b(rays.size());
+  patches.cast(rays, a);
+  triangles.cast(rays, b);
+  int hits = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(a[i].status, b[i].status) << "ray " << i;
+    if (a[i].status != RayStatus::kHit) continue;
+    ++hits;
+    EXPECT_NEAR(a[i].range_m, b[i].range_m, 1e-4F) << "ray " << i;
+    EXPECT_NEAR(a[i].incidence_cos, b[i].incidence_cos, 1e-4F) << "ray " << i;
+  }
+  EXPECT_GT(hits, 300);
+  Surface outside = grid;
+  outside.patches.push_back({30, 20, 11, 2});  // past the grid's 40 columns
+  EXPECT_THROW(EmbreeCaster(*tree, outside), std::invalid_argument);
+  Surface tiny = grid;
+  tiny.patches.push_back({0, 0, 1, 5});
+  EXPECT_THROW(EmbreeCaster(*tree, tiny), std::invalid_argument);
+}
+
 TEST(EmbreeInset, FacesMoveIntoTheirVoxels) {
   // A wall one voxel thick at x in [1.0, 1.1].
   const auto tree = tree_with([](octomap::OcTree& t) {

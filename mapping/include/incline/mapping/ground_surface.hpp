@@ -12,6 +12,7 @@
 
 #include "incline/core/mesh.hpp"
 #include "incline/mapping/map.hpp"
+#include "incline/raycast/surface.hpp"
 
 namespace incline::mapping {
 
@@ -20,10 +21,16 @@ namespace incline::mapping {
 /// and unknown space, the voxels stay).
 [[nodiscard]] std::vector<bool> interior_ground(const ElevationGrid& grid);
 
-/// Triangles through the centres of the traversable cells at their
-/// elevation: two per 2 x 2 block of traversable cells, split along the
-/// flatter diagonal, one where three of the four are; flat blocks of one
-/// height merged into rectangles of two triangles. Map frame.
+/// The ground as the terrain caster traces it: triangles through the
+/// centres of the traversable cells at their elevation, two per 2 x 2 block
+/// of traversable cells, cut as `splits_along_ae` says, one where three of
+/// the four are; flat blocks of one height merged into rectangles of two
+/// triangles. Blocks cut along b-d are grid patches (raycast::Surface), the
+/// rest triangles: a square kilometre at 0.2 m costs about 1 GB, not 4.
+/// Map frame.
+[[nodiscard]] raycast::Surface terrain_surface(const ElevationGrid& grid);
+
+/// The same surface as one triangle mesh (raycast::to_triangles).
 [[nodiscard]] TriangleMesh ground_surface(const ElevationGrid& grid);
 
 /// A copy of `tree` without the occupied voxels the surface stands for: in

@@ -6,6 +6,7 @@
 
 #include "incline/core/mesh.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
+#include "incline/raycast/surface.hpp"
 
 namespace incline::raycast {
 
@@ -28,6 +29,9 @@ class EmbreeCaster final : public OctreeRayCaster {
   /// does, by design. Throws std::invalid_argument for a triangle indexing
   /// past the vertices or a non-finite vertex.
   EmbreeCaster(const octomap::OcTree& tree, TriangleMesh surface, const CasterParams& params = {});
+  /// The same with a surface of triangles and grid patches (surface.hpp);
+  /// throws what check_surface throws.
+  EmbreeCaster(const octomap::OcTree& tree, Surface surface, const CasterParams& params = {});
   ~EmbreeCaster() override;
   EmbreeCaster(const EmbreeCaster&) = delete;
   EmbreeCaster& operator=(const EmbreeCaster&) = delete;
