@@ -4,6 +4,7 @@ incline_add_module(eval
   src/run.cpp
   src/world.cpp
   src/outdoor_world.cpp
+  src/auto_route.cpp
   src/simulator.cpp
   src/replay.cpp
   src/evaluate.cpp

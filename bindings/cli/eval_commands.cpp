@@ -81,11 +81,13 @@ json evaluate_with_progress(const EvalOptions& o) {
 int run_simulate(const EvalOptions& o) {
   if (o.out.empty()) throw std::invalid_argument("--out: name the run folder to write");
   const TriangleMesh world = eval::load_world(o.world);
-  const eval::Route route = eval::load_route(o.route);
-  std::cerr << "simulating " << o.sensors << " on " << o.world << " ...\n";
-  eval::Simulation sim(
-      world, route.waypoints, route.start,
-      eval::simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error));
+  const eval::Route route = eval::route_for(o.route, world, o.world, o.seed);
+  std::cerr << "simulating " << o.sensors << " on " << o.world << " (route " << route.length_m
+            << " m) ...\n";
+  eval::SimulationParams sp =
+      eval::simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error);
+  sp.max_duration_s = std::max(sp.max_duration_s, 3.0 * route.length_m / o.speed_mps);
+  eval::Simulation sim(world, route.waypoints, route.start, sp);
   sim.run().world = o.world;
   std::cerr << "writing " << sim.run().scans.size() << " scans to " << o.out << " ...\n";
   eval::write_run(sim.run(), sim, o.out);
@@ -171,7 +173,9 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
                   "builtin, outdoor:SIZE:SEED (a generated outdoor world), or a mesh (.dae .obj "
                   ".stl .ply)")
       ->capture_default_str();
-  cmd->add_option("--route", o.route, "builtin, or a CSV of x,y waypoints (the first is the start)")
+  cmd->add_option("--route", o.route,
+                  "builtin, auto:LENGTH_M (made for the world and --seed), or a CSV of x,y "
+                  "waypoints (the first is the start)")
       ->capture_default_str();
   cmd->add_option("--sensors", o.sensors,
                   "comma-separated: 2d (or hokuyo-ut), and 3d (a VLP-16) or another 3D lidar: "

@@ -125,7 +125,8 @@ def test_tum_round_trip(tmp_path):
 
 def same_results(a, b):
     """Everything but wall-clock figures."""
-    timing = ("ms", "wall_s", "realtime_factor", "total_s")
+    timing = ("ms", "wall_s", "realtime_factor", "total_s", "simulate_s", "map_s", "setup_s",
+              "build_s", "rss")
     if isinstance(a, dict):
         assert a.keys() == b.keys()
         for k in a:

@@ -11,7 +11,9 @@
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
+#include <sys/resource.h>
 
+#include "incline/eval/auto_route.hpp"
 #include "incline/eval/plots.hpp"
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/localizer_config.hpp"
@@ -80,8 +82,30 @@ Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& 
   }
   const Eigen::Vector2d d = r.waypoints[1] - r.waypoints[0];
   r.start = {r.waypoints[0].x(), r.waypoints[0].y(), std::atan2(d.y(), d.x())};
+  for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+    r.length_m += (r.waypoints[i] - r.waypoints[i - 1]).norm();
+  }
   r.waypoints.erase(r.waypoints.begin());
   return r;
+}
+
+Route route_for(const std::string& route, const TriangleMesh& world, const std::string& world_name,
+                std::uint64_t seed) {
+  const std::optional<double> length = parse_auto_route(route);
+  if (!length) return load_route(route);
+  AutoRouteParams p;
+  p.length_m = *length;
+  p.seed = seed;
+  std::optional<Eigen::Vector2d> hint;
+  if (world_name == "builtin") hint = builtin_route_start().head<2>();
+  try {
+    const AutoRoute a = make_auto_route(world, p, hint);
+    Route r = route_from_points(a.points, route);
+    r.covered_m = a.covered_m;
+    return r;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("route " + route + " on " + world_name + ": " + e.what());
+  }
 }
 
 namespace {
@@ -99,6 +123,31 @@ std::string lidar_names() {
     if (is_3d_pattern(n)) out += (out.empty() ? "" : ", ") + n;
   }
   return out;
+}
+
+/// The route as a CSV `--route` reads back: the start, then the waypoints.
+void write_route_csv(const Route& route, const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  out.precision(10);
+  out << "x,y\n" << route.start.x() << "," << route.start.y() << "\n";
+  for (const Eigen::Vector2d& p : route.waypoints) out << p.x() << "," << p.y() << "\n";
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+/// The process's peak resident memory so far, MB (Linux reports kB).
+double peak_rss_mb() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+json caster_json(const Outcome& r) {
+  return {{"setup_s", r.caster_setup_s},
+          {"build_s", r.caster.build_s},
+          {"memory_mb", static_cast<double>(r.caster.memory_bytes) / 1e6},
+          {"primitives", r.caster.primitives},
+          {"representation", r.caster.representation}};
 }
 
 }  // namespace
@@ -193,8 +242,11 @@ Outcome localize_and_score(const Run& run, const ScanSource& scans, const mappin
   }
   raycast::CasterParams cp;
   cp.threads = params.threads;
-  const auto caster = mapping::make_map_caster(backend.empty() ? params.backend : backend, map, cp);
   Outcome out;
+  const auto t0 = Clock::now();
+  const auto caster = mapping::make_map_caster(backend.empty() ? params.backend : backend, map, cp);
+  out.caster_setup_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.caster = caster->build_info();
   out.replay = replay(run, scans, *caster, map.grid, params, progress);
   if (!run.ground_truth.empty()) {
     out.metrics = score(out.replay, run.ground_truth, settle_s);
@@ -307,13 +359,19 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   }
   (void)checked_preset(o.preset, o.config);  // before the long work
   const TriangleMesh world = load_world(o.world);
-  const Route route =
-      o.waypoints.empty() ? load_route(o.route) : route_from_points(o.waypoints, o.route);
+  if (parse_auto_route(o.route)) report(callbacks, "planning the route " + o.route + " ...");
+  const Route route = o.waypoints.empty() ? route_for(o.route, world, o.world, o.seed)
+                                          : route_from_points(o.waypoints, o.route);
   report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
-  Simulation sim(
-      world, route.waypoints, route.start,
-      simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error));
+  const auto t_sim = Clock::now();
+  SimulationParams sp =
+      simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error);
+  // Room for long routes: three times the time at cruise speed.
+  sp.max_duration_s = std::max(sp.max_duration_s, 3.0 * route.length_m / o.speed_mps);
+  Simulation sim(world, route.waypoints, route.start, sp);
   sim.run().world = o.world;
+  const double simulate_s = std::chrono::duration<double>(Clock::now() - t_sim).count();
+  const auto t_map = Clock::now();
   mapping::Map map;
   if (o.map == "auto") {
     if (!(o.map_resolution_m >= 0.01 && o.map_resolution_m <= 1.0)) {
@@ -325,6 +383,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   } else {
     map = mapping::load_map(o.map);
   }
+  const double map_s = std::chrono::duration<double>(Clock::now() - t_map).count();
   LocalizerParams params = localizer_params_for(sim.run(), o.config, o.seed, o.preset);
   for (double v : o.init_offset) {
     if (!std::isfinite(v)) throw std::invalid_argument("init offset must be finite");
@@ -363,12 +422,19 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
          {"imu_noise_rad", o.imu_noise_rad},
          {"odometry_error", o.odometry_error},
          {"settle_s", o.settle_s},
+         {"route_length_m", route.length_m},
          {"replay", replay_json(r.replay)},
+         {"simulate_s", simulate_s},
+         {"map_s", map_s},
+         {"caster", caster_json(r)},
+         {"peak_rss_mb", peak_rss_mb()},
          {"total_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
   const json m = metrics_json(r.metrics);
   for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
+  if (parse_auto_route(o.route)) j["route_covered_m"] = route.covered_m;
   if (!o.plots.empty()) {
     write_outputs(r, sim.run(), map, o.plots, true);
+    write_route_csv(route, fs::path(o.plots) / "route.csv");
     write_json(fs::path(o.plots) / "summary.json", j);
   }
   if (kept != nullptr) *kept = std::move(r);
@@ -394,7 +460,12 @@ json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
   }
   const std::string backend = o.backend.empty() ? params.backend : o.backend;
   Outcome r = localize_and_score(run, scans, map, params, backend, o.settle_s, progress);
-  json j{{"run", o.run}, {"map", o.map}, {"backend", backend}, {"replay", replay_json(r.replay)}};
+  json j{{"run", o.run},
+         {"map", o.map},
+         {"backend", backend},
+         {"replay", replay_json(r.replay)},
+         {"caster", caster_json(r)},
+         {"peak_rss_mb", peak_rss_mb()}};
   if (r.scored) j["metrics"] = metrics_json(r.metrics);
   if (!o.out.empty()) {
     write_outputs(r, run, map, o.out, true);

@@ -215,14 +215,16 @@ std::vector<Eigen::Vector2d> waypoints_of(const py::object& route) {
 
 RunPtr simulate(const py::object& world_path, const py::object& route, const std::string& sensors,
                 std::uint64_t seed, double speed, const py::object& out) {
-  const eval::SimulationParams params = eval::simulation_params(sensors, speed, seed);
+  eval::SimulationParams params = eval::simulation_params(sensors, speed, seed);
   const std::string world = path_string(world_path);
   if (world != "builtin" && !eval::parse_outdoor_spec(world)) existing_path(world, "world");
   std::string route_file;
   std::vector<Eigen::Vector2d> points;
   if (py::isinstance<py::str>(route) || py::hasattr(route, "__fspath__")) {
     route_file = path_string(route);
-    if (route_file != "builtin") existing_path(route_file, "route");
+    if (route_file != "builtin" && route_file.rfind("auto:", 0) != 0) {
+      existing_path(route_file, "route");
+    }
   } else {
     points = waypoints_of(route);
   }
@@ -230,8 +232,9 @@ RunPtr simulate(const py::object& world_path, const py::object& route, const std
   {
     py::gil_scoped_release release;
     const TriangleMesh mesh = eval::load_world(world);
-    const eval::Route r =
-        points.empty() ? eval::load_route(route_file) : eval::route_from_points(points, "route");
+    const eval::Route r = points.empty() ? eval::route_for(route_file, mesh, world, params.seed)
+                                         : eval::route_from_points(points, "route");
+    params.max_duration_s = std::max(params.max_duration_s, 3.0 * r.length_m / speed);
     auto sim = std::make_shared<eval::Simulation>(mesh, r.waypoints, r.start, params);
     sim->run().world = world;
     h->run = sim->run();

@@ -25,6 +25,7 @@
 #include "incline/eval/simulator.hpp"
 #include "incline/eval/world.hpp"
 #include "incline/mapping/map.hpp"
+#include "incline/raycast/octree_ray_caster.hpp"
 
 namespace incline::eval {
 
@@ -32,11 +33,17 @@ namespace incline::eval {
 struct Route {
   std::vector<Eigen::Vector2d> waypoints;
   Eigen::Vector3d start{Eigen::Vector3d::Zero()};
+  double length_m{0.0};   ///< along the waypoints from the start
+  double covered_m{0.0};  ///< of it under a roof (generated routes only)
 };
 
 /// "builtin", or a CSV of x,y waypoints whose first row is the start (facing
 /// the second). Throws RunError / std::invalid_argument naming the file.
 Route load_route(const std::string& route);
+/// `route` for a run on `world`: "auto:LENGTH_M" made for the world and
+/// `seed` (auto_route.hpp), anything else as load_route reads it.
+Route route_for(const std::string& route, const TriangleMesh& world, const std::string& world_name,
+                std::uint64_t seed);
 /// A route from its points (the first is the start, facing the second).
 /// Throws std::invalid_argument for fewer than two points.
 Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& name);
@@ -69,6 +76,10 @@ struct Outcome {
   Replay replay;
   Metrics metrics;
   bool scored{false};
+  /// What the caster cost to set up: wall time of making it from the map
+  /// (for terrain, the ground surface too), and its BVH's own figures.
+  double caster_setup_s{0.0};
+  raycast::BuildInfo caster;
 };
 
 /// Replays `run` on `map` with the backend `backend` (empty: the params'),
