@@ -180,6 +180,19 @@ if(Python3_FOUND)
             spec=outdoor:80.5:3 triangles buildings roads road_lines trees poles fences walls vehicles)
   set_tests_properties(cli.world_generate_json_keys PROPERTIES DEPENDS cli.world_generate)
 endif()
+# The scaling script end to end on one small world and a short auto route
+# (the full report runs 125-1000 m: bench/reports/*-outdoor-scale).
+if(Python3_FOUND)
+  add_test(NAME cli.outdoor_scale_smoke
+    COMMAND ${CMAKE_COMMAND} -E env INCLINE=$<TARGET_FILE:incline> PYTHON=${Python3_EXECUTABLE}
+            bash ${PROJECT_SOURCE_DIR}/bench/outdoor_scale/run.sh ${out}/outdoor_scale 60 0.25 2 20 1)
+  add_test(NAME cli.outdoor_scale_table
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py
+            ${out}/outdoor_scale/summary.json rows loglog_slope_vs_area)
+  set_tests_properties(cli.outdoor_scale_table PROPERTIES DEPENDS cli.outdoor_scale_smoke)
+endif()
+incline_cli_error(evaluate_bad_auto_route "expected auto:LENGTH_M"
+                  evaluate --route auto:-5 --json ${out}/x.json)
 incline_cli_error(world_generate_not_ply "--out must name a .ply file"
                   world generate --size-m 50 --out ${out}/w.obj)
 incline_cli_error(world_generate_too_big "size must be in \\[20, 2000\\] m"
