@@ -9,9 +9,11 @@
 #include <thread>
 
 #include <octomap/OcTree.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "incline/core/beam_pattern.hpp"
+#include "incline/core/random.hpp"
 #include "incline/eval/workload.hpp"
 #include "incline/eval/world.hpp"
 #include "incline/mapping/octree_io.hpp"
@@ -51,8 +53,36 @@ Workload make_workload(const RaycastOptions& o) {
   eval::PoseSamplingParams sampling;
   sampling.count = o.particles;
   sampling.seed = o.seed;
-  const auto poses = eval::sample_sensor_poses(grid, sampling);
+  if (o.poses != "spread" && o.poses != "converged") {
+    throw std::invalid_argument("--poses must be spread or converged (got '" + o.poses + "')");
+  }
+  if (o.order != "particle-major" && o.order != "beam-major") {
+    throw std::invalid_argument("--order must be particle-major or beam-major (got '" + o.order +
+                                "')");
+  }
+  auto poses = eval::sample_sensor_poses(grid, sampling);
+  if (o.poses == "converged") {  // a cloud around the first pose
+    Rng rng(o.seed, 0x636c6f7564ULL);
+    for (std::size_t i = 1; i < poses.size(); ++i) {
+      Eigen::Isometry3f p = poses[0];
+      p.translation() += Eigen::Vector3f(static_cast<float>(0.2 * rng.normal()),
+                                         static_cast<float>(0.2 * rng.normal()), 0.0F);
+      p.linear() = p.linear() * Eigen::AngleAxisf(static_cast<float>(0.05 * rng.normal()),
+                                                  Eigen::Vector3f::UnitZ())
+                                    .toRotationMatrix();
+      poses[i] = p;
+    }
+  }
   w.rays = eval::make_rays(poses, pattern, o.max_range_m);
+  if (o.order == "beam-major") {
+    const std::size_t beams = pattern.directions.size();
+    std::vector<Ray> reordered;
+    reordered.reserve(w.rays.size());
+    for (std::size_t b = 0; b < beams; ++b) {
+      for (std::size_t p = 0; p < poses.size(); ++p) reordered.push_back(w.rays[p * beams + b]);
+    }
+    w.rays = std::move(reordered);
+  }
   std::cerr << o.particles << " particles x " << pattern.directions.size() << " beams (" << o.sensor
             << ") = " << w.rays.size() << " rays, max range " << o.max_range_m << " m\n";
   return w;
@@ -170,6 +200,8 @@ BackendSpec parse_backend(const std::string& spec, int threads) {
       b.params.packet_width = std::atoi(opt.c_str() + 6);
     } else if (opt.rfind("threads", 0) == 0) {
       b.params.threads = std::atoi(opt.c_str() + 7);  // overrides --threads
+    } else if (b.backend == "embree" && opt == "bare") {
+      b.params.bare_traversal = true;
     } else if (b.backend == "octomap" && opt == "unclipped") {
       b.params.clip_to_map = false;
     } else {
@@ -187,6 +219,8 @@ int run_bench(const RaycastOptions& o) {
   json j = common_json(o, w);
   j["threads"] = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   j["backends"] = json::object();
+  j["poses"] = o.poses;
+  j["order"] = o.order;
 
   std::vector<std::unique_ptr<raycast::OctreeRayCaster>> casters;
   for (const auto& spec : specs) {
@@ -251,6 +285,12 @@ int run_bench(const RaycastOptions& o) {
     j["speedup_vs_unclipped_castray"] = s;
     std::printf("speedup  %.1fx (embree over plain castRay, as upstream calls it)\n", s);
   }
+  if (be.contains("embree") && be.contains("embree:bare")) {
+    const double s =
+        be["embree:bare"]["rays_per_s"].get<double>() / be["embree"]["rays_per_s"].get<double>();
+    j["bare_over_embree"] = s;
+    std::printf("overhead %.2fx (Embree's bare traversal rays/s over the caster's)\n", s);
+  }
   if (be.contains("embree") && be.contains("embree:threads2") && o.threads == 1) {
     const double s = be["embree:threads2"]["rays_per_s"].get<double>() /
                      be["embree"]["rays_per_s"].get<double>();
@@ -296,14 +336,25 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   CLI::App* bench = raycast->add_subcommand("bench", "time each backend on the same rays");
   add_common(bench, o);
   bench
-      ->add_option("--backends", o.backends,
-                   "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
-                   "leaf-boxes, "
-                   "no-robust, high, packet1/4/8/16, lane-by-lane; octomap: unclipped; both: "
-                   "threadsN)")
+      ->add_option(
+          "--backends", o.backends,
+          "comma-separated backends, each with optional ':opt+opt' (embree: unit-quads, "
+          "leaf-boxes, "
+          "no-robust, high, packet1/4/8/16, lane-by-lane, bare (the engine's traversal alone); "
+          "octomap: unclipped; both: "
+          "threadsN)")
       ->delimiter(',')
       ->capture_default_str();
   bench->add_option("--repeats", o.repeats, "timed rounds per backend (median is reported)")
+      ->capture_default_str();
+  bench
+      ->add_option("--poses", o.poses,
+                   "spread (over the map) or converged (around one pose: 0.2 m, 0.05 rad)")
+      ->capture_default_str();
+  bench
+      ->add_option("--order", o.order,
+                   "particle-major (each pose's beams together, as the correction casts) or "
+                   "beam-major (the same beam of consecutive poses together)")
       ->capture_default_str();
   bench->callback([&] { exit_code = run_bench(o); });
 }

@@ -32,6 +32,12 @@ struct RaycastOptions {
   // bench
   std::vector<std::string> backends{"embree", "octomap"};
   int repeats{3};
+  /// "spread": poses over the whole map; "converged": around one pose
+  /// (0.2 m, 0.05 rad), as a converged particle cloud
+  std::string poses{"spread"};
+  /// "particle-major": each pose's beams together (what the correction
+  /// casts); "beam-major": the same beam of consecutive poses together
+  std::string order{"particle-major"};
 };
 
 /// Adds the `raycast` command group to `app`; the chosen command runs through

@@ -101,6 +101,7 @@ struct EmbreeCaster::Impl {
   detail::HitScene hits;  // what the kernels read of grid and scene
   int packet_width;
   bool lane_parallel_enabled;  // CasterParams::lane_parallel
+  bool bare;                   // CasterParams::bare_traversal
   // How far past max range a ray is traced: a voxel whose centre is within
   // max range is entered before max range plus half its diagonal; trace a
   // little farther and apply castRay's centre rule.
@@ -111,6 +112,7 @@ struct EmbreeCaster::Impl {
       : grid(tree),
         packet_width(params.packet_width),
         lane_parallel_enabled(params.lane_parallel),
+        bare(params.bare_traversal),
         trace_extra(static_cast<float>(2.0 * grid.key_space().resolution)) {}
 
   /// Points the kernels at the built scene.
@@ -275,8 +277,40 @@ struct EmbreeCaster::Impl {
     }
   }
 
+  /// CasterParams::bare_traversal: the engine alone on the same rays.
+  void trace_bare(std::span<const Ray> rays, std::span<RayResult> results) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh{};
+    alignas(64) int valid[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      rh.ray.mask[l] = 0xFFFFFFFFU;
+      rh.ray.id[l] = static_cast<unsigned>(l);
+    }
+    for (std::size_t g = 0; g < rays.size(); g += kLanes) {
+      const int n = static_cast<int>(std::min<std::size_t>(kLanes, rays.size() - g));
+      for (int l = 0; l < kLanes; ++l) {
+        valid[l] = l < n ? -1 : 0;
+        if (l >= n) continue;
+        const Ray& ray = rays[g + static_cast<std::size_t>(l)];
+        put_ray(rh, l, ray.origin, ray.direction);
+        rh.ray.tfar[l] = ray.max_range_m;
+        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, scene->scene(), &ctx, &rh);
+      for (int l = 0; l < n; ++l) {
+        RayResult& r = results[g + static_cast<std::size_t>(l)];
+        const bool hit = rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+        r.status = hit ? RayStatus::kHit : RayStatus::kNoHit;
+        r.range_m = rh.ray.tfar[l];
+      }
+    }
+  }
+
   void trace(std::span<const Ray> rays, std::span<RayResult> results) const {
     const detail::ScopedFlushDenormals ftz;
+    if (bare) return trace_bare(rays, results);
     switch (packet_width) {
       case 4:
         return trace_packets<4, RTCRayHit4>(rays, results);

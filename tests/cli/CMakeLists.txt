@@ -14,6 +14,9 @@ add_test(NAME cli.bench_builtin
 add_test(NAME cli.bench_variants_builtin
   COMMAND ${cli} raycast bench --map builtin --particles 2 --repeats 1
           --backends embree,embree:lane-by-lane,embree:packet1 --json ${out}/bench_variants.json)
+add_test(NAME cli.bench_bare_beam_major
+  COMMAND ${cli} raycast bench --map builtin --particles 4 --repeats 1 --poses converged
+          --order beam-major --backends embree,embree:bare --json ${out}/bench_bare.json)
 add_test(NAME cli.bench_correction_builtin
   COMMAND ${cli} bench correction --map builtin --particles 5 --sensor hokuyo-ut --repeats 1
           --json ${out}/correction.json)
@@ -23,6 +26,10 @@ if(Python3_FOUND)
             particles readings speedup backends.embree.ms_per_correction
             backends.octomap.ms_per_correction)
   set_tests_properties(cli.bench_correction_json_keys PROPERTIES DEPENDS cli.bench_correction_builtin)
+  add_test(NAME cli.bench_bare_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/bench_bare.json
+            poses=converged order=beam-major bare_over_embree backends.embree:bare.rays_per_s)
+  set_tests_properties(cli.bench_bare_json_keys PROPERTIES DEPENDS cli.bench_bare_beam_major)
   add_test(NAME cli.verify_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/verify.json
             rays same_hit_miss same_voxel range_diff_max_m disagreements)
@@ -191,6 +198,10 @@ if(Python3_FOUND)
             ${out}/outdoor_scale/summary.json rows loglog_slope_vs_area)
   set_tests_properties(cli.outdoor_scale_table PROPERTIES DEPENDS cli.outdoor_scale_smoke)
 endif()
+incline_cli_error(bench_bad_poses "--poses must be spread or converged"
+                  raycast bench --map builtin --poses clustered)
+incline_cli_error(bench_bad_order "--order must be particle-major or beam-major"
+                  raycast bench --map builtin --order random)
 incline_cli_error(evaluate_bad_auto_route "expected auto:LENGTH_M"
                   evaluate --route auto:-5 --json ${out}/x.json)
 incline_cli_error(world_generate_not_ply "--out must name a .ply file"

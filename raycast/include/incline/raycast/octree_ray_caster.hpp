@@ -53,6 +53,11 @@ struct CasterParams {
   /// OctoMap: clip each ray to the occupied voxels' bounding box before
   /// castRay (same answers, less walking; off = upstream's plain castRay)
   bool clip_to_map{true};
+  /// Embree, benchmarks only: the engine's bare traversal on the same rays
+  /// (copy into 16-wide packets, rtcIntersect16, Embree's distance out): no
+  /// origin check, no voxel, no max-range rule. Breaks the contract; it
+  /// measures what the contract costs over the engine's limit.
+  bool bare_traversal{false};
 };
 
 /// What building a caster cost.
