@@ -6,6 +6,7 @@
 #   bench/outdoor_scale/run.sh OUT [SIDES] [RESOLUTION] [WORLD_SEED] [ROUTE_M] [RUN_SEED]
 # e.g. bench/outdoor_scale/run.sh /tmp/scale "125 250 500 1000" 0.2 1 300 1
 # CI runs it on one 60 m world with a 30 m route (tests/cli/CMakeLists.txt).
+# PRESET=outdoor (say) localizes with that preset instead of the defaults.
 set -euo pipefail
 out=${1:?usage: run.sh OUT [SIDES] [RESOLUTION] [WORLD_SEED] [ROUTE_M] [RUN_SEED]}
 sides=${2:-125 250 500 1000}
@@ -45,6 +46,6 @@ PY
   done
   timed "$d/evaluate.time" "$incline" evaluate --world "$world" --map "$d/map.yaml" \
     --route "auto:$route_m" --seed "$rseed" --sensors 2d,helios-32 --json "$d/evaluate.json" \
-    --plots "$d/plots" --quiet >&2
+    --preset "${PRESET:-default}" --plots "$d/plots" --quiet >&2
 done
 "$python" "$here/report.py" "$out" --sides $sides

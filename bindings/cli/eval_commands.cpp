@@ -195,7 +195,8 @@ void add_preset_option(CLI::App* cmd, EvalOptions& o) {
   std::vector<std::string> names;
   for (const Preset& p : presets()) names.push_back(p.name);
   cmd->add_option("--preset", o.preset,
-                  "without --config: start from this preset (paper: the paper's settings)")
+                  "without --config: start from this preset (paper: the paper's settings; outdoor: "
+                  "the cloud cast to 100 m, for large open worlds)")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
 }

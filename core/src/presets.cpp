@@ -70,6 +70,21 @@ Preset paper_preset() {
   return p;
 }
 
+/// Large, open outdoor worlds with a long-range lidar: the default, with
+/// the cloud cast to 100 m. Far from buildings, a 20 m cut leaves only smooth
+/// ground, which holds no heading: on a 250 m generated world's open route
+/// (2D + helios-32) the default lost the robot (44 m mean) where 100 m read
+/// 0.108 m; on the small worlds, where 20 m reaches the walls, 100 m costs
+/// 16 % more time and raised the demo's max from 0.088 to 0.111 m
+/// (bench/reports/2026-12-18-outdoor-scale/).
+Preset outdoor_preset() {
+  Preset p = default_preset();
+  p.name = "outdoor";
+  p.summary = "the defaults with the cloud cast to 100 m, for large open worlds";
+  p.cloud.max_perception_distance = 100.0;
+  return p;
+}
+
 }  // namespace
 
 SourceParams Preset::source(std::string source_name, SourceParams::Type type) const {
@@ -80,7 +95,7 @@ SourceParams Preset::source(std::string source_name, SourceParams::Type type) co
 }
 
 const std::vector<Preset>& presets() {
-  static const std::vector<Preset> all{default_preset(), paper_preset()};
+  static const std::vector<Preset> all{default_preset(), paper_preset(), outdoor_preset()};
   return all;
 }
 

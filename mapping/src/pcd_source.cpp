@@ -1,9 +1,13 @@
 // Point clouds through PCL, kept in this one file: PCL's headers (Boost, VTK)
 // are heavy.
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -65,6 +69,100 @@ void check_pcd_header(const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+bool stream_binary_pcd(const std::filesystem::path& path, std::size_t chunk_points,
+                       const std::function<void(std::span<const Eigen::Vector3f>)>& consume) {
+  check_pcd_header(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapError(path, "cannot open for reading");
+  std::vector<std::string> fields;
+  std::vector<int> sizes;
+  std::vector<char> types;
+  std::vector<int> counts;
+  std::uint64_t points = 0;
+  std::string kind;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "FIELDS") {
+      for (std::string f; ls >> f;) fields.push_back(f);
+    } else if (key == "SIZE") {
+      for (int v = 0; ls >> v;) sizes.push_back(v);
+    } else if (key == "TYPE") {
+      for (char c = 0; ls >> c;) types.push_back(c);
+    } else if (key == "COUNT") {
+      for (int v = 0; ls >> v;) counts.push_back(v);
+    } else if (key == "POINTS") {
+      ls >> points;
+    } else if (key == "DATA") {
+      ls >> kind;
+      break;
+    }
+  }
+  if (kind != "binary") return false;  // ascii and compressed: PCL reads them
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (sizes.size() != fields.size() || types.size() != fields.size() ||
+      counts.size() != fields.size()) {
+    throw MapError(path, "PCD header: FIELDS, SIZE, TYPE and COUNT differ in length");
+  }
+  std::size_t stride = 0;
+  int offset[3] = {-1, -1, -1};
+  bool wide[3] = {false, false, false};
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    if (sizes[f] <= 0 || counts[f] <= 0 || sizes[f] > 8 || counts[f] > 4096) {
+      throw MapError(path, "PCD header: field '" + fields[f] + "' has a bad SIZE or COUNT");
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (fields[f] != std::string(1, static_cast<char>('x' + a))) continue;
+      if (types[f] != 'F' || (sizes[f] != 4 && sizes[f] != 8) || counts[f] != 1) return false;
+      offset[a] = static_cast<int>(stride);
+      wide[a] = sizes[f] == 8;
+    }
+    stride += static_cast<std::size_t>(sizes[f]) * static_cast<std::size_t>(counts[f]);
+  }
+  if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0) {
+    throw MapError(path, "PCD without x, y and z fields");
+  }
+  const std::streamoff data_start = in.tellg();
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  if (ec || data_start < 0) throw MapError(path, "cannot read the PCD's size");
+  const std::uint64_t have = file_bytes - static_cast<std::uint64_t>(data_start);
+  if (points > have / stride) {
+    throw MapError(path, "truncated: the header says " + std::to_string(points) + " points of " +
+                             std::to_string(stride) + " bytes, the data holds " +
+                             std::to_string(have) + " bytes");
+  }
+  std::vector<char> raw(chunk_points * stride);
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(chunk_points);
+  for (std::uint64_t done = 0; done < points;) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(chunk_points, points - done));
+    in.read(raw.data(), static_cast<std::streamsize>(n * stride));
+    if (!in) throw MapError(path, "read failed after " + std::to_string(done) + " points");
+    out.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const char* rec = raw.data() + i * stride;
+      float xyz[3];
+      for (int a = 0; a < 3; ++a) {
+        if (wide[a]) {
+          double v = 0.0;
+          std::memcpy(&v, rec + offset[a], sizeof v);
+          xyz[a] = static_cast<float>(v);
+        } else {
+          std::memcpy(&xyz[a], rec + offset[a], sizeof(float));
+        }
+      }
+      out.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+    consume(out);
+    done += n;
+  }
+  return true;
+}
 
 std::vector<Eigen::Vector3f> read_pcd(const std::filesystem::path& path) {
   check_pcd_header(path);

@@ -5,6 +5,8 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <span>
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -15,7 +17,10 @@
 
 namespace incline::mapping {
 namespace detail {
-std::vector<Eigen::Vector3f> read_pcd(const std::filesystem::path& path);  // pcd_source.cpp
+// pcd_source.cpp
+std::vector<Eigen::Vector3f> read_pcd(const std::filesystem::path& path);
+bool stream_binary_pcd(const std::filesystem::path& path, std::size_t chunk_points,
+                       const std::function<void(std::span<const Eigen::Vector3f>)>& consume);
 }  // namespace detail
 namespace {
 
@@ -100,9 +105,15 @@ OccupiedVoxels voxelise_file(const fs::path& path, double resolution_m) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".pcd") {
-    const auto points = detail::read_pcd(path);
     try {
-      return voxelise_points(points, resolution_m);
+      // A binary PCD is read a million points at a time (a 10^8-point cloud
+      // never sits in memory); ascii and compressed ones go through PCL.
+      PointVoxeliser voxeliser(resolution_m);
+      const auto add = [&](std::span<const Eigen::Vector3f> chunk) { voxeliser.add(chunk); };
+      if (!detail::stream_binary_pcd(path, std::size_t{1} << 20U, add)) {
+        voxeliser.add(detail::read_pcd(path));
+      }
+      return voxeliser.finish();
     } catch (const std::invalid_argument&) {
       throw MapError(path, "the point cloud has no finite points");
     }

@@ -237,25 +237,16 @@ OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m)
   return voxels;
 }
 
-OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points, double resolution_m) {
-  check_resolution(resolution_m, "voxelise_points");
-  const double inv = 1.0 / resolution_m;
-  // In chunks, each merged into what came before: memory follows the
-  // voxels, not the points.
-  constexpr std::size_t kChunk = std::size_t{1} << 22U;
+struct PointVoxeliser::State {
+  double resolution;
+  double inv;
   std::vector<Entry> merged;
   std::vector<Entry> chunk;
   std::vector<Entry> next;
-  for (std::size_t first = 0; first < points.size(); first += kChunk) {
-    chunk.clear();
-    const std::size_t last = std::min(points.size(), first + kChunk);
-    for (std::size_t i = first; i < last; ++i) {
-      const Eigen::Vector3f& p = points[i];
-      const Eigen::Vector3d u = inv * p.cast<double>();
-      if (!u.allFinite() || !(u.array() >= -kHalfRange).all() || !(u.array() < kHalfRange).all())
-        continue;
-      chunk.push_back({OccupiedVoxels::pack(key_of(u.x()), key_of(u.y()), key_of(u.z())), p.z()});
-    }
+
+  /// Sorts the pending chunk and merges it into what came before.
+  void flush() {
+    if (chunk.empty()) return;
     tbb::parallel_sort(chunk.begin(), chunk.end(), [](const Entry& a, const Entry& b) {
       return a.key < b.key || (a.key == b.key && a.top_z < b.top_z);
     });
@@ -265,11 +256,46 @@ OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points, double r
                [](const Entry& a, const Entry& b) { return a.key < b.key; });
     sort_and_merge(next);  // already sorted: merges the duplicates
     merged.swap(next);
+    chunk.clear();
   }
-  if (merged.empty()) {
+};
+
+PointVoxeliser::PointVoxeliser(double resolution_m) {
+  check_resolution(resolution_m, "voxelise_points");
+  state_ = std::make_unique<State>();
+  state_->resolution = resolution_m;
+  state_->inv = 1.0 / resolution_m;
+}
+
+PointVoxeliser::~PointVoxeliser() = default;
+
+void PointVoxeliser::add(std::span<const Eigen::Vector3f> points) {
+  // In chunks, each merged into what came before: memory follows the
+  // voxels, not the points.
+  constexpr std::size_t kChunk = std::size_t{1} << 22U;
+  State& s = *state_;
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3d u = s.inv * p.cast<double>();
+    if (!u.allFinite() || !(u.array() >= -kHalfRange).all() || !(u.array() < kHalfRange).all())
+      continue;
+    s.chunk.push_back({OccupiedVoxels::pack(key_of(u.x()), key_of(u.y()), key_of(u.z())), p.z()});
+    if (s.chunk.size() == kChunk) s.flush();
+  }
+}
+
+OccupiedVoxels PointVoxeliser::finish() {
+  State& s = *state_;
+  s.flush();
+  if (s.merged.empty()) {
     throw std::invalid_argument("voxelise_points: the point cloud has no finite points");
   }
-  return from_entries(std::move(merged), resolution_m);
+  return from_entries(std::move(s.merged), s.resolution);
+}
+
+OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points, double resolution_m) {
+  PointVoxeliser v(resolution_m);
+  v.add(points);
+  return v.finish();
 }
 
 OccupiedVoxels voxels_of(const octomap::OcTree& tree) {

@@ -1,5 +1,6 @@
 #include "incline/core/presets.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -54,6 +55,31 @@ TEST(Presets, TheDefaultCloudIsThinnedOverEveryRing) {
   EXPECT_FLOAT_EQ(r.directions.back().z(), vlp.directions.back().z());
   EXPECT_EQ(d.laser.max_readings, 0);
   EXPECT_EQ(preset("paper").cloud.max_readings, 0);
+}
+
+// The outdoor preset is the default but for the cloud's cast range: a
+// reading at 60 m is scored there and dropped by the default.
+TEST(Presets, OutdoorCastsTheCloudFartherAndChangesNothingElse) {
+  const Preset& d = preset("default");
+  const Preset& o = preset("outdoor");
+  EXPECT_DOUBLE_EQ(o.cloud.max_perception_distance, 100.0);
+  EXPECT_LT(d.cloud.max_perception_distance, 60.0);
+  EXPECT_EQ(o.cloud.max_readings, d.cloud.max_readings);
+  EXPECT_DOUBLE_EQ(o.cloud.effective_readings, d.cloud.effective_readings);
+  EXPECT_DOUBLE_EQ(o.laser.max_perception_distance, d.laser.max_perception_distance);
+  EXPECT_EQ(o.params.backend, d.params.backend);
+  PointCloud cloud;
+  cloud.points = {{60.0F, 0.0F, 0.0F}, {5.0F, 0.0F, 0.0F}};
+  float max_range = 0.0F;
+  const Readings far =
+      select_readings(cloud, o.source("lidar", SourceParams::Type::kPointCloud), max_range);
+  EXPECT_FLOAT_EQ(max_range, 100.0F);
+  ASSERT_EQ(far.ranges_m.size(), 2U);
+  EXPECT_FLOAT_EQ(far.ranges_m[0], 60.0F);
+  const Readings near =
+      select_readings(cloud, d.source("lidar", SourceParams::Type::kPointCloud), max_range);
+  ASSERT_EQ(near.ranges_m.size(), 2U);
+  EXPECT_TRUE(std::isinf(near.ranges_m[0]));  // beyond the cut: "no return"
 }
 
 TEST(Presets, AnUnknownNameIsAnErrorListingTheKnownOnes) {

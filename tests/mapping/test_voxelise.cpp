@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <set>
@@ -11,14 +13,18 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 #include <Eigen/Geometry>
 
+#include "incline/mapping/octree_io.hpp"
+#include "incline/mapping/point_source.hpp"
 #include "incline/mapping/voxelise.hpp"
 
 namespace incline::mapping {
 namespace {
 
 using V = Eigen::Vector3d;
+namespace fs = std::filesystem;
 constexpr int kZero = 32768;
 
 /// Separating-axis test of triangle (a, b, c) against the box [lo, hi]
@@ -210,6 +216,56 @@ TEST(VoxelisePoints, KeepsTheHighestPointOfEachVoxelAcrossChunks) {
   }
   const std::vector<Eigen::Vector3f> none{{std::numeric_limits<float>::infinity(), 0.0F, 0.0F}};
   EXPECT_THROW((void)voxelise_points(none, 0.1), std::invalid_argument);
+}
+
+/// Writes a binary PCD of `points` with an intensity field first and x, y,
+/// z as floats or doubles; `claimed` points in the header (0: the truth).
+fs::path write_binary_pcd(const fs::path& path, const std::vector<Eigen::Vector3f>& points,
+                          bool doubles, std::size_t claimed = 0) {
+  std::ofstream out(path, std::ios::binary);
+  const int size = doubles ? 8 : 4;
+  out << "VERSION 0.7\nFIELDS intensity x y z\nSIZE 4 " << size << " " << size << " " << size
+      << "\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " << points.size() << "\nHEIGHT 1\nPOINTS "
+      << (claimed > 0 ? claimed : points.size()) << "\nDATA binary\n";
+  for (const Eigen::Vector3f& p : points) {
+    const float intensity = 7.0F;
+    out.write(reinterpret_cast<const char*>(&intensity), 4);
+    for (int a = 0; a < 3; ++a) {
+      if (doubles) {
+        const double v = p[a];
+        out.write(reinterpret_cast<const char*>(&v), 8);
+      } else {
+        out.write(reinterpret_cast<const char*>(&p[a]), 4);
+      }
+    }
+  }
+  return path;
+}
+
+TEST(VoxeliseFile, BinaryPcdIsStreamedAndMatchesTheSamePointsInMemory) {
+  const fs::path dir = fs::temp_directory_path() / ("incline_vox_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<Eigen::Vector3f> points;  // more than one read chunk of 2^20
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-20.0F, 20.0F);
+  for (int i = 0; i < 1200000; ++i) points.emplace_back(u(rng), u(rng), 0.05F * u(rng));
+  const OccupiedVoxels expected = voxelise_points(points, 0.25);
+  for (const bool doubles : {false, true}) {
+    const OccupiedVoxels got =
+        voxelise_file(write_binary_pcd(dir / "cloud.pcd", points, doubles), 0.25);
+    EXPECT_EQ(got.keys, expected.keys) << (doubles ? "doubles" : "floats");
+    EXPECT_EQ(got.top_z_m, expected.top_z_m);
+  }
+  // A header that claims more points than the file holds is refused before
+  // anything is allocated for them.
+  try {
+    (void)voxelise_file(write_binary_pcd(dir / "lies.pcd", points, false, 4000000000ULL), 0.25);
+    ADD_FAILURE() << "expected an error";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lies.pcd"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 TEST(OctreeFromVoxels, HoldsExactlyTheVoxels) {

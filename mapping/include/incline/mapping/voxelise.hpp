@@ -71,6 +71,25 @@ struct OccupiedVoxels {
 [[nodiscard]] OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points,
                                              double resolution_m);
 
+/// voxelise_points for points that come in pieces (a file read in chunks):
+/// `add` them, then `finish` once. The same voxels as one call on all of
+/// them; memory follows the voxels, not the points.
+class PointVoxeliser {
+ public:
+  /// Throws std::invalid_argument when the resolution is not > 0.
+  explicit PointVoxeliser(double resolution_m);
+  ~PointVoxeliser();
+  PointVoxeliser(const PointVoxeliser&) = delete;
+  PointVoxeliser& operator=(const PointVoxeliser&) = delete;
+  void add(std::span<const Eigen::Vector3f> points);
+  /// Throws std::invalid_argument when no point was usable.
+  [[nodiscard]] OccupiedVoxels finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 /// The occupied voxels of `tree` at its finest resolution (coarse leaves
 /// expanded), with unknown tops.
 [[nodiscard]] OccupiedVoxels voxels_of(const octomap::OcTree& tree);
