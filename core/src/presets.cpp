@@ -71,17 +71,21 @@ Preset paper_preset() {
 }
 
 /// Large, open outdoor worlds with a long-range lidar: the default, with
-/// the cloud cast to 100 m. Far from buildings, a 20 m cut leaves only smooth
-/// ground, which holds no heading: on a 250 m generated world's open route
-/// (2D + helios-32) the default lost the robot (44 m mean) where 100 m read
-/// 0.108 m; on the small worlds, where 20 m reaches the walls, 100 m costs
-/// 16 % more time and raised the demo's max from 0.088 to 0.111 m
+/// the cloud cast to 100 m and counted as 600 effective readings. Far from
+/// buildings a 20 m cut leaves only smooth ground, which holds no heading:
+/// on a 250 m generated world's open 400 m route (2D + helios-32, seed 4)
+/// the default lost the robot (44 m mean), 50 m too (19 m), 100 m read
+/// 0.108 / 0.540 m and 100 m with 600 readings 0.078 / 0.292 m. On the
+/// small worlds, where 20 m reaches the walls, 100 m costs 16 % more time
+/// and raised the demo's max from 0.088 to 0.111 m
 /// (bench/reports/2026-12-18-outdoor-scale/).
 Preset outdoor_preset() {
   Preset p = default_preset();
   p.name = "outdoor";
-  p.summary = "the defaults with the cloud cast to 100 m, for large open worlds";
+  p.summary =
+      "the defaults with the cloud cast to 100 m (600 effective readings), for large open worlds";
   p.cloud.max_perception_distance = 100.0;
+  p.cloud.effective_readings = 600.0;
   return p;
 }
 
