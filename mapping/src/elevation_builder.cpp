@@ -246,6 +246,31 @@ ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuild
     }
     for (const std::size_t i : edges) grid.occupancy[i] = kOccupied;  // elevation kept
   }
+  if (p.centre_heights && std::isfinite(voxels.top_z_m.front())) {
+    // On sloped ground a cell's highest point lies on its uphill edge, up
+    // to half the cell's rise above its centre, where the grid (and the
+    // terrain caster's surface) puts it: take that rise back where both
+    // neighbours on each axis are ground, which gives the slope.
+    std::vector<float> centre = grid.elevation_m;
+    const auto free_at = [&](int c, int r) { return grid.occupancy[grid.index(c, r)] == kFree; };
+    for (int row = 1; row + 1 < g.height; ++row) {
+      for (int col = 1; col + 1 < g.width; ++col) {
+        if (!free_at(col, row) || !free_at(col - 1, row) || !free_at(col + 1, row) ||
+            !free_at(col, row - 1) || !free_at(col, row + 1)) {
+          continue;
+        }
+        const auto z = [&](int c, int r) {
+          return static_cast<double>(grid.elevation_m[grid.index(c, r)]);
+        };
+        const double gx = 0.5 * (z(col + 1, row) - z(col - 1, row));  // rise per cell
+        const double gy = 0.5 * (z(col, row + 1) - z(col, row - 1));
+        if (std::abs(gx) > p.step_m || std::abs(gy) > p.step_m) continue;  // a ledge
+        centre[grid.index(col, row)] =
+            static_cast<float>(z(col, row) - 0.5 * (std::abs(gx) + std::abs(gy)));
+      }
+    }
+    grid.elevation_m = std::move(centre);
+  }
   return grid;
 }
 

@@ -197,6 +197,31 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A plane z = 0.2 x + 0.1 y: a cell's highest point is 0.015 m above its
+// centre (half of 0.02 + 0.01 m of rise); the grid holds the centre's height.
+TEST(VoxelTops, SlopedGroundStandsAtTheCellCentres) {
+  TriangleMesh plane;
+  const auto at = [](float x, float y) { return Eigen::Vector3f(x, y, 0.2F * x + 0.1F * y); };
+  plane.add_quad(at(-3, -3), at(3, -3), at(3, 3), at(-3, 3));
+  const OccupiedVoxels voxels = voxelise_triangles(plane, 0.1);
+  ElevationBuildParams params;
+  const ElevationGrid centred = build_elevation(voxels, params);
+  params.centre_heights = false;
+  const ElevationGrid highest = build_elevation(voxels, params);
+  int checked = 0;
+  for (int r = 5; r + 5 < centred.geometry.height; ++r) {
+    for (int c = 5; c + 5 < centred.geometry.width; ++c) {
+      const Eigen::Vector2d xy = centred.geometry.cell_centre(c, r);
+      const double truth = 0.2 * xy.x() + 0.1 * xy.y();
+      ASSERT_EQ(centred.occupancy[centred.index(c, r)], kFree);
+      EXPECT_NEAR(centred.elevation_m[centred.index(c, r)], truth, 1e-3) << c << " " << r;
+      EXPECT_NEAR(highest.elevation_m[highest.index(c, r)], truth + 0.015, 1e-3) << c << " " << r;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 2000);
+}
+
 TEST(VoxelTops, PlaceTheGroundInsideItsTopVoxel) {
   // A floor sampled at z = 0.03: voxel top is 0.1, the surface 0.03.
   std::vector<Eigen::Vector3f> points;

@@ -45,6 +45,11 @@ struct ElevationBuildParams {
   /// Mark as obstacles the cells beside ground more than `step_m` higher or
   /// lower (ramp sides, ledges; the paper's maps mark them so)
   bool mark_drop_offs{true};
+  /// Where ground heights are highest points (voxelised input, not an
+  /// OcTree's voxel tops): move each free cell with free neighbours on both
+  /// axes from its highest point to its centre, by half the rise the
+  /// neighbours give (a cell of a 15 degree slope at 0.1 m: 1.3 cm)
+  bool centre_heights{true};
 };
 
 /// Flood-fills the ground of `voxels` from the seed. Grid cells are the
