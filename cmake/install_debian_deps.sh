@@ -19,6 +19,7 @@ packages=(
   python3-dev pybind11-dev python3-numpy       # bindings: the Python module
   python3-pytest                               # its tests
   clang-format         # lint target
+  time                 # bench/outdoor_scale: GNU time for wall time and peak memory
 )
 
 SUDO=""
