@@ -86,7 +86,7 @@ int run_simulate(const EvalOptions& o) {
             << " m) ...\n";
   eval::SimulationParams sp =
       eval::simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error);
-  sp.max_duration_s = std::max(sp.max_duration_s, 3.0 * route.length_m / o.speed_mps);
+  eval::allow_time_for(route, sp);
   eval::Simulation sim(world, route.waypoints, route.start, sp);
   sim.run().world = o.world;
   std::cerr << "writing " << sim.run().scans.size() << " scans to " << o.out << " ...\n";

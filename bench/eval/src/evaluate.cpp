@@ -89,6 +89,10 @@ Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& 
   return r;
 }
 
+void allow_time_for(const Route& route, SimulationParams& params) {
+  params.max_duration_s = std::max(params.max_duration_s, 3.0 * route.length_m / params.speed_mps);
+}
+
 Route route_for(const std::string& route, const TriangleMesh& world, const std::string& world_name,
                 std::uint64_t seed) {
   const std::optional<double> length = parse_auto_route(route);
@@ -366,8 +370,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   const auto t_sim = Clock::now();
   SimulationParams sp =
       simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error);
-  // Room for long routes: three times the time at cruise speed.
-  sp.max_duration_s = std::max(sp.max_duration_s, 3.0 * route.length_m / o.speed_mps);
+  allow_time_for(route, sp);
   Simulation sim(world, route.waypoints, route.start, sp);
   sim.run().world = o.world;
   const double simulate_s = std::chrono::duration<double>(Clock::now() - t_sim).count();

@@ -234,7 +234,7 @@ RunPtr simulate(const py::object& world_path, const py::object& route, const std
     const TriangleMesh mesh = eval::load_world(world);
     const eval::Route r = points.empty() ? eval::route_for(route_file, mesh, world, params.seed)
                                          : eval::route_from_points(points, "route");
-    params.max_duration_s = std::max(params.max_duration_s, 3.0 * r.length_m / speed);
+    eval::allow_time_for(r, params);
     auto sim = std::make_shared<eval::Simulation>(mesh, r.waypoints, r.start, params);
     sim->run().world = world;
     h->run = sim->run();

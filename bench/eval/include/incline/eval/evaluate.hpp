@@ -44,6 +44,9 @@ Route load_route(const std::string& route);
 /// `seed` (auto_route.hpp), anything else as load_route reads it.
 Route route_for(const std::string& route, const TriangleMesh& world, const std::string& world_name,
                 std::uint64_t seed);
+/// Gives `params` time to drive `route`: at least three times its length at
+/// the cruise speed (long generated routes outlast the default hour).
+void allow_time_for(const Route& route, SimulationParams& params);
 /// A route from its points (the first is the start, facing the second).
 /// Throws std::invalid_argument for fewer than two points.
 Route route_from_points(std::vector<Eigen::Vector2d> points, const std::string& name);
