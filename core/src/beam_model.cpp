@@ -1,7 +1,10 @@
 #include "incline/core/beam_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <unordered_set>
 
 namespace incline {
 namespace {
@@ -29,6 +32,36 @@ void cap_readings(Readings& r, int max_readings) {
   }
   r.directions.resize(m);
   r.ranges_m.resize(m);
+}
+
+/// Keeps the first reading (in scan order) of each cube of side `voxel_m`
+/// in the sensor frame; a "no return" (+inf) reading is placed where its
+/// beam leaves the cast range `max_range_m`, so far readings thin by
+/// direction as near ones do by position.
+void keep_one_per_voxel(Readings& r, double voxel_m, float max_range_m) {
+  if (!(voxel_m > 0.0) || r.ranges_m.empty()) return;
+  const double inv = 1.0 / voxel_m;
+  // 21 bits a coordinate: +-2^20 voxels, more than any cast range needs at
+  // the smallest voxel a config accepts (clamped, so never undefined).
+  constexpr double kHalf = 1 << 20;
+  const auto cell = [&](double v) {
+    const double c = std::clamp(std::floor(v * inv), -kHalf, kHalf - 1.0) + kHalf;
+    return static_cast<std::uint64_t>(c);
+  };
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(r.ranges_m.size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < r.ranges_m.size(); ++i) {
+    const float range = std::isinf(r.ranges_m[i]) ? max_range_m : r.ranges_m[i];
+    const Eigen::Vector3f p = r.directions[i] * range;
+    const std::uint64_t key = cell(p.x()) << 42U | cell(p.y()) << 21U | cell(p.z());
+    if (!seen.insert(key).second) continue;
+    r.directions[kept] = r.directions[i];
+    r.ranges_m[kept] = r.ranges_m[i];
+    ++kept;
+  }
+  r.directions.resize(kept);
+  r.ranges_m.resize(kept);
 }
 
 }  // namespace
@@ -64,6 +97,7 @@ Readings select_readings(const PointCloud& cloud, const SourceParams& source, fl
     out.directions.push_back(p / r);
     out.ranges_m.push_back(r > max_range_m ? kInf : r);
   }
+  keep_one_per_voxel(out, source.voxel_size_m, max_range_m);
   cap_readings(out, source.max_readings);
   return out;
 }

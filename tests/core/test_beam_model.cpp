@@ -188,5 +188,40 @@ TEST(SelectReadings, MaxReadingsThinsEvenly) {
   EXPECT_NEAR(l.directions[1].y(), std::sin(0.10), 1e-5);  // beam floor(1081 / 100) = 10
 }
 
+// voxel_size_m keeps the first reading of each cube: a dense cluster near
+// the sensor collapses, sparse far readings stay, no-returns thin by where
+// their beam leaves the cast range, and the cap applies after.
+TEST(SelectReadings, VoxelSizeKeepsOneReadingPerCube) {
+  PointCloud cloud;
+  for (int i = 0; i < 100; ++i)  // 100 points within one 1 m cube (x in [2.0, 2.99])
+    cloud.points.emplace_back(2.0F + 0.0099F * static_cast<float>(i), 0.5F, 0.5F);
+  for (int i = 0; i < 10; ++i)  // 10 points 5 m apart along y, each its own cube
+    cloud.points.emplace_back(40.0F, 5.0F * static_cast<float>(i) + 0.5F, 0.5F);
+  cloud.points.emplace_back(200.0F, 0.5F, 0.5F);  // beyond the cast range: +inf ...
+  cloud.points.emplace_back(300.0F, 0.6F, 0.6F);  // ... leaving it in the same cube: dropped
+  cloud.points.emplace_back(2.5F, 0.5F, 0.5F);    // in the first cube again: dropped
+  SourceParams source;
+  source.type = SourceParams::Type::kPointCloud;
+  source.max_perception_distance = 100.0;
+  float max_range = 0;
+  EXPECT_EQ(select_readings(cloud, source, max_range).ranges_m.size(), cloud.points.size());
+  source.voxel_size_m = 1.0;
+  const Readings r = select_readings(cloud, source, max_range);
+  ASSERT_EQ(r.ranges_m.size(), 12U);
+  ASSERT_EQ(r.directions.size(), 12U);
+  EXPECT_NEAR(r.ranges_m[0], std::sqrt(2.0F * 2.0F + 0.5F), 1e-5);  // the first of the cluster
+  for (int i = 0; i < 10; ++i) {  // the far points, in scan order
+    const float y = 5.0F * static_cast<float>(i) + 0.5F;
+    EXPECT_NEAR(r.ranges_m[1 + i], std::sqrt(40.0F * 40.0F + y * y + 0.25F), 1e-4) << i;
+  }
+  EXPECT_EQ(r.ranges_m[11], kInf);
+  // Coarser cubes merge more; the cap thins what is left.
+  source.voxel_size_m = 10.0;
+  EXPECT_EQ(select_readings(cloud, source, max_range).ranges_m.size(), 7U);  // 2, 40 x 5, inf
+  source.voxel_size_m = 1.0;
+  source.max_readings = 6;
+  EXPECT_EQ(select_readings(cloud, source, max_range).ranges_m.size(), 6U);
+}
+
 }  // namespace
 }  // namespace incline

@@ -29,6 +29,11 @@ struct SourceParams {
   double max_perception_distance{30.0};
   double min_perception_distance{0.0};  ///< m, point clouds: nearer points are skipped; upstream
   int point_step{1};                    ///< use every k-th usable reading; upstream
+  /// Point clouds: keep one reading per cube of this side in the sensor
+  /// frame, the first in scan order (0 = off). Near the sensor, where a
+  /// lidar's rings crowd, most readings go; far ones, which hold heading in
+  /// open terrain, stay. Before max_readings; measured
+  double voxel_size_m{0.0};
   /// At most this many readings per scan, evenly spread (after point_step;
   /// 0 = all): the cost of a correction stays bounded whatever the lidar; measured
   int max_readings{0};
@@ -53,7 +58,9 @@ struct BeamModelParams {
 
 /// The usable readings of a scan under `source`: NaN and too-near ranges
 /// dropped, every `point_step`-th kept, ranges above `max_range_m` (and +inf)
-/// turned into +inf ("no return"), then thinned evenly to `max_readings`. `max_range_m` is set to
+/// turned into +inf ("no return"), a cloud's thinned to one per voxel
+/// (`voxel_size_m`, a reading beyond the cast range counted where its beam
+/// leaves it), then thinned evenly to `max_readings`. `max_range_m` is set to
 /// the source's effective cast range.
 Readings select_readings(const Scan2D& scan, const SourceParams& source, float& max_range_m);
 /// The same for a point cloud: direction p / |p|, range |p|.

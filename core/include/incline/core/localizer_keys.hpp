@@ -111,6 +111,7 @@ void visit_source_keys(Source& s, Visitor& v) {
            Rule{0.0, kInf, true, true, "must be > 0 and finite"});
   v.number("min_perception_distance", s.min_perception_distance, kNonNegative);
   v.integer("point_step", s.point_step, 1, 1000000);
+  v.number("voxel_size_m", s.voxel_size_m, Rule{0.0, 100.0, false, false, "must be in [0, 100] m"});
   v.integer("max_readings", s.max_readings, 0, 100000000);
   v.number("effective_readings", s.effective_readings,
            Rule{0.0, kInf, false, true, "must be >= 0"});
