@@ -146,7 +146,7 @@ if(Python3_FOUND)
   add_test(NAME cli.evaluate_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/evaluate.json
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
-            realtime_factor imu_noise_rad=0.004 seed=3)
+            realtime_factor replay.rays_per_particle.laser imu_noise_rad=0.004 seed=3)
   set_tests_properties(cli.evaluate_json_keys PROPERTIES DEPENDS cli.evaluate_yard)
 endif()
 incline_cli_error(localize_missing_run "no_run/run\\.yaml: file not found"

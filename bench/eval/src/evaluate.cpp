@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <stdexcept>
 
@@ -283,8 +284,24 @@ void write_outputs(const Outcome& outcome, const Run& run, const mapping::Map& m
   }
 }
 
+/// Per sensor, the mean of rays cast per particle by its corrections: the
+/// readings a scan kept after reduction (and the tilt search's extra casts).
+json rays_per_particle_json(const Replay& r) {
+  std::map<std::string, std::pair<double, std::size_t>> sums;
+  for (const Step& s : r.steps) {
+    if (s.particles == 0) continue;
+    auto& [sum, n] = sums[s.sensor];
+    sum += static_cast<double>(s.rays) / static_cast<double>(s.particles);
+    ++n;
+  }
+  json j = json::object();
+  for (const auto& [sensor, sum_n] : sums) j[sensor] = sum_n.first / static_cast<double>(sum_n.second);
+  return j;
+}
+
 json replay_json(const Replay& r) {
   return {{"corrections", r.steps.size()},
+          {"rays_per_particle", rays_per_particle_json(r)},
           {"duration_s", r.duration_s},
           {"wall_s", r.wall_s},
           {"realtime_factor", r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0},
