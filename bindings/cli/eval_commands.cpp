@@ -196,7 +196,8 @@ void add_preset_option(CLI::App* cmd, EvalOptions& o) {
   for (const Preset& p : presets()) names.push_back(p.name);
   cmd->add_option("--preset", o.preset,
                   "without --config: start from this preset (paper: the paper's settings; outdoor: "
-                  "the cloud cast to 100 m with 600 effective readings, for large open worlds)")
+                  "the cloud cast to 100 m, 600 effective readings, one per 2 m cube, for large open "
+                  "worlds)")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
 }

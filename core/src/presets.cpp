@@ -77,15 +77,20 @@ Preset paper_preset() {
 /// the default lost the robot (44 m mean), 50 m too (19 m), 100 m read
 /// 0.108 / 0.540 m and 100 m with 600 readings 0.078 / 0.292 m. On the
 /// small worlds, where 20 m reaches the walls, 100 m costs 16 % more time
-/// and raised the demo's max from 0.088 to 0.111 m
-/// (bench/reports/2026-12-18-outdoor-scale/).
+/// and raised the demo's max from 0.088 to 0.111 m. The cloud keeps one
+/// reading per 2 m cube (about 500 of a helios-32's 57,600): on two 200 m
+/// routes (helios-32 alone) 0.050 m mean against 0.085 and 0.066 with the
+/// 15,000 cap, at 2-2.6x the speed; the same 500 thinned evenly lost the
+/// robot on one (bench/reports/2026-12-18-outdoor-scale/, section 9).
 Preset outdoor_preset() {
   Preset p = default_preset();
   p.name = "outdoor";
   p.summary =
-      "the defaults with the cloud cast to 100 m (600 effective readings), for large open worlds";
+      "the defaults with the cloud cast to 100 m (600 effective readings, one per 2 m cube), for "
+      "large open worlds";
   p.cloud.max_perception_distance = 100.0;
   p.cloud.effective_readings = 600.0;
+  p.cloud.voxel_size_m = 2.0;
   return p;
 }
 

@@ -57,14 +57,18 @@ TEST(Presets, TheDefaultCloudIsThinnedOverEveryRing) {
   EXPECT_EQ(preset("paper").cloud.max_readings, 0);
 }
 
-// The outdoor preset is the default but for the cloud's cast range and
-// weight: a reading at 60 m is scored there and dropped by the default.
+// The outdoor preset is the default but for the cloud's cast range, weight
+// and voxel selection: a reading at 60 m is scored there and dropped by the
+// default.
 TEST(Presets, OutdoorCastsTheCloudFartherAndChangesNothingElse) {
   const Preset& d = preset("default");
   const Preset& o = preset("outdoor");
   EXPECT_DOUBLE_EQ(o.cloud.max_perception_distance, 100.0);
   EXPECT_LT(d.cloud.max_perception_distance, 60.0);
   EXPECT_EQ(o.cloud.max_readings, d.cloud.max_readings);
+  EXPECT_DOUBLE_EQ(o.cloud.voxel_size_m, 2.0);
+  EXPECT_DOUBLE_EQ(d.cloud.voxel_size_m, 0.0);
+  EXPECT_DOUBLE_EQ(o.laser.voxel_size_m, 0.0);
   EXPECT_DOUBLE_EQ(o.cloud.effective_readings, 2.0 * d.cloud.effective_readings);
   EXPECT_DOUBLE_EQ(o.laser.max_perception_distance, d.laser.max_perception_distance);
   EXPECT_EQ(o.params.backend, d.params.backend);

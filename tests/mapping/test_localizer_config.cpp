@@ -16,7 +16,7 @@ const std::string kSources =
     "correction_sources:\n"
     "  front_laser: {type: laser, distance_perception_error: 0.15}\n"
     "  pc_0: {type: pointcloud, max_perception_distance: 12.5, point_step: 4, max_readings: "
-    "9000}\n";
+    "9000, voxel_size_m: 0.75}\n";
 
 /// The message of the ConfigError that parsing `yaml` throws ("" if none).
 std::string error_of(const std::string& yaml) {
@@ -61,6 +61,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.sources[1].max_perception_distance, 12.5);
   EXPECT_EQ(p.sources[1].point_step, 4);
   EXPECT_EQ(p.sources[1].max_readings, 9000);
+  EXPECT_DOUBLE_EQ(p.sources[1].voxel_size_m, 0.75);
 }
 
 TEST(LocalizerConfig, WrittenYamlReadsBackTheSame) {
@@ -105,6 +106,10 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
                "'correction_sources.l.point_step'");
   expect_error("correction_sources:\n  l: {type: laser, max_readings: -1}\n",
                "'correction_sources.l.max_readings'");
+  expect_error("correction_sources:\n  c: {type: pointcloud, voxel_size_m: -0.5}\n",
+               "'correction_sources.c.voxel_size_m' must be in [0, 100] m");
+  expect_error("correction_sources:\n  c: {type: pointcloud, voxel_size_m: .nan}\n",
+               "'correction_sources.c.voxel_size_m'");
   expect_error("correction_sources:\n  l: {type: laser, distance_perception_error: 0}\n",
                "correction_sources.l.distance_perception_error");
   expect_error("correction_sources: [a, b]\n", "'correction_sources' must map");
