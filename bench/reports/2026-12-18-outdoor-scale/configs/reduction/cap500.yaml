@@ -1,0 +1,3 @@
+preset: outdoor
+correction_sources:
+  lidar: {type: pointcloud, max_readings: 500}

@@ -1,0 +1,3 @@
+preset: outdoor
+correction_sources:
+  lidar: {type: pointcloud, voxel_size_m: 2.0}
