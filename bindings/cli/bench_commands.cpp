@@ -10,6 +10,7 @@
 #include <octomap/OcTree.h>
 #include <nlohmann/json.hpp>
 
+#include "checks.hpp"
 #include "incline/core/beam_pattern.hpp"
 #include "incline/core/correction.hpp"
 #include "incline/core/random.hpp"
@@ -111,7 +112,9 @@ void add_bench_commands(CLI::App& app, BenchCorrectionOptions& o, int& exit_code
   CLI::App* corr = bench->add_subcommand(
       "correction", "time one correction step (cast + score + weight update) per backend");
   corr->add_option("--map", o.map, "map YAML, .ot/.bt OctoMap, or 'builtin'")->required();
-  corr->add_option("--particles", o.particles, "particles")->capture_default_str();
+  corr->add_option("--particles", o.particles, "particles")
+      ->check(integer_in(1, 100000))
+      ->capture_default_str();
   corr->add_option("--sensor", o.sensor,
                    "beam pattern: vlp16, os1-64, os1-128, helios-32, hokuyo-ut")
       ->capture_default_str();
@@ -122,8 +125,11 @@ void add_bench_commands(CLI::App& app, BenchCorrectionOptions& o, int& exit_code
       ->delimiter(',')
       ->check(CLI::IsMember(raycast::caster_backends()))
       ->capture_default_str();
-  corr->add_option("--threads", o.threads, "caster threads, 0 = all cores")->capture_default_str();
+  corr->add_option("--threads", o.threads, "caster threads, 0 = all cores")
+      ->check(integer_in(0, 4096))
+      ->capture_default_str();
   corr->add_option("--seed", o.seed, "random seed of the pose and particles")
+      ->check(seed_check())
       ->capture_default_str();
   corr->add_option("--repeats", o.repeats, "timed rounds per backend (median reported)")
       ->capture_default_str();

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "checks.hpp"
 #include "incline/core/presets.hpp"
 #include "incline/eval/evaluate.hpp"
 #include "incline/mapping/map_casters.hpp"
@@ -181,7 +182,9 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
                   "comma-separated: 2d (or hokuyo-ut), and 3d (a VLP-16) or another 3D lidar: "
                   "os1-64, os1-128, helios-32")
       ->capture_default_str();
-  cmd->add_option("--seed", o.seed, "seed of every noise")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "seed of every noise")
+      ->check(seed_check())
+      ->capture_default_str();
   cmd->add_option("--speed", o.speed_mps, "robot speed, m/s")->capture_default_str();
   cmd->add_option("--imu-noise", o.imu_noise_rad, "std of the simulated IMU's roll and pitch, rad")
       ->capture_default_str();
@@ -194,10 +197,11 @@ void add_world_options(CLI::App* cmd, EvalOptions& o) {
 void add_preset_option(CLI::App* cmd, EvalOptions& o) {
   std::vector<std::string> names;
   for (const Preset& p : presets()) names.push_back(p.name);
-  cmd->add_option("--preset", o.preset,
-                  "without --config: start from this preset (paper: the paper's settings; outdoor: "
-                  "the cloud cast to 100 m, 600 effective readings, one per 2 m cube, for large open "
-                  "worlds)")
+  cmd->add_option(
+         "--preset", o.preset,
+         "without --config: start from this preset (paper: the paper's settings; outdoor: "
+         "the cloud cast to 100 m, 600 effective readings, one per 2 m cube, for large open "
+         "worlds)")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
 }
@@ -220,6 +224,7 @@ void add_eval_options(CLI::App* cmd, EvalOptions& o) {
   cmd->add_option("--config", o.config, "localizer YAML (default: the built-in defaults)");
   add_preset_option(cmd, o);
   cmd->add_option("--settle", o.settle_s, "seconds of convergence left out of the error statistics")
+      ->check(finite_in(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--json", o.json_out, "write the metrics as JSON to this file");
   cmd->add_flag("--quiet", o.quiet, "no progress bar");

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "checks.hpp"
 #include "incline/core/beam_pattern.hpp"
 #include "incline/core/random.hpp"
 #include "incline/eval/workload.hpp"
@@ -24,6 +25,10 @@
 
 namespace incline::cli {
 namespace {
+
+/// Bounds of one workload: 2 x 10^7 rays are 0.9 GB of rays and results.
+constexpr double kMaxParticles = 100000;
+constexpr std::size_t kMaxRays = 20000000;
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
@@ -72,6 +77,13 @@ Workload make_workload(const RaycastOptions& o) {
                                     .toRotationMatrix();
       poses[i] = p;
     }
+  }
+  const std::size_t rays = poses.size() * pattern.directions.size();
+  if (rays > kMaxRays) {
+    throw std::invalid_argument("--particles " + std::to_string(o.particles) + " x " +
+                                std::to_string(pattern.directions.size()) + " beams of " +
+                                o.sensor + " = " + std::to_string(rays) +
+                                " rays, more than the limit of " + std::to_string(kMaxRays));
   }
   w.rays = eval::make_rays(poses, pattern, o.max_range_m);
   if (o.order == "beam-major") {
@@ -306,10 +318,18 @@ void add_common(CLI::App* cmd, RaycastOptions& o) {
   cmd->add_option("--sensor", o.sensor,
                   "beam pattern: vlp16, os1-64, os1-128, helios-32, hokuyo-ut")
       ->capture_default_str();
-  cmd->add_option("--particles", o.particles, "sensor poses to cast from")->capture_default_str();
-  cmd->add_option("--max-range", o.max_range_m, "max range, metres")->capture_default_str();
-  cmd->add_option("--seed", o.seed, "random seed for the poses")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "threads per cast, 0 = all cores")->capture_default_str();
+  cmd->add_option("--particles", o.particles, "sensor poses to cast from")
+      ->check(integer_in(1, kMaxParticles))
+      ->capture_default_str();
+  cmd->add_option("--max-range", o.max_range_m, "max range, metres")
+      ->check(finite_in(1e-3, 1e4))
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "random seed for the poses")
+      ->check(seed_check())
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "threads per cast, 0 = all cores")
+      ->check(integer_in(0, 4096))
+      ->capture_default_str();
   cmd->add_option("--json", o.json_out, "write the report as JSON to this file");
 }
 
@@ -330,6 +350,7 @@ void add_raycast_commands(CLI::App& app, RaycastOptions& o, int& exit_code) {
   verify
       ->add_option("--min-agreement", o.min_agreement,
                    "exit non-zero when same hit/miss or same voxel falls below this")
+      ->check(finite_in(0.0, 1.0))
       ->capture_default_str();
   verify->callback([&] { exit_code = run_verify(o); });
 

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "checks.hpp"
 #include "incline/eval/outdoor_world.hpp"
 #include "incline/mapping/point_source.hpp"
 
@@ -78,7 +79,9 @@ void add_world_commands(CLI::App& app, WorldOptions& o, int& exit_code) {
       "the same world is outdoor:SIZE:SEED wherever a world is read");
   gen->add_option("--size-m", o.size_m, "side of the square world, m (20-2000)")
       ->capture_default_str();
-  gen->add_option("--seed", o.seed, "seed of the hills and every placement")->capture_default_str();
+  gen->add_option("--seed", o.seed, "seed of the hills and every placement")
+      ->check(seed_check())
+      ->capture_default_str();
   gen->add_option("--ground-step", o.ground_step_m, "terrain triangle size, m")
       ->capture_default_str();
   gen->add_option("--out", o.out, "PATH.ply")->required();

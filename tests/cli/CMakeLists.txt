@@ -212,3 +212,33 @@ incline_cli_error(evaluate_bad_outdoor_spec "world 'outdoor:big:1': bad size"
                   evaluate --world outdoor:big:1 --json ${out}/x.json)
 incline_cli_error(map_build_bad_outdoor_spec "world 'outdoor:100': no seed"
                   map build --input outdoor:100 --seed 0,0 --out ${out}/x.yaml)
+
+# Numeric flags: no NaN, no wrap of a negative seed or thread count, no
+# workload far beyond what a machine holds.
+incline_cli_error(raycast_negative_threads "--threads: must be a whole number in \\[0, 4096\\], got '-3'"
+                  raycast bench --map builtin --threads -3)
+incline_cli_error(raycast_negative_seed "--seed: must be a whole number in \\[0, "
+                  raycast bench --map builtin --seed -1)
+incline_cli_error(raycast_huge_particles "--particles: must be a whole number in \\[1, 100000\\]"
+                  raycast bench --map builtin --particles 100000000)
+incline_cli_error(raycast_too_many_rays "= 13107200000 rays, more than the limit of 20000000"
+                  raycast bench --map builtin --particles 100000 --sensor os1-128)
+incline_cli_error(verify_nan_agreement "--min-agreement: must be a finite number in \\[0, 1\\], got 'nan'"
+                  raycast verify --map builtin --min-agreement nan)
+incline_cli_error(bench_correction_negative_threads "--threads: must be a whole number"
+                  bench correction --map builtin --threads -1)
+incline_cli_error(evaluate_nan_settle "--settle: must be a finite number in \\[0, 1e\\+06\\], got 'nan'"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --settle nan)
+incline_cli_error(evaluate_negative_seed "--seed: must be a whole number"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --seed -1)
+incline_cli_error(world_generate_negative_seed "--seed: must be a whole number"
+                  world generate --size-m 50 --seed -2 --out ${out}/w.ply)
+# A score of nothing is an error, not "0.000 m": a settle time longer than
+# the run, a config naming none of the run's sensors.
+incline_cli_error(evaluate_settle_past_the_run "nothing to score: [0-9]+ corrections, none within"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+                  --settle 100000)
+file(WRITE ${out}/other_sensor.yaml "correction_sources:\n  rear_laser: {type: laser}\n")
+incline_cli_error(evaluate_config_names_no_run_sensor "names none of the run's sensors \\(laser\\)"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+                  --config ${out}/other_sensor.yaml)

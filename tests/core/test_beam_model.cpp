@@ -210,7 +210,7 @@ TEST(SelectReadings, VoxelSizeKeepsOneReadingPerCube) {
   ASSERT_EQ(r.ranges_m.size(), 12U);
   ASSERT_EQ(r.directions.size(), 12U);
   EXPECT_NEAR(r.ranges_m[0], std::sqrt(2.0F * 2.0F + 0.5F), 1e-5);  // the first of the cluster
-  for (int i = 0; i < 10; ++i) {  // the far points, in scan order
+  for (int i = 0; i < 10; ++i) {                                    // the far points, in scan order
     const float y = 5.0F * static_cast<float>(i) + 0.5F;
     EXPECT_NEAR(r.ranges_m[1 + i], std::sqrt(40.0F * 40.0F + y * y + 0.25F), 1e-4) << i;
   }

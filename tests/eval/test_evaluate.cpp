@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+
 #include "incline/eval/evaluate.hpp"
 #include "incline/eval/replay.hpp"
 #include "incline/eval/simulator.hpp"
@@ -116,7 +119,23 @@ TEST(Metrics, StatsAndWrappedYaw) {
   ASSERT_EQ(m.samples, 1U);
   EXPECT_NEAR(m.translation_2d.mean, 1.0, 1e-12);
   EXPECT_NEAR(m.yaw.mean, 2 * M_PI - 6.2, 1e-9);  // wrapped, not 6.2
-  EXPECT_EQ(score(r, truth, 1.5).samples, 0U);    // inside the settling time
+  // No estimate to score is an error, never a perfect score of 0 m.
+  const auto message_of = [&](const Replay& replay, double settle) {
+    try {
+      (void)score(replay, truth, settle);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(
+      message_of(r, 1.5).find("nothing to score: 1 corrections, none within the ground truth"),
+      std::string::npos);  // inside the settling time
+  Replay none;
+  none.ignored_sensors = {"front_laser", "lidar"};
+  EXPECT_NE(message_of(none, 0.0).find("names none of the run's sensors (front_laser, lidar)"),
+            std::string::npos);
+  EXPECT_NE(message_of(Replay{}, 0.0).find("made no correction"), std::string::npos);
 }
 
 }  // namespace

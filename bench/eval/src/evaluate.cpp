@@ -295,7 +295,8 @@ json rays_per_particle_json(const Replay& r) {
     ++n;
   }
   json j = json::object();
-  for (const auto& [sensor, sum_n] : sums) j[sensor] = sum_n.first / static_cast<double>(sum_n.second);
+  for (const auto& [sensor, sum_n] : sums)
+    j[sensor] = sum_n.first / static_cast<double>(sum_n.second);
   return j;
 }
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace incline::eval {
 
@@ -94,6 +97,29 @@ ErrorStats stats(std::vector<double> v) {
   return s;
 }
 
+namespace {
+
+/// Why a replay left no estimate to compare with the ground truth.
+std::string why_unscored(const Replay& replay, const std::vector<StampedPose>& truth,
+                         double settle_s) {
+  std::ostringstream why;
+  if (!replay.steps.empty()) {
+    why << replay.steps.size() << " corrections, none within the ground truth (" << truth.size()
+        << " poses) after the first " << settle_s << " s (--settle) of a run of "
+        << replay.duration_s << " s";
+  } else if (replay.ignored_sensors.empty()) {
+    why << "the run made no correction (no scans)";
+  } else {
+    why << "no correction: the configuration names none of the run's sensors (";
+    for (std::size_t i = 0; i < replay.ignored_sensors.size(); ++i)
+      why << (i ? ", " : "") << replay.ignored_sensors[i];
+    why << ")";
+  }
+  return why.str();
+}
+
+}  // namespace
+
 Metrics score(const Replay& replay, const std::vector<StampedPose>& truth, double settle_s) {
   Metrics m;
   std::vector<double> t2, t3, yaw, roll, pitch, quality, cov;
@@ -119,6 +145,8 @@ Metrics score(const Replay& replay, const std::vector<StampedPose>& truth, doubl
     cov.push_back(s.covariance_trace);
   }
   m.samples = m.errors.size();
+  if (m.samples == 0)
+    throw std::runtime_error("nothing to score: " + why_unscored(replay, truth, settle_s));
   m.translation_2d = stats(t2);
   m.translation_3d = stats(t3);
   m.yaw = stats(yaw);
