@@ -26,7 +26,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 int run_bench_correction(const BenchCorrectionOptions& o) {
-  if (o.particles == 0) throw std::invalid_argument("--particles must be >= 1");
   if (o.point_step < 1) throw std::invalid_argument("--point-step must be >= 1");
   if (!(o.max_range_m > 0.0F) || !std::isfinite(o.max_range_m)) {
     throw std::invalid_argument("--max-range must be a finite number > 0");

@@ -11,38 +11,27 @@
 
 namespace incline::cli {
 
-/// A finite number in [lo, hi].
-inline CLI::Validator finite_in(double lo, double hi) {
+/// A finite number in [lo, hi]; with `whole`, a whole number.
+inline CLI::Validator number_in(double lo, double hi, bool whole) {
   std::ostringstream range;
   range << "[" << lo << ", " << hi << "]";
-  const std::string text = range.str();
+  const std::string what =
+      std::string(whole ? "a whole number" : "a finite number") + " in " + range.str();
   return CLI::Validator(
-      [lo, hi, text](std::string& input) -> std::string {
+      [lo, hi, whole, what](std::string& input) -> std::string {
         double v = 0.0;
-        if (!CLI::detail::lexical_cast(input, v) || !std::isfinite(v) || v < lo || v > hi) {
-          return "must be a finite number in " + text + ", got '" + input + "'";
+        if (!CLI::detail::lexical_cast(input, v) || !std::isfinite(v) ||
+            (whole && v != std::floor(v)) || v < lo || v > hi) {
+          return "must be " + what + ", got '" + input + "'";
         }
         return {};
       },
-      text);
+      range.str());
 }
 
-/// A whole number in [lo, hi], checked before an unsigned option can wrap it.
-inline CLI::Validator integer_in(double lo, double hi) {
-  std::ostringstream range;
-  range << "[" << lo << ", " << hi << "]";
-  const std::string text = range.str();
-  return CLI::Validator(
-      [lo, hi, text](std::string& input) -> std::string {
-        double v = 0.0;
-        if (!CLI::detail::lexical_cast(input, v) || !std::isfinite(v) || v != std::floor(v) ||
-            v < lo || v > hi) {
-          return "must be a whole number in " + text + ", got '" + input + "'";
-        }
-        return {};
-      },
-      text);
-}
+inline CLI::Validator finite_in(double lo, double hi) { return number_in(lo, hi, false); }
+/// Checked before an unsigned option can wrap a negative number.
+inline CLI::Validator integer_in(double lo, double hi) { return number_in(lo, hi, true); }
 
 /// Seeds: 0 .. 2^53 (exact in a double, and in every JSON reader).
 inline CLI::Validator seed_check() { return integer_in(0.0, 9007199254740992.0); }

@@ -46,8 +46,6 @@ struct Workload {
 };
 
 Workload make_workload(const RaycastOptions& o) {
-  if (!(o.max_range_m > 0.0F)) throw std::invalid_argument("--max-range must be > 0");
-  if (o.particles == 0) throw std::invalid_argument("--particles must be >= 1");
   const BeamPattern pattern = beam_pattern(o.sensor);  // unknown names throw here
   Workload w;
   std::cerr << "loading map " << o.map << " ...\n";

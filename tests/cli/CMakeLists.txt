@@ -94,12 +94,13 @@ incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"
                   map build --input ${out}/floor.obj --seed 1 --out ${out}/x.yaml)
 incline_cli_error(map_build_seed_off_map "seed \\(50.*off the map"
                   map build --input ${out}/floor.obj --seed 50,0 --out ${out}/x.yaml)
-incline_cli_error(bad_max_range "--max-range must be > 0" raycast verify --map builtin --max-range -3)
+incline_cli_error(bad_max_range "--max-range: must be a finite number in \\[0.001, 10000\\], got '-3'"
+                  raycast verify --map builtin --max-range -3)
 incline_cli_error(correction_unknown_sensor "unknown sensor 'sonar'"
                   bench correction --map builtin --sensor sonar)
 incline_cli_error(correction_bad_step "--point-step must be >= 1"
                   bench correction --map builtin --point-step 0)
-incline_cli_error(correction_no_particles "--particles must be >= 1"
+incline_cli_error(correction_no_particles "--particles: must be a whole number in \\[1, 100000\\], got '0'"
                   bench correction --map builtin --particles 0)
 incline_cli_error(correction_unknown_backend "--backends: optix not in"
                   bench correction --map builtin --backends optix)
