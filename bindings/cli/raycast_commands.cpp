@@ -47,6 +47,14 @@ struct Workload {
 
 Workload make_workload(const RaycastOptions& o) {
   const BeamPattern pattern = beam_pattern(o.sensor);  // unknown names throw here
+  // Before the map and the poses: a workload past the bound allocates nothing.
+  const std::size_t rays = o.particles * pattern.directions.size();
+  if (rays > kMaxRays) {
+    throw std::invalid_argument("--particles " + std::to_string(o.particles) + " x " +
+                                std::to_string(pattern.directions.size()) + " beams of " +
+                                o.sensor + " = " + std::to_string(rays) +
+                                " rays, more than the limit of " + std::to_string(kMaxRays));
+  }
   Workload w;
   std::cerr << "loading map " << o.map << " ...\n";
   w.tree = load_octree_arg(o.map);
@@ -75,13 +83,6 @@ Workload make_workload(const RaycastOptions& o) {
                                     .toRotationMatrix();
       poses[i] = p;
     }
-  }
-  const std::size_t rays = poses.size() * pattern.directions.size();
-  if (rays > kMaxRays) {
-    throw std::invalid_argument("--particles " + std::to_string(o.particles) + " x " +
-                                std::to_string(pattern.directions.size()) + " beams of " +
-                                o.sensor + " = " + std::to_string(rays) +
-                                " rays, more than the limit of " + std::to_string(kMaxRays));
   }
   w.rays = eval::make_rays(poses, pattern, o.max_range_m);
   if (o.order == "beam-major") {
