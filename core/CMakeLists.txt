@@ -6,6 +6,7 @@ incline_add_module(core
   src/terrain.cpp
   src/beam_model.cpp
   src/correction.cpp
+  src/recovery.cpp
   src/resampling.cpp
   src/estimate.cpp
   src/localizer.cpp

@@ -64,6 +64,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.imu_noise_rad = o.imu_noise_rad;
   e.odometry_error = o.odometry_error;
   e.settle_s = o.settle_s;
+  for (const std::string& k : o.kidnaps) e.kidnaps.push_back(eval::parse_kidnap(k));
   e.plots = o.plots;
   return e;
 }
@@ -134,6 +135,16 @@ int run_evaluate(const EvalOptions& o) {
       j["translation_mean_m"].get<double>(), j["translation_max_m"].get<double>(),
       j["yaw_mean_rad"].get<double>(), j["yaw_max_rad"].get<double>(),
       j["correct_ms_mean"].get<double>(), j["realtime_factor"].get<double>());
+  const auto seconds = [](const json& v) {
+    return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s";
+  };
+  for (const json& k : j.value("kidnaps", json::array())) {
+    std::printf(
+        "kidnap at %.2f s: quality noticed after %s, covariance trace after %s; recovered "
+        "after %s\n",
+        k["t"].get<double>(), seconds(k["detect_quality_s"]).c_str(),
+        seconds(k["detect_trace_s"]).c_str(), seconds(k["recovery_s"]).c_str());
+  }
   return 0;
 }
 
@@ -253,6 +264,11 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   CLI::App* ev = app.add_subcommand("evaluate", "simulate, localize and score");
   add_eval_options(ev, o);
   ev->add_option("--plots", o.plots, "folder for the PNG plots, CSV and TUM files");
+  ev->add_option("--kidnap", o.kidnaps,
+                 "T:DX,DY,DYAW: at data time T (s) carry the simulated robot by DX, DY (m, world "
+                 "frame) and turn it by DYAW (rad) while the odometry sees nothing; repeatable. "
+                 "The JSON's kidnaps say when quality and covariance noticed and when it recovered")
+      ->allow_extra_args(false);
   ev->callback([&] { exit_code = run_evaluate(o); });
 
   CLI::App* demo = app.add_subcommand(

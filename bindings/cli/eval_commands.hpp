@@ -25,6 +25,7 @@ struct EvalOptions {
   double imu_noise_rad{0.01};   ///< simulated IMU roll/pitch std (SimulationParams)
   double odometry_error{0.05};  ///< simulated odometry scale error std (simulation_params)
   double settle_s{5.0};
+  std::vector<std::string> kidnaps;  ///< --kidnap T:DX,DY,DYAW, repeatable
   double map_resolution_m{0.1};  ///< of the map `--map auto` builds  ///< estimates before this are
                                  ///< left out of the error statistics
   std::string out;               ///< simulate / localize: output folder

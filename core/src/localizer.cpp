@@ -2,6 +2,7 @@
 
 #include "incline/core/localizer_keys.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -42,6 +43,26 @@ double effective_fraction(const ParticleSet& particles) {
   double sum_sq = 0.0;
   for (const double w : particles.weights) sum_sq += w * w;
   return sum_sq > 0.0 ? 1.0 / (sum_sq * static_cast<double>(particles.size())) : 1.0;
+}
+
+/// Every `stride`-th reading of `batch`.
+SourceBatch thinned(const SourceBatch& batch, std::size_t stride) {
+  SourceBatch sparse = batch;
+  sparse.readings = {};
+  for (std::size_t i = 0; i < batch.readings.ranges_m.size(); i += stride) {
+    sparse.readings.directions.push_back(batch.readings.directions[i]);
+    sparse.readings.ranges_m.push_back(batch.readings.ranges_m[i]);
+  }
+  return sparse;
+}
+
+/// Indices of the particles by weight, heaviest first; ties by index.
+std::vector<std::size_t> heaviest_first(const ParticleSet& p) {
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p.weights[a] > p.weights[b]; });
+  return order;
 }
 
 InputResult rejected(std::string reason) {
@@ -103,6 +124,8 @@ void LocalizerParams::validate() const {
           "must be >= min_particles");
   require(reseed.low_quality_threshold <= reseed.good_quality_threshold, "low_quality_threshold",
           "must be <= good_quality_threshold");
+  require(recovery.max_radius_m >= recovery.radius_m, "recovery_max_radius",
+          "must be >= recovery_radius");
 }
 
 const SourceParams* LocalizerParams::source(const std::string& name) const {
@@ -139,6 +162,12 @@ void Localizer::reset(const Pose3& pose) {
   last_correct_s_.assign(params_.sources.size(), kNaN);
   last_scan_s_.assign(params_.sources.size(), kNaN);
   last_reseed_s_.reset();
+  low_since_.assign(params_.sources.size(), kNaN);
+  last_recovery_s_.reset();
+  held_.assign(params_.sources.size(), HeldScan{});
+  quality_ref_.assign(params_.sources.size(), kNaN);
+  recovery_attempts_ = 0;
+  recoveries_ = 0;
   // Odometry stays: the next step is measured from where it was.
   if (!odometry_.empty()) {
     predicted_odom_ = odometry_.back().odom_to_base;
@@ -151,12 +180,7 @@ void Localizer::search_tilt(const SourceBatch& batch) {
   constexpr std::size_t kStride = 4;  // every 4th reading
   const double step = params_.tilt_search_step_rad;
   const double prior_var = 4.0 * step * step;  // a prior std of 2 steps
-  SourceBatch sparse = batch;
-  sparse.readings = {};
-  for (std::size_t i = 0; i < batch.readings.ranges_m.size(); i += kStride) {
-    sparse.readings.directions.push_back(batch.readings.directions[i]);
-    sparse.readings.ranges_m.push_back(batch.readings.ranges_m[i]);
-  }
+  const SourceBatch sparse = thinned(batch, kStride);
   const Pose3 mean = estimate().pose;
   std::vector<Eigen::Vector2d> offsets;
   ParticleSet candidates;
@@ -392,7 +416,134 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
     last_reseed_s_ = stamp_s;
     result.reseeded = true;
   }
+  if (params_.recovery.enabled) {
+    const std::size_t n = batch.readings.ranges_m.size();
+    HeldScan& held = held_[source_index];
+    held.batch = thinned(batch, std::max<std::size_t>(1, n / params_.recovery.readings));
+    held.odom = predicted_odom_.value_or(Pose3{});
+    held.stamp_s = stamp_s;
+  }
+  // After the reseed: the candidates meet the next scan before any reseed.
+  result.recovered = maybe_recover(source_index, stamp_s);
   return result;
+}
+
+bool Localizer::maybe_recover(std::size_t source_index, double stamp_s) {
+  // The recent quality: it rises to a better quality within about 0.5 s
+  // and falls over about 5 s, so that a lasting change of the surroundings
+  // becomes the new normal while a kidnap does not, in `after_s`.
+  constexpr double kRise_s = 0.5, kFall_s = 5.0;
+  const RecoveryParams& rp = params_.recovery;
+  if (!rp.enabled) return false;
+  double& ref = quality_ref_[source_index];
+  const bool low = quality_ < params_.reseed.low_quality_threshold ||
+                   (!std::isnan(ref) && quality_ < rp.quality_drop * ref);
+  if (std::isnan(ref)) {
+    ref = quality_;
+  } else {
+    const double tau = quality_ > ref ? kRise_s : kFall_s;
+    ref += std::min(1.0, 1.0 / (params_.correct_rate_hz * tau)) * (quality_ - ref);
+  }
+  // One source reading badly for `after_s` is enough: a 2D laser that no
+  // longer matches its walls while the 3D lidar still matches the ground.
+  double& since = low_since_[source_index];
+  if (!low) {
+    since = kNaN;
+    if (std::all_of(low_since_.begin(), low_since_.end(), [](double v) { return std::isnan(v); })) {
+      recovery_attempts_ = 0;
+    }
+    return false;
+  }
+  if (std::isnan(since)) since = stamp_s;
+  if (stamp_s - since < rp.after_s - kPeriodSlack_s) return false;
+  if (last_recovery_s_ && stamp_s - *last_recovery_s_ < rp.after_s - kPeriodSlack_s) return false;
+  const auto t0 = Clock::now();
+  recover(stamp_s);
+  record(times_.recover, t0);
+  last_recovery_s_ = stamp_s;
+  ++recovery_attempts_;
+  ++recoveries_;
+  return true;
+}
+
+void Localizer::recover(double stamp_s) {
+  constexpr std::size_t kRefined = 64;  // best candidates refined ...
+  constexpr std::size_t kCopies = 16;   // ... by this many jittered copies each
+  const RecoveryParams& rp = params_.recovery;
+  // The sources' latest scans, seen from where the particles are now.
+  std::vector<SourceBatch> batches;
+  for (const HeldScan& held : held_) {
+    if (held.batch.readings.ranges_m.empty() || stamp_s - held.stamp_s > params_.max_input_age_s) {
+      continue;
+    }
+    SourceBatch b = held.batch;
+    if (predicted_odom_)
+      b.base_to_sensor = predicted_odom_->inverse() * held.odom * b.base_to_sensor;
+    batches.push_back(std::move(b));
+  }
+  const std::span<const SourceBatch> scan(batches);
+  const std::vector<std::size_t> order = heaviest_first(particles_);
+  const Pose3 centre = particles_.poses[order.front()];
+  // The odometry's scale error is the robot's, not the place's: candidates
+  // take the best particle's guess of it.
+  const double scale = particles_.odom_scales[order.front()];
+  const double radius =
+      std::min(rp.max_radius_m, rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30)));
+  const std::uint64_t event = recovery_events_++;
+  Rng rng(params_.seed, (0x7ULL << 60U) ^ (event << 24U));
+  const Lattice lattice = disc_candidates(centre, radius, rp, rng);
+
+  // Stage 1: the current particles and the lattice on the thinned scan.
+  ParticleSet pool;
+  pool.poses = particles_.poses;
+  pool.odom_scales = particles_.odom_scales;
+  for (Pose3 p : lattice.poses) {
+    if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+    settle(p);
+    pool.poses.push_back(p);
+    pool.odom_scales.push_back(scale);
+  }
+  pool.resize(pool.poses.size());
+  pool.set_uniform_weights();
+  corrector_.correct(pool, scan, caster_);
+
+  // Stage 2: the best, each with jittered copies, scored together.
+  const std::vector<std::size_t> ranked = heaviest_first(pool);
+  ParticleSet fine;
+  for (std::size_t k = 0; k < std::min(kRefined, ranked.size()); ++k) {
+    const Pose3& parent = pool.poses[ranked[k]];
+    const Rpy rpy = parent.rpy();
+    fine.poses.push_back(parent);
+    fine.odom_scales.push_back(pool.odom_scales[ranked[k]]);
+    for (std::size_t c = 0; c < kCopies; ++c) {
+      Pose3 p = Pose3::from_xyz_rpy(parent.x() + 0.5 * lattice.step_m * rng.normal(),
+                                    parent.y() + 0.5 * lattice.step_m * rng.normal(), parent.z(),
+                                    rpy.roll_rad, rpy.pitch_rad,
+                                    rpy.yaw_rad + 0.5 * lattice.yaw_step_rad * rng.normal());
+      if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+      settle(p);
+      fine.poses.push_back(p);
+      fine.odom_scales.push_back(pool.odom_scales[ranked[k]]);
+    }
+  }
+  fine.resize(fine.poses.size());
+  fine.set_uniform_weights();
+  corrector_.correct(fine, scan, caster_);
+
+  // The new set: the best of stage 2, weighted by their score.
+  const std::vector<std::size_t> best = heaviest_first(fine);
+  const std::size_t n = std::min(particles_.size(), best.size());
+  ParticleSet next;
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    next.poses.push_back(fine.poses[best[k]]);
+    next.odom_scales.push_back(fine.odom_scales[best[k]]);
+    next.weights.push_back(fine.weights[best[k]]);
+    total += fine.weights[best[k]];
+  }
+  next.resize(n);
+  for (double& w : next.weights) w = total > 0.0 ? w / total : 1.0 / static_cast<double>(n);
+  particles_ = std::move(next);
 }
 
 PoseEstimate Localizer::estimate() const {

@@ -149,7 +149,21 @@ if(Python3_FOUND)
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
             realtime_factor replay.rays_per_particle.laser imu_noise_rad=0.004 seed=3)
   set_tests_properties(cli.evaluate_json_keys PROPERTIES DEPENDS cli.evaluate_yard)
+  # Carried 1 m at 8 s: noticed, searched for and found.
+  add_test(NAME cli.evaluate_kidnap
+    COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+            --kidnap 8:0.8,-0.6,0.2 --json ${out}/kidnap.json --plots ${out}/kidnap --quiet)
+  add_test(NAME cli.evaluate_kidnap_json
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/kidnap.json
+            kidnaps.0.t=8.0 kidnaps.0.detect_quality_s kidnaps.0.recovery_s
+            kidnap_rules.trace_factor=3.0 replay.recoveries false_confidence)
+  set_tests_properties(cli.evaluate_kidnap_json PROPERTIES DEPENDS cli.evaluate_kidnap)
 endif()
+incline_cli_error(evaluate_bad_kidnap "kidnap '8:1,2': expected T:DX,DY,DYAW \\(4 numbers\\)"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --kidnap 8:1,2)
+incline_cli_error(evaluate_kidnap_after_the_run "kidnap at 9000.000000 s: must be after the settle"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+                  --kidnap 9000:1,0,0)
 incline_cli_error(localize_missing_run "no_run/run\\.yaml: file not found"
                   localize --map ${out}/yard_map/yard.yaml --run ${out}/no_run)
 incline_cli_error(evaluate_bad_sensor "sensors: unknown sensor 'sonar'"

@@ -1,5 +1,6 @@
 """Checks that a JSON report holds the given (dotted) keys with non-null
-values; KEY=VALUE also checks that the value, as text, is VALUE."""
+values (a number picks an element of a list: kidnaps.0.t); KEY=VALUE also
+checks that the value, as text, is VALUE."""
 import json
 import sys
 
@@ -11,7 +12,13 @@ for arg in sys.argv[2:]:
     key, _, want = arg.partition("=")
     node = report
     for part in key.split("."):
-        if not isinstance(node, dict) or part not in node or node[part] is None:
+        if isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            part = int(part)
+        elif not isinstance(node, dict) or part not in node:
+            missing.append(key)
+            node = None
+            break
+        if node[part] is None:
             missing.append(key)
             node = None
             break

@@ -138,5 +138,65 @@ TEST(Metrics, StatsAndWrappedYaw) {
   EXPECT_NE(message_of(Replay{}, 0.0).find("made no correction"), std::string::npos);
 }
 
+// Kidnap scoring on a made-up replay: the robot jumps 1 m at 10 s; the
+// estimate follows at 11 s. Quality falls at 10.2 s, the trace passes 3x its
+// median at 10.5 s, the error is under 0.2 m from 11 s on.
+TEST(Metrics, KidnapDetectionAndRecovery) {
+  std::vector<StampedPose> truth;
+  Replay r;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.1 * k;
+    const double x = t < 10.0 ? 0.0 : 1.0;
+    truth.push_back({t, Pose3::from_xyz_rpy(x, 0, 0, 0, 0, 0)});
+    const double est = t < 11.0 ? 0.0 : 1.05;
+    const double quality = t >= 10.15 && t < 11.0 ? 0.1 : 0.8;
+    const double trace = t >= 10.45 && t < 11.0 ? 0.05 : 0.01;
+    r.steps.push_back(
+        {t, Pose3::from_xyz_rpy(est, 0, 0, 0, 0, 0), quality, trace, 100, 0, 1.0, "laser"});
+  }
+  const std::vector<KidnapOutcome> out = score_kidnaps(r, truth, {10.0});
+  ASSERT_EQ(out.size(), 1U);
+  ASSERT_TRUE(out[0].detect_quality_s);
+  EXPECT_NEAR(*out[0].detect_quality_s, 0.2, 1e-9);
+  ASSERT_TRUE(out[0].detect_trace_s);
+  EXPECT_NEAR(*out[0].detect_trace_s, 0.5, 1e-9);
+  ASSERT_TRUE(out[0].recovery_s);
+  EXPECT_NEAR(*out[0].recovery_s, 1.0, 1e-9);
+  EXPECT_NEAR(out[0].error_after_m, 1.0, 1e-9);
+  // A recovery must last recovered_hold_s: from 11 s to the end (20 s) is
+  // 9 s, so a hold of 9.5 s is never met.
+  KidnapRules strict;
+  strict.recovered_hold_s = 9.5;
+  EXPECT_FALSE(score_kidnaps(r, truth, {10.0}, strict)[0].recovery_s);
+  // Never noticed: a threshold below every quality.
+  KidnapRules blind;
+  blind.low_quality = 0.05;
+  EXPECT_FALSE(score_kidnaps(r, truth, {10.0}, blind)[0].detect_quality_s);
+  // Outside the replay: nothing to measure it by.
+  EXPECT_THROW((void)score_kidnaps(r, truth, {25.0}), std::invalid_argument);
+  EXPECT_THROW((void)score_kidnaps(Replay{}, truth, {5.0}), std::invalid_argument);
+  // Quality 0.8 (> 0.5) while 1 m off from 10.0 to 10.1: 2 of 201 estimates.
+  EXPECT_NEAR(false_confidence(r, truth, 0.5), 2.0 / 201.0, 1e-12);
+  EXPECT_THROW((void)false_confidence(Replay{}, truth, 0.5), std::invalid_argument);
+}
+
+TEST(Evaluate, ParsesKidnaps) {
+  const Kidnap k = parse_kidnap("12.5:1,-2.5,0.3");
+  EXPECT_DOUBLE_EQ(k.stamp_s, 12.5);
+  EXPECT_DOUBLE_EQ(k.dx_m, 1.0);
+  EXPECT_DOUBLE_EQ(k.dy_m, -2.5);
+  EXPECT_DOUBLE_EQ(k.dyaw_rad, 0.3);
+  for (const char* bad :
+       {"12.5", "12.5:1,2", "12.5:1,2,3,4", "x:1,2,3", "1:nan,0,0", "1:1e999,0,0", "1:1,2,3abc"}) {
+    try {
+      (void)parse_kidnap(bad);
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("kidnap '") + bad + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace incline::eval

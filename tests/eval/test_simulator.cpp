@@ -202,5 +202,39 @@ TEST(Simulator, RouteOffTheWorldIsAnError) {
   EXPECT_THROW(Simulation(world, {}, {0.0, 0.0, 0.0}), std::invalid_argument);
 }
 
+// A kidnap moves the truth by its offset at its time and turns it; the
+// odometry goes on as if nothing happened; bad kidnaps name themselves.
+TEST(Simulator, KidnapMovesTheTruthNotTheOdometry) {
+  const TriangleMesh world = testing::small_world();
+  SimulationParams p = noiseless();
+  p.kidnaps = {{2.0, -1.5, 2.0, 0.4}};
+  const Simulation sim(world, {{-8.0, -6.0}}, {-1.0, -6.0, 3.14159}, p);
+  const Simulation plain(world, {{-8.0, -6.0}}, {-1.0, -6.0, 3.14159}, noiseless());
+  const auto truth_at = [](const Simulation& s, double t) {
+    return *interpolate(s.run().ground_truth, t);
+  };
+  const Pose3 before = truth_at(sim, 1.99);
+  const Pose3 after = truth_at(sim, 2.0);
+  EXPECT_NEAR(after.x() - before.x(), -1.5 - 0.01, 0.01);  // and one step of driving
+  EXPECT_NEAR(after.y() - before.y(), 2.0, 0.01);
+  EXPECT_NEAR(wrap_angle(after.yaw() - before.yaw()), 0.4, 0.01);
+  // Until then the two runs agree; the odometry never jumps.
+  EXPECT_LT((truth_at(plain, 1.9).translation() - truth_at(sim, 1.9).translation()).norm(), 1e-9);
+  for (std::size_t i = 1; i < sim.run().odometry.size(); ++i) {
+    const Odometry& a = sim.run().odometry[i - 1];
+    const Odometry& b = sim.run().odometry[i];
+    ASSERT_LT((b.odom_to_base.translation() - a.odom_to_base.translation()).norm(), 0.05) << i;
+  }
+  p.kidnaps = {{2.0, 40.0, 0.0, 0.0}};
+  try {
+    const Simulation off(world, {{-8.0, -6.0}}, {-1.0, -6.0, 3.14159}, p);
+    FAIL() << "a kidnap off the world was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the kidnap at 2.0"), std::string::npos) << e.what();
+  }
+  p.kidnaps = {{2.0, std::nan(""), 0.0, 0.0}};
+  EXPECT_THROW(Simulation(world, {{-8.0, -6.0}}, {-1.0, -6.0, 3.14159}, p), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace incline::eval

@@ -4,6 +4,9 @@
 #include "incline/core/localizer.hpp"
 
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -127,14 +130,22 @@ struct RunResult {
   std::vector<double> errors_m;
   std::vector<double> yaw_errors_rad;
   std::vector<double> attitude_errors_rad;  ///< max of |roll| and |pitch| error
+  std::vector<double> stamps_s;             ///< of each error
   ParticleSet final_particles;
   std::size_t min_count{1000000}, max_count{0};
+  std::size_t recoveries{0};
+};
+
+/// A person carries the robot at `stamp_s` by (dx, dy) and turns it by dyaw.
+struct Carry {
+  double stamp_s{0.0};
+  double dx{0.0}, dy{0.0}, dyaw{0.0};
 };
 
 RunResult drive(const raycast::OctreeRayCaster& filter_caster,
                 const raycast::OctreeRayCaster& sim_caster, LocalizerParams params,
                 double duration_s, bool with_cloud, bool with_imu = false,
-                double imu_bias_rad = 0.0) {
+                double imu_bias_rad = 0.0, std::optional<Carry> carry = std::nullopt) {
   const ElevationMap& ground = world().grid;
   const Pose3 start =
       settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), ground, {}, std::nullopt);
@@ -151,6 +162,12 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
   const double dt = 0.01;
   for (int k = 0; k * dt <= duration_s; ++k) {
     const double t = k * dt;
+    if (carry && k == static_cast<int>(std::lround(carry->stamp_s / dt))) {
+      const Rpy rpy = truth.rpy();
+      truth = settle_on_terrain(Pose3::from_xyz_rpy(truth.x() + carry->dx, truth.y() + carry->dy, 0,
+                                                    0, 0, rpy.yaw_rad + carry->dyaw),
+                                ground, {}, std::nullopt);
+    }
     if (k > 0) {
       const double v = 0.5;
       const double w = 0.15 * std::sin(0.3 * t);
@@ -174,6 +191,7 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
       if (r.corrected) {
         const PoseEstimate e = loc.estimate();
         out.errors_m.push_back((e.pose.translation() - truth.translation()).norm());
+        out.stamps_s.push_back(t);
         out.yaw_errors_rad.push_back(std::abs(wrap_angle(e.pose.yaw() - truth.yaw())));
         const Rpy er = e.pose.rpy();
         const Rpy tr = truth.rpy();
@@ -187,7 +205,16 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
     }
   }
   out.final_particles = loc.particles();
+  out.recoveries = loc.recoveries();
   return out;
+}
+
+/// The error of the first estimate at or after `stamp_s`.
+double error_at(const RunResult& r, double stamp_s) {
+  for (std::size_t i = 0; i < r.stamps_s.size(); ++i) {
+    if (r.stamps_s[i] >= stamp_s) return r.errors_m[i];
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 double mean_tail(const std::vector<double>& v, std::size_t from) {
@@ -243,6 +270,33 @@ TEST(Localizer, TiltSearchCorrectsABiasedInclination) {
   EXPECT_GT(mean_tail(plain.errors_m, 50), 2.0 * mean_tail(searched.errors_m, 50));
 }
 
+// A healthy run (from the usual 0.3 m / 0.1 rad offset, laser and lidar)
+// never starts a recovery: the quality never stays below its threshold.
+TEST(Localizer, HealthyRunNeverRecovers) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const RunResult r = drive(*caster, *caster, base_params(), 15.0, true);
+  EXPECT_EQ(r.recoveries, 0U);
+  EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
+}
+
+// Carried 1.2 m sideways and turned 0.3 rad at 8 s: with recovery the
+// filter is back under 0.1 m 2 s later; without it, still over 0.5 m off.
+TEST(Localizer, RecoversFromAKidnap) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const Carry carry{8.0, 0.4, -1.2, 0.3};
+  LocalizerParams p = base_params();
+  const RunResult on = drive(*caster, *caster, p, 14.0, true, false, 0.0, carry);
+  p.recovery.enabled = false;
+  const RunResult off = drive(*caster, *caster, p, 14.0, true, false, 0.0, carry);
+  EXPECT_LT(error_at(on, 7.9), 0.05);  // well localized before
+  EXPECT_GT(error_at(on, 8.05), 1.0);  // the kidnap, not yet noticed
+  EXPECT_GE(on.recoveries, 1U);
+  EXPECT_LT(error_at(on, 10.0), 0.1);
+  EXPECT_LT(mean_tail(on.errors_m, on.errors_m.size() - 20), 0.05);
+  EXPECT_EQ(off.recoveries, 0U);
+  EXPECT_GT(error_at(off, 10.0), 0.5);
+}
+
 // Same seed, 1 thread or 2 in the caster: bit-identical particles.
 TEST(Localizer, OneThreadAndManyGiveIdenticalParticles) {
   raycast::CasterParams one;
@@ -251,8 +305,11 @@ TEST(Localizer, OneThreadAndManyGiveIdenticalParticles) {
   many.threads = 4;
   const auto c1 = raycast::make_caster(backends().front(), *world().tree, one);
   const auto c4 = raycast::make_caster(backends().front(), *world().tree, many);
-  const RunResult a = drive(*c1, *c1, base_params(), 4.0, true);
-  const RunResult b = drive(*c4, *c1, base_params(), 4.0, true);
+  // A kidnap at 2 s: the recovery's search is deterministic too.
+  const Carry carry{2.0, 0.4, -1.2, 0.3};
+  const RunResult a = drive(*c1, *c1, base_params(), 4.0, true, false, 0.0, carry);
+  const RunResult b = drive(*c4, *c1, base_params(), 4.0, true, false, 0.0, carry);
+  EXPECT_GE(a.recoveries, 1U);
   ASSERT_EQ(a.final_particles.size(), b.final_particles.size());
   for (std::size_t i = 0; i < a.final_particles.size(); ++i) {
     ASSERT_EQ(a.final_particles.poses[i].matrix(), b.final_particles.poses[i].matrix()) << i;
@@ -415,6 +472,22 @@ TEST(Localizer, InvalidParametersNameTheKey) {
     FAIL() << "accepted a negative inclination window";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("inclination_window"), std::string::npos) << e.what();
+  }
+  for (const auto& [key, edit] :
+       std::vector<std::pair<std::string, std::function<void(LocalizerParams&)>>>{
+           {"recovery_max_radius", [](LocalizerParams& q) { q.recovery.max_radius_m = 1.0; }},
+           {"recovery_radius", [](LocalizerParams& q) { q.recovery.radius_m = 0.0; }},
+           {"recovery_quality_drop", [](LocalizerParams& q) { q.recovery.quality_drop = 1.5; }},
+           {"recovery_yaw_bins", [](LocalizerParams& q) { q.recovery.yaw_bins = 0; }},
+           {"recovery_readings", [](LocalizerParams& q) { q.recovery.readings = 0; }}}) {
+    p = base_params();
+    edit(p);
+    try {
+      Localizer loc(p, *caster, world().grid);
+      FAIL() << "accepted a bad " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+    }
   }
 }
 

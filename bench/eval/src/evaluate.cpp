@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
@@ -309,6 +310,8 @@ json replay_json(const Replay& r) {
           {"correct_ms_mean", r.timings.correct.mean_ms()},
           {"predict_ms_mean", r.timings.predict.mean_ms()},
           {"reseed_ms_mean", r.timings.reseed.mean_ms()},
+          {"recoveries", r.recoveries_s.size()},
+          {"recover_ms_mean", r.timings.recover.mean_ms()},
           {"rejected_inputs", r.rejected},
           {"rejections", r.rejections},
           {"ignored_sensors", r.ignored_sensors}};
@@ -361,6 +364,33 @@ json map_info_json(const mapping::MapInfo& info) {
   return j;
 }
 
+Kidnap parse_kidnap(const std::string& text) {
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument("kidnap '" + text + "': " + why);
+  };
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos) throw bad("expected T:DX,DY,DYAW");
+  std::vector<double> v;
+  std::string rest = text.substr(0, colon) + "," + text.substr(colon + 1);
+  std::istringstream in(rest);
+  std::string cell;
+  while (std::getline(in, cell, ',')) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      throw bad("'" + cell + "' is not a number");
+    }
+    if (used != cell.size()) throw bad("'" + cell + "' is not a number");
+    if (!std::isfinite(x)) throw bad("values must be finite");
+    v.push_back(x);
+  }
+  if (v.size() != 4)
+    throw bad("expected T:DX,DY,DYAW (4 numbers), got " + std::to_string(v.size()));
+  return {v[0], v[1], v[2], v[3]};
+}
+
 std::vector<std::string> evaluate_backends() {
   std::vector<std::string> backends = mapping::map_backends();
 #ifdef INCLINE_HAVE_EMBREE
@@ -389,8 +419,20 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   SimulationParams sp =
       simulation_params(o.sensors, o.speed_mps, o.seed, o.imu_noise_rad, o.odometry_error);
   allow_time_for(route, sp);
+  sp.kidnaps = o.kidnaps;
   Simulation sim(world, route.waypoints, route.start, sp);
   sim.run().world = o.world;
+  std::vector<double> kidnap_stamps;
+  for (const Kidnap& k : o.kidnaps) {
+    if (!(k.stamp_s > o.settle_s) || !(k.stamp_s < sim.run().duration_s())) {
+      throw std::invalid_argument("kidnap at " + std::to_string(k.stamp_s) +
+                                  " s: must be after the settle time (" +
+                                  std::to_string(o.settle_s) + " s) and before the run ends (" +
+                                  std::to_string(sim.run().duration_s()) + " s)");
+    }
+    kidnap_stamps.push_back(k.stamp_s);
+  }
+  std::sort(kidnap_stamps.begin(), kidnap_stamps.end());
   const double simulate_s = std::chrono::duration<double>(Clock::now() - t_sim).count();
   const auto t_map = Clock::now();
   mapping::Map map;
@@ -453,8 +495,34 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   const json m = metrics_json(r.metrics);
   for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
   if (parse_auto_route(o.route)) j["route_covered_m"] = route.covered_m;
+  j["false_confidence"] =
+      false_confidence(r.replay, sim.run().ground_truth, params.reseed.good_quality_threshold);
+  KidnapRules rules;
+  rules.low_quality = params.reseed.low_quality_threshold;
+  const std::vector<KidnapOutcome> kidnaps =
+      score_kidnaps(r.replay, sim.run().ground_truth, kidnap_stamps, rules);
+  if (!kidnaps.empty()) {
+    j["kidnap_rules"] = {{"low_quality_threshold", rules.low_quality},
+                         {"trace_factor", rules.trace_factor},
+                         {"trace_window_s", rules.trace_window_s},
+                         {"recovered_m", rules.recovered_m},
+                         {"recovered_hold_s", rules.recovered_hold_s}};
+    json list = json::array();
+    const auto or_null = [](const std::optional<double>& v) { return v ? json(*v) : json(); };
+    for (const KidnapOutcome& k : kidnaps) {
+      list.push_back({{"t", k.stamp_s},
+                      {"detect_quality_s", or_null(k.detect_quality_s)},
+                      {"detect_trace_s", or_null(k.detect_trace_s)},
+                      {"recovery_s", or_null(k.recovery_s)},
+                      {"error_after_m", k.error_after_m}});
+    }
+    j["kidnaps"] = list;
+  }
   if (!o.plots.empty()) {
     write_outputs(r, sim.run(), map, o.plots, true);
+    if (!kidnaps.empty()) {
+      plot_kidnaps(r.metrics, r.replay, kidnaps, rules, fs::path(o.plots) / "kidnaps.png");
+    }
     write_route_csv(route, fs::path(o.plots) / "route.csv");
     write_json(fs::path(o.plots) / "summary.json", j);
   }

@@ -1,6 +1,7 @@
 #include "incline/eval/plots.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "figure.hpp"
@@ -122,6 +123,67 @@ void plot_errors(const Metrics& metrics, const Replay& replay, const std::filesy
         false);
   panel(cr, kLeft, kTop + 2 * (kHeight + kGap), kWidth, kHeight, {quality}, t0, t1,
         "quality (Eq. 9)", false);
+  page.save(png);
+}
+
+void plot_kidnaps(const Metrics& metrics, const Replay& replay,
+                  const std::vector<KidnapOutcome>& kidnaps, const KidnapRules& rules,
+                  const std::filesystem::path& png) {
+  constexpr double kBefore_s = 5.0, kAfter_s = 20.0;
+  constexpr double kLeft = 84.0, kWidth = 300.0, kHeight = 150.0, kGapX = 90.0, kGapY = 84.0;
+  constexpr double kTop = 60.0;
+  const std::size_t rows = std::max<std::size_t>(kidnaps.size(), 1);
+  figure::Page page(static_cast<int>(kLeft + 3 * (kWidth + kGapX)),
+                    static_cast<int>(kTop + static_cast<double>(rows) * (kHeight + kGapY)));
+  cairo_t* cr = page.cr();
+  figure::text(cr, kLeft, 24,
+               "kidnaps: error, quality and covariance trace around each (vertical line)", 14.0);
+  for (std::size_t k = 0; k < kidnaps.size(); ++k) {
+    const KidnapOutcome& kid = kidnaps[k];
+    const double t0 = kid.stamp_s - kBefore_s, t1 = kid.stamp_s + kAfter_s;
+    std::vector<double> te, ts;
+    Series error{&te, {}, {"3D error", figure::kRed}};
+    Series quality{&ts, {}, {"quality", figure::kGreen}};
+    Series trace{&ts, {}, {"trace", figure::kBlue}};
+    for (const StepError& e : metrics.errors) {
+      if (e.stamp_s < t0 || e.stamp_s > t1) continue;
+      te.push_back(e.stamp_s);
+      error.values.push_back(e.translation_3d_m);
+    }
+    for (const Step& s : replay.steps) {
+      if (s.stamp_s < t0 || s.stamp_s > t1) continue;
+      ts.push_back(s.stamp_s);
+      quality.values.push_back(s.quality);
+      trace.values.push_back(s.covariance_trace);
+    }
+    const double top = kTop + static_cast<double>(k) * (kHeight + kGapY);
+    const std::vector<double> line_t{kid.stamp_s, kid.stamp_s};
+    const std::vector<double> threshold_t{t0, t1};
+    const std::array<Series, 3> panels{error, quality, trace};
+    const std::array<const char*, 3> labels{"3D error, m", "quality (Eq. 9)", "covariance trace"};
+    for (std::size_t p = 0; p < panels.size(); ++p) {
+      const double left = kLeft + static_cast<double>(p) * (kWidth + kGapX);
+      double vmax = 0.0;
+      for (const double v : panels[p].values) vmax = std::max(vmax, v);
+      if (p == 1) vmax = std::max(vmax, 1.0);
+      const figure::Axes a{left, top, kWidth, kHeight, t0, t1, 0.0, vmax > 0.0 ? vmax * 1.05 : 1.0};
+      figure::draw_axes(cr, a, "time, s", labels[p]);
+      figure::draw_line(cr, a, line_t, {0.0, a.y_hi}, figure::kGrey, 1.5);
+      if (p == 1) {
+        figure::draw_line(cr, a, threshold_t, {rules.low_quality, rules.low_quality}, figure::kGrey,
+                          1.0);
+      }
+      figure::draw_line(cr, a, *panels[p].times, panels[p].values, panels[p].legend.colour, 1.5);
+    }
+    const auto seconds = [](const std::optional<double>& v) {
+      return v ? figure::tick_label(*v, 0.01) + " s" : std::string("never");
+    };
+    figure::text(cr, kLeft, top - 8,
+                 "kidnap at " + figure::tick_label(kid.stamp_s, 0.1) + " s: quality detects in " +
+                     seconds(kid.detect_quality_s) + ", trace in " + seconds(kid.detect_trace_s) +
+                     ", recovered in " + seconds(kid.recovery_s),
+                 12.0);
+  }
   page.save(png);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -66,6 +67,7 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
+      if (r.recovered) out.recoveries_s.push_back(loc.stamp_s());
       note(r);
       if (progress && done % 50 == 0)
         progress(static_cast<double>(io + ii + is) / static_cast<double>(total));
@@ -159,6 +161,84 @@ Metrics score(const Replay& replay, const std::vector<StampedPose>& truth, doubl
   m.reseed_ms = stats(replay.reseed_ms);
   m.realtime_factor = replay.wall_s > 0.0 ? replay.duration_s / replay.wall_s : 0.0;
   return m;
+}
+
+}  // namespace incline::eval
+
+namespace incline::eval {
+
+std::vector<KidnapOutcome> score_kidnaps(const Replay& replay,
+                                         const std::vector<StampedPose>& truth,
+                                         const std::vector<double>& stamps_s,
+                                         const KidnapRules& rules) {
+  const std::vector<Step>& steps = replay.steps;
+  std::vector<KidnapOutcome> out;
+  for (std::size_t k = 0; k < stamps_s.size(); ++k) {
+    const double t = stamps_s[k];
+    if (steps.empty() || !(t >= steps.front().stamp_s) || !(t < steps.back().stamp_s)) {
+      throw std::invalid_argument("kidnap at " + std::to_string(t) +
+                                  " s: outside the replay's corrections");
+    }
+    const double until =
+        k + 1 < stamps_s.size() ? stamps_s[k + 1] : std::numeric_limits<double>::infinity();
+    KidnapOutcome o;
+    o.stamp_s = t;
+    std::vector<double> before;
+    for (const Step& s : steps) {
+      if (s.stamp_s >= t - rules.trace_window_s && s.stamp_s < t)
+        before.push_back(s.covariance_trace);
+    }
+    std::optional<double> trace_limit;
+    if (!before.empty()) {
+      std::nth_element(before.begin(), before.begin() + static_cast<long>(before.size() / 2),
+                       before.end());
+      trace_limit = rules.trace_factor * before[before.size() / 2];
+    }
+    bool first = true;
+    // Start of the current stretch under recovered_m; NaN outside one.
+    double good_since = std::numeric_limits<double>::quiet_NaN();
+    for (const Step& s : steps) {
+      // A step at the kidnap's stamp was made from scans taken before it.
+      if (!(s.stamp_s > t) || s.stamp_s >= until) continue;
+      const double dt = s.stamp_s - t;
+      const std::optional<Pose3> gt = interpolate(truth, s.stamp_s);
+      if (!gt) continue;
+      const double error = (s.pose.translation() - gt->translation()).norm();
+      if (first) o.error_after_m = error;
+      first = false;
+      if (!o.detect_quality_s && s.quality < rules.low_quality) o.detect_quality_s = dt;
+      if (!o.detect_trace_s && trace_limit && s.covariance_trace > *trace_limit) {
+        o.detect_trace_s = dt;
+      }
+      if (o.recovery_s) continue;
+      if (error < rules.recovered_m) {
+        if (std::isnan(good_since)) good_since = s.stamp_s;
+        if (s.stamp_s - good_since >= rules.recovered_hold_s) o.recovery_s = good_since - t;
+      } else {
+        good_since = std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+double false_confidence(const Replay& replay, const std::vector<StampedPose>& truth,
+                        double good_quality, double off_m) {
+  std::size_t scored = 0;
+  std::size_t wrong = 0;
+  for (const Step& s : replay.steps) {
+    const std::optional<Pose3> gt = interpolate(truth, s.stamp_s);
+    if (!gt) continue;
+    ++scored;
+    if (s.quality > good_quality && (s.pose.translation() - gt->translation()).norm() > off_m) {
+      ++wrong;
+    }
+  }
+  if (scored == 0) {
+    throw std::invalid_argument("false confidence: no estimate within the ground truth's span");
+  }
+  return static_cast<double>(wrong) / static_cast<double>(scored);
 }
 
 }  // namespace incline::eval

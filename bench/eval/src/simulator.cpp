@@ -1,5 +1,6 @@
 #include "incline/eval/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -48,11 +49,13 @@ struct Simulation::Impl {
   }
 
   /// The pose of a robot at (x, y, yaw) standing on the surface near z_hint.
-  [[nodiscard]] Pose3 on_ground(double x, double y, double yaw, double z_hint) const {
+  /// Throws std::invalid_argument saying that `what` leaves the world.
+  [[nodiscard]] Pose3 on_ground(double x, double y, double yaw, double z_hint,
+                                const std::string& what = "the route") const {
     const double from = z_hint + 0.5;  // climbs steps of up to 0.5 m between calls
     const auto centre = ground(x, y, from);
     if (!centre) {
-      throw std::invalid_argument("the route leaves the world at (" + std::to_string(x) + ", " +
+      throw std::invalid_argument(what + " leaves the world at (" + std::to_string(x) + ", " +
                                   std::to_string(y) + ")");
     }
     const double c = std::cos(yaw);
@@ -137,6 +140,17 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
             p.odometry_heading_drift_rad_per_m * drift_rng.normal()};
   Rng imu_rng(p.seed, 0x1A0ULL);
 
+  std::vector<Kidnap> kidnaps = p.kidnaps;
+  for (const Kidnap& kidnap : kidnaps) {
+    if (!std::isfinite(kidnap.stamp_s) || !std::isfinite(kidnap.dx_m) ||
+        !std::isfinite(kidnap.dy_m) || !std::isfinite(kidnap.dyaw_rad)) {
+      throw std::invalid_argument("kidnap: time and move must be finite");
+    }
+  }
+  std::stable_sort(kidnaps.begin(), kidnaps.end(),
+                   [](const Kidnap& a, const Kidnap& b) { return a.stamp_s < b.stamp_s; });
+  std::size_t next_kidnap = 0;
+
   double x = start.x(), y = start.y(), yaw = start.z();
   Pose3 truth = impl_->on_ground(x, y, yaw, 50.0);
   double ox = 0.0, oy = 0.0, oyaw = 0.0;  // odometry, planar
@@ -151,6 +165,15 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * p.step_s;
     if (t > p.max_duration_s) throw std::invalid_argument("the route does not end in time");
+    while (next_kidnap < kidnaps.size() && kidnaps[next_kidnap].stamp_s <= t) {
+      const Kidnap& kidnap = kidnaps[next_kidnap++];
+      x += kidnap.dx_m;
+      y += kidnap.dy_m;
+      yaw = wrap_angle(yaw + kidnap.dyaw_rad);
+      // Carried: it may be set down on ground up to 1.5 m above where it was.
+      truth = impl_->on_ground(x, y, yaw, truth.z() + 1.0,
+                               "the kidnap at " + std::to_string(kidnap.stamp_s) + " s");
+    }
     run_.ground_truth.push_back({t, truth});
     if (k % odom_every == 0) {
       run_.odometry.push_back({t, Pose3::from_xyz_rpy(ox, oy, 0, 0, 0, oyaw)});

@@ -170,8 +170,8 @@ def localize(map, run, *, config=None, backend=None, out=None, settle=5.0, progr
 def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1,
              sensors="2d,3d", backend=None, init_offset=(0.3 * 0.7071067811865476,
                                                              0.3 * 0.7071067811865476, 0.1),
-             config=None, preset="default", seed=1, speed=1.0, settle=5.0, plots=None,
-             progress=None):
+             config=None, preset="default", seed=1, speed=1.0, settle=5.0, kidnaps=(),
+             plots=None, progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
     ``world`` is "builtin" or a mesh file; ``route`` "builtin", a CSV of x,y,
@@ -179,6 +179,11 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     (built from the world at ``map_resolution``) or a map YAML; ``backend``
     None takes the configuration's. Without ``config``, the localizer starts
     from ``preset`` ("default" or "paper", the paper's settings).
+
+    ``kidnaps`` is a sequence of (t, dx, dy, dyaw): at data time t the
+    simulated robot is carried by (dx, dy) m and turned by dyaw rad while
+    its odometry sees nothing (``--kidnap``); the result's "kidnaps" then
+    says when the filter noticed and recovered.
 
     Returns the CLI's JSON as a dict: translation_mean_m, translation_max_m,
     yaw_mean_rad, yaw_max_rad, correct_ms_mean, realtime_factor, ... With
@@ -199,5 +204,10 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     o.seed = int(seed)
     o.speed_mps = float(speed)
     o.settle_s = float(settle)
+    for kidnap in kidnaps:
+        values = [float(v) for v in kidnap]
+        if len(values) != 4:
+            raise ValueError("kidnaps: expected (t, dx, dy, dyaw) each")
+        o.add_kidnap("%r:%r,%r,%r" % tuple(values))
     o.plots = _fspath_or_empty(plots)
     return _incline._evaluate(o, route, progress)

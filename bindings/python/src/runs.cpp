@@ -446,7 +446,10 @@ Do not change a Run from one thread while another writes or replays it.
       .def_readwrite("imu_noise_rad", &eval::EvaluateOptions::imu_noise_rad)
       .def_readwrite("odometry_error", &eval::EvaluateOptions::odometry_error)
       .def_readwrite("settle_s", &eval::EvaluateOptions::settle_s)
-      .def_readwrite("plots", &eval::EvaluateOptions::plots);
+      .def_readwrite("plots", &eval::EvaluateOptions::plots)
+      .def("add_kidnap", [](eval::EvaluateOptions& o, const std::string& text) {
+        o.kidnaps.push_back(eval::parse_kidnap(text));
+      });
   m.def("_evaluate", &evaluate, py::arg("options"), py::arg("route"), py::arg("progress"));
   m.def("_localize", &localize, py::arg("map"), py::arg("run"), py::arg("config"),
         py::arg("backend"), py::arg("out"), py::arg("settle"), py::arg("progress"));

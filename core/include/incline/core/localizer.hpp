@@ -18,6 +18,7 @@
 #include "incline/core/motion_model.hpp"
 #include "incline/core/particles.hpp"
 #include "incline/core/ray_caster.hpp"
+#include "incline/core/recovery.hpp"
 #include "incline/core/resampling.hpp"
 #include "incline/core/sensor_data.hpp"
 #include "incline/core/terrain.hpp"
@@ -39,6 +40,7 @@ struct LocalizerParams {
   BeamModelParams beam_model;         ///< `likelihood_floor`, `hit_threshold_sigmas`, ...
   std::vector<SourceParams> sources;  ///< `correction_sources`
   ReseedParams reseed;                ///< `reseed_*`, `min_particles`, `max_particles`, ...
+  RecoveryParams recovery;            ///< `recovery`, `recovery_*`
   double predict_rate_hz{100.0};      ///< Hz, predictions at most this often; paper
   double correct_rate_hz{10.0};  ///< Hz, corrections per source at most (scans between skip); paper
   double reseed_rate_hz{0.3};    ///< Hz, reseeds at least (earlier on low ESS); paper
@@ -63,6 +65,7 @@ struct InputResult {
   bool predicted{false};
   bool corrected{false};
   bool reseeded{false};
+  bool recovered{false};  ///< a recovery attempt ran (recovery.hpp)
 };
 
 /// Wall time spent in one phase.
@@ -77,7 +80,7 @@ struct PhaseTime {
 
 /// Time spent in each phase since construction or `reset`.
 struct PhaseTimes {
-  PhaseTime predict, correct, reseed;
+  PhaseTime predict, correct, reseed, recover;
 };
 
 /// The filter. Not thread-safe: feed it from one thread (the caster spreads
@@ -113,6 +116,8 @@ class Localizer {
   [[nodiscard]] double stamp_s() const { return stamp_s_; }
   /// Rays cast by the last correction.
   [[nodiscard]] std::size_t last_correction_rays() const { return last_rays_; }
+  /// Recovery attempts since construction or `reset`.
+  [[nodiscard]] std::size_t recoveries() const { return recoveries_; }
 
  private:
   void predict_to_latest();
@@ -122,6 +127,16 @@ class Localizer {
   /// inclination plus -2..2 steps each (25 poses, Gaussian prior of 2 steps),
   /// sets `tilt_offset_` to the best and re-settles the particles on it.
   void search_tilt(const SourceBatch& batch);
+  /// Recovery (recovery.hpp): after a correction of source `source_index`,
+  /// counts how long the quality has been low and searches when it is long
+  /// enough.
+  bool maybe_recover(std::size_t source_index, double stamp_s);
+  /// One attempt: lattice candidates around the best particle within the
+  /// attempt's radius and the current particles, scored on the sources'
+  /// latest scans, thinned; the best 64 are refined by 16 jittered copies
+  /// each, scored again, and the best of those (as many as there were
+  /// particles) become the set, weighted by that score.
+  void recover(double stamp_s);
   void settle(Pose3& pose) const;
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
@@ -147,6 +162,21 @@ class Localizer {
   std::optional<double> last_reseed_s_;
   std::uint64_t predict_events_{0};
   std::uint64_t reseed_events_{0};
+  static constexpr double kNever = -1e300;
+  /// A source's latest scan, thinned for the recovery, and the odometry
+  /// pose the particles were at when it corrected them.
+  struct HeldScan {
+    SourceBatch batch;
+    Pose3 odom;
+    double stamp_s{kNever};
+  };
+  std::vector<HeldScan> held_;       // per source
+  std::vector<double> quality_ref_;  // per source, the moving average; NaN = none yet
+  std::vector<double> low_since_;    // per source, first of its run of low corrections; NaN = none
+  std::optional<double> last_recovery_s_;  // of the latest attempt
+  int recovery_attempts_{0};               // since quality was last good: the radius doubles
+  std::uint64_t recovery_events_{0};
+  std::size_t recoveries_{0};
 };
 
 }  // namespace incline

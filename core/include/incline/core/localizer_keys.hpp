@@ -88,6 +88,15 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("reseed_ess_fraction", p.reseed.ess_fraction, kFraction);
   v.number("low_quality_threshold", p.reseed.low_quality_threshold, kFinite);
   v.number("good_quality_threshold", p.reseed.good_quality_threshold, kFinite);
+  v.flag("recovery", p.recovery.enabled);
+  v.number("recovery_after", p.recovery.after_s, kNonNegative);
+  v.number("recovery_quality_drop", p.recovery.quality_drop, kFraction);
+  v.number("recovery_radius", p.recovery.radius_m, kPositive);
+  v.number("recovery_max_radius", p.recovery.max_radius_m, kPositive);
+  v.number("recovery_step", p.recovery.step_m, kPositive);
+  v.integer("recovery_yaw_bins", p.recovery.yaw_bins, 1, 3600);
+  v.count("recovery_candidates", p.recovery.max_candidates, 1, 1000000);
+  v.count("recovery_readings", p.recovery.readings, 1, 100000);
   v.number("predict_rate", p.predict_rate_hz, kPositiveRate);
   v.number("correct_rate", p.correct_rate_hz, kPositiveRate);
   v.number("reseed_rate", p.reseed_rate_hz, kPositiveRate);

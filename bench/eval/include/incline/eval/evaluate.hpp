@@ -133,8 +133,15 @@ struct EvaluateOptions {
   /// simulated odometry's scale error std (simulation_params)
   double odometry_error{SimulationParams{}.odometry_distance_error};
   double settle_s{5.0};
+  /// The robot carried while the odometry sees nothing (`--kidnap`); the
+  /// JSON's `kidnaps` then says how fast the filter noticed and recovered.
+  std::vector<Kidnap> kidnaps;
   std::string plots;  ///< folder for the outputs and summary.json; empty: none
 };
+
+/// A kidnap from `--kidnap T:DX,DY,DYAW` (s, m, m, rad). Throws
+/// std::invalid_argument naming the text when it is malformed or not finite.
+Kidnap parse_kidnap(const std::string& text);
 
 /// The backends `evaluate` takes: mapping::map_backends() and "mesh".
 std::vector<std::string> evaluate_backends();

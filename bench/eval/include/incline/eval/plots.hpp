@@ -21,4 +21,11 @@ void plot_trajectories(const mapping::ElevationGrid& grid, const std::vector<Sta
 /// quality.
 void plot_errors(const Metrics& metrics, const Replay& replay, const std::filesystem::path& png);
 
+/// One row per kidnap (the paper's recovery figure): the 3D error, the
+/// quality with `rules.low_quality`, and the covariance trace, from 5 s
+/// before the kidnap to 20 s after, a vertical line at the kidnap.
+void plot_kidnaps(const Metrics& metrics, const Replay& replay,
+                  const std::vector<KidnapOutcome>& kidnaps, const KidnapRules& rules,
+                  const std::filesystem::path& png);
+
 }  // namespace incline::eval

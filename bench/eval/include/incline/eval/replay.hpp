@@ -4,6 +4,7 @@
 /// scoring the estimates against the ground truth.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,9 @@ struct Replay {
   std::vector<double> correct_ms;  ///< every correction, in order
   std::vector<double> predict_ms;
   std::vector<double> reseed_ms;
-  double wall_s{0.0};      ///< replay time, excluding loading the scans' files
-  double duration_s{0.0};  ///< the run's span of odometry time
+  std::vector<double> recoveries_s;  ///< odometry times of the recovery attempts
+  double wall_s{0.0};                ///< replay time, excluding loading the scans' files
+  double duration_s{0.0};            ///< the run's span of odometry time
   std::size_t rejected{0};
   std::vector<std::string> rejections;       ///< the first few reasons
   std::vector<std::string> ignored_sensors;  ///< run sensors with no configured source
@@ -76,6 +78,45 @@ struct Metrics {
 /// the first `settle_s` seconds of the run (the filter converging from its
 /// initial offset), are left out of the statistics.
 Metrics score(const Replay& replay, const std::vector<StampedPose>& truth, double settle_s = 0.0);
+
+/// How the filter noticed a kidnap and found the robot again.
+struct KidnapOutcome {
+  double stamp_s{0.0};  ///< when the robot was carried
+  /// Data time from the kidnap until the first correction whose quality is
+  /// below the threshold; nothing when none is before the next kidnap.
+  std::optional<double> detect_quality_s;
+  /// ... until the covariance trace exceeds `trace_factor` times its median
+  /// over the `trace_window_s` before the kidnap.
+  std::optional<double> detect_trace_s;
+  /// ... until the error is under `recovered_m` and stays there for
+  /// `recovered_hold_s` (within the time to the next kidnap or the end).
+  std::optional<double> recovery_s;
+  double error_after_m{0.0};  ///< of the first estimate after the kidnap
+};
+
+/// The rules `score_kidnaps` measures by.
+struct KidnapRules {
+  double low_quality{0.25};  ///< LocalizerParams::reseed.low_quality_threshold
+  double trace_factor{3.0};
+  double trace_window_s{10.0};
+  double recovered_m{0.2};
+  double recovered_hold_s{2.0};
+};
+
+/// Detection and recovery of each kidnap at `stamps_s` (ascending), from the
+/// replay's steps and the truth. Throws std::invalid_argument for a kidnap
+/// outside the replay's span: there is nothing to measure it by.
+std::vector<KidnapOutcome> score_kidnaps(const Replay& replay,
+                                         const std::vector<StampedPose>& truth,
+                                         const std::vector<double>& stamps_s,
+                                         const KidnapRules& rules = {});
+
+/// The fraction of the replay's estimates (within the truth's span) whose
+/// quality is above `good_quality` while the 3D error is above `off_m`:
+/// the filter claiming it knows where it is when it does not. Throws
+/// std::invalid_argument when no estimate is within the truth's span.
+double false_confidence(const Replay& replay, const std::vector<StampedPose>& truth,
+                        double good_quality, double off_m = 0.5);
 
 /// Statistics of `values` (all zero when empty).
 ErrorStats stats(std::vector<double> values);

@@ -18,6 +18,17 @@
 
 namespace incline::eval {
 
+/// A person carries the robot: at data time `stamp_s` its true pose moves by
+/// (`dx_m`, `dy_m`) in the world frame and turns by `dyaw_rad`, and the
+/// odometry sees none of it. The robot then drives on to the waypoint it was
+/// heading for.
+struct Kidnap {
+  double stamp_s{0.0};
+  double dx_m{0.0};
+  double dy_m{0.0};
+  double dyaw_rad{0.0};
+};
+
 /// What is simulated. Defaults from the evaluation issue.
 struct SimulationParams {
   double speed_mps{1.0};  ///< cruise speed over the ground
@@ -51,6 +62,7 @@ struct SimulationParams {
   double step_s{0.01};  ///< truth integration step
   double max_duration_s{3600.0};
   std::uint64_t seed{1};
+  std::vector<Kidnap> kidnaps;  ///< in any order; each must land on the world's ground
 };
 
 /// A simulated run: its odometry, IMU and ground truth are made at
@@ -58,7 +70,8 @@ struct SimulationParams {
 class Simulation final : public ScanSource {
  public:
   /// Drives from `start` (x, y, yaw) through `route`. Throws
-  /// std::invalid_argument when the route leaves the world or never ends.
+  /// std::invalid_argument when the route leaves the world or never ends,
+  /// or a kidnap is not finite or lands off the world.
   Simulation(const TriangleMesh& world, const std::vector<Eigen::Vector2d>& route,
              const Eigen::Vector3d& start, const SimulationParams& params = {});
   ~Simulation() override;

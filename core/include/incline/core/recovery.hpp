@@ -1,0 +1,57 @@
+#pragma once
+/// \file
+/// Finding the robot again (kidnap recovery): when the quality stays low,
+/// poses on a lattice around the best particle, widening on each attempt
+/// that fails, are scored on each source's latest scan, thinned, together
+/// with the current particles; the best of both make the new set. The
+/// current hypothesis is kept unless candidates explain the scans better.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "incline/core/pose.hpp"
+#include "incline/core/random.hpp"
+
+namespace incline {
+
+/// When and how widely the localizer searches. Each field: its key, unit and
+/// where its default comes from (bench/reports/parameter-defaults.md).
+struct RecoveryParams {
+  bool enabled{true};  ///< `recovery`
+  /// s, `recovery_after`: a low quality on every correction for this long
+  /// starts an attempt, and attempts are this far apart; measured
+  double after_s{0.5};
+  /// `recovery_quality_drop`: a correction's quality is low when under
+  /// `low_quality_threshold`, or under this fraction of its source's recent
+  /// quality (a moving average that rises in about 0.5 s and falls in 5 s;
+  /// 0 = the threshold only); measured
+  double quality_drop{0.5};
+  double radius_m{2.0};      ///< m, `recovery_radius`: the first attempt's; measured
+  double max_radius_m{8.0};  ///< m, `recovery_max_radius`: each failed attempt doubles it to this
+  double step_m{0.25};       ///< m, `recovery_step`: lattice spacing (grown to fit the budget)
+  int yaw_bins{32};          ///< `recovery_yaw_bins`: headings per lattice point
+  /// `recovery_candidates`: poses scored per attempt at most
+  std::size_t max_candidates{12000};
+  /// `recovery_readings`: readings of each source's latest scan that each
+  /// candidate is scored on
+  std::size_t readings{100};
+};
+
+/// Candidate poses and the lattice they are on.
+struct Lattice {
+  std::vector<Pose3> poses;
+  double step_m{0.0};        ///< between neighbouring points
+  double yaw_step_rad{0.0};  ///< between neighbouring headings
+};
+
+/// Poses (x, y, yaw; z, roll and pitch of `centre`, for the caller to
+/// settle) on a square lattice over the disc of `radius_m` around `centre`,
+/// `params.yaw_bins` headings at each point, the lattice and the headings
+/// shifted by a random fraction of a step from `rng`. The spacing is
+/// `params.step_m`, or more when the disc would need more than
+/// `params.max_candidates` poses.
+Lattice disc_candidates(const Pose3& centre, double radius_m, const RecoveryParams& params,
+                        Rng& rng);
+
+}  // namespace incline
