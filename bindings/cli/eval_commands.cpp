@@ -65,6 +65,8 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.odometry_error = o.odometry_error;
   e.settle_s = o.settle_s;
   for (const std::string& k : o.kidnaps) e.kidnaps.push_back(eval::parse_kidnap(k));
+  e.start = o.start;
+  e.global = o.global;
   e.plots = o.plots;
   return e;
 }
@@ -107,6 +109,7 @@ int run_localize(const EvalOptions& o) {
   l.backend = o.run_backend;
   l.out = o.out;
   l.settle_s = o.settle_s;
+  l.global = o.global;
   std::cerr << "loading the run and the map " << o.map << " ...\n";
   Progress bar("localizing", o.quiet);
   const json j = eval::localize(l, std::ref(bar));
@@ -138,6 +141,12 @@ int run_evaluate(const EvalOptions& o) {
   const auto seconds = [](const json& v) {
     return v.is_null() ? std::string("never") : std::to_string(v.get<double>()) + " s";
   };
+  if (j.contains("global_converged_s")) {
+    std::printf("global localization: converged (under 0.3 m and 0.1 rad for good) after %s\n",
+                j["global_converged_s"].is_null()
+                    ? "never"
+                    : (std::to_string(j["global_converged_s"].get<double>()) + " s").c_str());
+  }
   for (const json& k : j.value("kidnaps", json::array())) {
     std::printf(
         "kidnap at %.2f s: quality noticed after %s, covariance trace after %s; recovered "
@@ -259,6 +268,9 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   loc->add_option("--out", o.out, "folder for trajectory.tum, steps.csv, summary.json");
   loc->add_option("--json", o.json_out, "write the summary as JSON to this file");
   loc->add_flag("--quiet", o.quiet, "no progress bar");
+  loc->add_flag("--global", o.global,
+                "global localization: ignore the config's init_pose and search the map for "
+                "the first scans (init: global)");
   loc->callback([&] { exit_code = run_localize(o); });
 
   CLI::App* ev = app.add_subcommand("evaluate", "simulate, localize and score");
@@ -269,6 +281,14 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
                  "frame) and turn it by DYAW (rad) while the odometry sees nothing; repeatable. "
                  "The JSON's kidnaps say when quality and covariance noticed and when it recovered")
       ->allow_extra_args(false);
+  ev->add_option("--start", o.start,
+                 "route: the route's start; random: a seeded random pose on ground with room for "
+                 "the robot (needs --route auto:LENGTH_M, planned from there)")
+      ->check(CLI::IsMember({"route", "random"}))
+      ->capture_default_str();
+  ev->add_flag("--global", o.global,
+               "global localization: the filter is not told where the robot starts (init: "
+               "global); the JSON's global_converged_s says when it found it");
   ev->callback([&] { exit_code = run_evaluate(o); });
 
   CLI::App* demo = app.add_subcommand(

@@ -22,13 +22,14 @@ struct EvalOptions {
   std::string run_backend;        ///< localize: backend; empty = the config's
   std::uint64_t seed{1};
   double speed_mps{1.0};
-  double imu_noise_rad{0.01};   ///< simulated IMU roll/pitch std (SimulationParams)
-  double odometry_error{0.05};  ///< simulated odometry scale error std (simulation_params)
-  double settle_s{5.0};
-  std::vector<std::string> kidnaps;  ///< --kidnap T:DX,DY,DYAW, repeatable
-  double map_resolution_m{0.1};  ///< of the map `--map auto` builds  ///< estimates before this are
-                                 ///< left out of the error statistics
-  std::string out;               ///< simulate / localize: output folder
+  double imu_noise_rad{0.01};        ///< simulated IMU roll/pitch std (SimulationParams)
+  double odometry_error{0.05};       ///< simulated odometry scale error std (simulation_params)
+  double settle_s{5.0};              ///< estimates before this are left out of the error statistics
+  std::vector<std::string> kidnaps;  ///< evaluate: --kidnap T:DX,DY,DYAW, repeatable
+  std::string start{"route"};        ///< evaluate: --start route|random
+  bool global{false};                ///< evaluate, localize: --global
+  double map_resolution_m{0.1};      ///< of the map `--map auto` builds
+  std::string out;                   ///< simulate / localize: output folder
   std::string json_out;
   std::string plots;  ///< evaluate: folder for PNGs, CSV and TUM
   bool quiet{false};

@@ -3,6 +3,7 @@
 #include "incline/core/localizer_keys.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -138,7 +139,28 @@ const SourceParams* LocalizerParams::source(const std::string& name) const {
 Localizer::Localizer(LocalizerParams params, const RayCaster& caster, const ElevationMap& ground)
     : params_(std::move(params)), caster_(caster), ground_(ground), corrector_(params_.beam_model) {
   params_.validate();
-  reset(params_.init_pose);
+  if (params_.init == LocalizerParams::Init::kGlobal) {
+    reset_global();
+  } else {
+    reset(params_.init_pose);
+  }
+}
+
+void Localizer::reset_global() {
+  Rng rng(params_.seed, 0x9ULL << 60U);
+  const Lattice lattice = global_candidates(ground_, params_.recovery, rng);
+  reset(Pose3{});
+  // Until the search, a spread over the ground keeps estimate() meaningful
+  // (a centre of the map, a large covariance) rather than at the origin.
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    Pose3 p = lattice.poses[static_cast<std::size_t>(rng.uniform() *
+                                                     static_cast<double>(lattice.poses.size())) %
+                            lattice.poses.size()];
+    settle(p);
+    particles_.poses[i] = p;
+  }
+  global_pending_ = true;
+  pending_since_.reset();
 }
 
 void Localizer::reset(const Pose3& pose) {
@@ -166,8 +188,12 @@ void Localizer::reset(const Pose3& pose) {
   last_recovery_s_.reset();
   held_.assign(params_.sources.size(), HeldScan{});
   quality_ref_.assign(params_.sources.size(), kNaN);
+  quality_fast_.assign(params_.sources.size(), kNaN);
   recovery_attempts_ = 0;
   recoveries_ = 0;
+  searches_ = 0;
+  global_pending_ = false;
+  pending_since_.reset();
   // Odometry stays: the next step is measured from where it was.
   if (!odometry_.empty()) {
     predicted_odom_ = odometry_.back().odom_to_base;
@@ -416,12 +442,29 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
     last_reseed_s_ = stamp_s;
     result.reseeded = true;
   }
-  if (params_.recovery.enabled) {
+  if (params_.recovery.enabled || global_pending_) {
     const std::size_t n = batch.readings.ranges_m.size();
     HeldScan& held = held_[source_index];
     held.batch = thinned(batch, std::max<std::size_t>(1, n / params_.recovery.readings));
     held.odom = predicted_odom_.value_or(Pose3{});
     held.stamp_s = stamp_s;
+  }
+  if (global_pending_) {
+    // The search waits for every source's scan, or 0.5 s of scans.
+    if (!pending_since_) pending_since_ = stamp_s;
+    const bool all = std::all_of(held_.begin(), held_.end(), [&](const HeldScan& h) {
+      return stamp_s - h.stamp_s <= params_.max_input_age_s;
+    });
+    if (all || stamp_s - *pending_since_ >= 0.5 - kPeriodSlack_s) {
+      const auto t1 = Clock::now();
+      search_globally(stamp_s);
+      record(times_.recover, t1);
+      global_pending_ = false;
+      ++recoveries_;
+      ++searches_;
+      result.recovered = true;
+    }
+    return result;
   }
   // After the reseed: the candidates meet the next scan before any reseed.
   result.recovered = maybe_recover(source_index, stamp_s);
@@ -429,20 +472,25 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
 }
 
 bool Localizer::maybe_recover(std::size_t source_index, double stamp_s) {
-  // The recent quality: it rises to a better quality within about 0.5 s
-  // and falls over about 5 s, so that a lasting change of the surroundings
-  // becomes the new normal while a kidnap does not, in `after_s`.
-  constexpr double kRise_s = 0.5, kFall_s = 5.0;
+  // Two averages of each source's quality: a fast one (about 0.3 s) that
+  // smooths one scan's luck, and a reference that rises to a better quality
+  // within about 0.5 s and falls over about 5 s, so that a lasting change of
+  // the surroundings becomes the new normal while a kidnap does not.
+  constexpr double kFast_s = 0.3, kRise_s = 0.5, kFall_s = 5.0;
   const RecoveryParams& rp = params_.recovery;
   if (!rp.enabled) return false;
+  const auto alpha = [&](double tau_s) {
+    return std::min(1.0, 1.0 / (params_.correct_rate_hz * tau_s));
+  };
+  double& fast = quality_fast_[source_index];
   double& ref = quality_ref_[source_index];
+  fast = std::isnan(fast) ? quality_ : fast + alpha(kFast_s) * (quality_ - fast);
   const bool low = quality_ < params_.reseed.low_quality_threshold ||
-                   (!std::isnan(ref) && quality_ < rp.quality_drop * ref);
+                   (!std::isnan(ref) && fast < rp.quality_drop * ref);
   if (std::isnan(ref)) {
     ref = quality_;
   } else {
-    const double tau = quality_ > ref ? kRise_s : kFall_s;
-    ref += std::min(1.0, 1.0 / (params_.correct_rate_hz * tau)) * (quality_ - ref);
+    ref += alpha(quality_ > ref ? kRise_s : kFall_s) * (quality_ - ref);
   }
   // One source reading badly for `after_s` is enough: a 2D laser that no
   // longer matches its walls while the 3D lidar still matches the ground.
@@ -457,43 +505,109 @@ bool Localizer::maybe_recover(std::size_t source_index, double stamp_s) {
   if (std::isnan(since)) since = stamp_s;
   if (stamp_s - since < rp.after_s - kPeriodSlack_s) return false;
   if (last_recovery_s_ && stamp_s - *last_recovery_s_ < rp.after_s - kPeriodSlack_s) return false;
+  // Hard: even the smoothed quality is under the threshold; soft: only
+  // fallen against the reference, which a change of the surroundings does
+  // too, so the search's answer must beat the current hypothesis clearly.
+  const bool hard = fast < params_.reseed.low_quality_threshold;
   const auto t0 = Clock::now();
-  recover(stamp_s);
+  const bool adopted = recover(stamp_s, hard);
   record(times_.recover, t0);
   last_recovery_s_ = stamp_s;
   ++recovery_attempts_;
-  ++recoveries_;
-  return true;
+  ++searches_;
+  if (adopted) ++recoveries_;
+  return adopted;
 }
 
-void Localizer::recover(double stamp_s) {
-  constexpr std::size_t kRefined = 64;  // best candidates refined ...
-  constexpr std::size_t kCopies = 16;   // ... by this many jittered copies each
-  const RecoveryParams& rp = params_.recovery;
-  // The sources' latest scans, seen from where the particles are now.
+std::vector<SourceBatch> Localizer::held_scans(double stamp_s, std::size_t readings) const {
   std::vector<SourceBatch> batches;
   for (const HeldScan& held : held_) {
-    if (held.batch.readings.ranges_m.empty() || stamp_s - held.stamp_s > params_.max_input_age_s) {
-      continue;
-    }
-    SourceBatch b = held.batch;
+    const std::size_t n = held.batch.readings.ranges_m.size();
+    if (n == 0 || stamp_s - held.stamp_s > params_.max_input_age_s) continue;
+    SourceBatch b = thinned(held.batch, std::max<std::size_t>(1, n / readings));
+    // Seen from where the particles are now.
     if (predicted_odom_)
       b.base_to_sensor = predicted_odom_->inverse() * held.odom * b.base_to_sensor;
     batches.push_back(std::move(b));
   }
-  const std::span<const SourceBatch> scan(batches);
+  return batches;
+}
+
+ParticleSet Localizer::search(ParticleSet pool, const std::vector<SourceBatch>& coarse,
+                              const std::vector<SourceBatch>& fine, const Lattice& lattice,
+                              std::span<const SearchRound> rounds, Rng& rng) {
+  pool.resize(pool.poses.size());
+  pool.set_uniform_weights();
+  corrector_.correct(pool, coarse, caster_);
+  double spread = 0.5;  // of a lattice step, the first round's jitter
+  for (const SearchRound& round : rounds) {
+    const std::vector<std::size_t> ranked = heaviest_first(pool);
+    ParticleSet next;
+    for (std::size_t k = 0; k < std::min(round.keep, ranked.size()); ++k) {
+      const Pose3& parent = pool.poses[ranked[k]];
+      const double scale = pool.odom_scales[ranked[k]];
+      const Rpy rpy = parent.rpy();
+      next.poses.push_back(parent);
+      next.odom_scales.push_back(scale);
+      for (std::size_t c = 0; c < round.copies; ++c) {
+        Pose3 p = Pose3::from_xyz_rpy(parent.x() + spread * lattice.step_m * rng.normal(),
+                                      parent.y() + spread * lattice.step_m * rng.normal(),
+                                      parent.z(), rpy.roll_rad, rpy.pitch_rad,
+                                      rpy.yaw_rad + spread * lattice.yaw_step_rad * rng.normal());
+        if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+        settle(p);
+        next.poses.push_back(p);
+        next.odom_scales.push_back(scale);
+      }
+    }
+    next.resize(next.poses.size());
+    next.set_uniform_weights();
+    corrector_.correct(next, fine, caster_);
+    pool = std::move(next);
+    spread *= 0.5;
+  }
+  return pool;
+}
+
+void Localizer::adopt_best(const ParticleSet& pool, std::size_t count) {
+  const std::vector<std::size_t> best = heaviest_first(pool);
+  const std::size_t n = std::min(count, best.size());
+  ParticleSet next;
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    next.poses.push_back(pool.poses[best[k]]);
+    next.odom_scales.push_back(pool.odom_scales[best[k]]);
+    next.weights.push_back(pool.weights[best[k]]);
+    total += pool.weights[best[k]];
+  }
+  next.resize(n);
+  for (double& w : next.weights) w = total > 0.0 ? w / total : 1.0 / static_cast<double>(n);
+  particles_ = std::move(next);
+}
+
+bool Localizer::recover(double stamp_s, bool hard) {
+  // A soft search's best must be far from the current best particle and
+  // outscore every candidate near it by this much (log-likelihood on the
+  // thinned scans): a clearly better explanation, not a wobble.
+  constexpr double kNear_m = 0.5, kNear_rad = 0.25, kMargin = 10.0;
+  const RecoveryParams& rp = params_.recovery;
+  double radius = rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30));
+  if (radius > rp.max_radius_m * (1.0 + 1e-9)) {
+    if (hard) {
+      search_globally(stamp_s);  // the discs found nothing: the whole map
+      return true;
+    }
+    radius = rp.max_radius_m;
+  }
+  const std::vector<SourceBatch> scans = held_scans(stamp_s, rp.readings);
   const std::vector<std::size_t> order = heaviest_first(particles_);
   const Pose3 centre = particles_.poses[order.front()];
   // The odometry's scale error is the robot's, not the place's: candidates
   // take the best particle's guess of it.
   const double scale = particles_.odom_scales[order.front()];
-  const double radius =
-      std::min(rp.max_radius_m, rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30)));
-  const std::uint64_t event = recovery_events_++;
-  Rng rng(params_.seed, (0x7ULL << 60U) ^ (event << 24U));
+  Rng rng(params_.seed, (0x7ULL << 60U) ^ (recovery_events_++ << 24U));
   const Lattice lattice = disc_candidates(centre, radius, rp, rng);
-
-  // Stage 1: the current particles and the lattice on the thinned scan.
+  // The current particles compete with the lattice.
   ParticleSet pool;
   pool.poses = particles_.poses;
   pool.odom_scales = particles_.odom_scales;
@@ -503,47 +617,48 @@ void Localizer::recover(double stamp_s) {
     pool.poses.push_back(p);
     pool.odom_scales.push_back(scale);
   }
-  pool.resize(pool.poses.size());
-  pool.set_uniform_weights();
-  corrector_.correct(pool, scan, caster_);
-
-  // Stage 2: the best, each with jittered copies, scored together.
-  const std::vector<std::size_t> ranked = heaviest_first(pool);
-  ParticleSet fine;
-  for (std::size_t k = 0; k < std::min(kRefined, ranked.size()); ++k) {
-    const Pose3& parent = pool.poses[ranked[k]];
-    const Rpy rpy = parent.rpy();
-    fine.poses.push_back(parent);
-    fine.odom_scales.push_back(pool.odom_scales[ranked[k]]);
-    for (std::size_t c = 0; c < kCopies; ++c) {
-      Pose3 p = Pose3::from_xyz_rpy(parent.x() + 0.5 * lattice.step_m * rng.normal(),
-                                    parent.y() + 0.5 * lattice.step_m * rng.normal(), parent.z(),
-                                    rpy.roll_rad, rpy.pitch_rad,
-                                    rpy.yaw_rad + 0.5 * lattice.yaw_step_rad * rng.normal());
-      if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
-      settle(p);
-      fine.poses.push_back(p);
-      fine.odom_scales.push_back(pool.odom_scales[ranked[k]]);
+  constexpr std::array<SearchRound, 1> kRounds{{{64, 16}}};
+  const ParticleSet found = search(std::move(pool), scans, scans, lattice, kRounds, rng);
+  if (!hard) {
+    const auto near = [&](const Pose3& p) {
+      return (p.translation() - centre.translation()).head<2>().norm() < kNear_m &&
+             std::abs(wrap_angle(p.yaw() - centre.yaw())) < kNear_rad;
+    };
+    std::size_t best = 0;
+    double best_near = 0.0;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      if (found.weights[i] > found.weights[best]) best = i;
+      if (near(found.poses[i])) best_near = std::max(best_near, found.weights[i]);
+    }
+    if (near(found.poses[best]) ||
+        (best_near > 0.0 && std::log(found.weights[best] / best_near) < kMargin)) {
+      return false;  // the current hypothesis stands
     }
   }
-  fine.resize(fine.poses.size());
-  fine.set_uniform_weights();
-  corrector_.correct(fine, scan, caster_);
+  adopt_best(found, particles_.size());
+  return true;
+}
 
-  // The new set: the best of stage 2, weighted by their score.
-  const std::vector<std::size_t> best = heaviest_first(fine);
-  const std::size_t n = std::min(particles_.size(), best.size());
-  ParticleSet next;
-  double total = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    next.poses.push_back(fine.poses[best[k]]);
-    next.odom_scales.push_back(fine.odom_scales[best[k]]);
-    next.weights.push_back(fine.weights[best[k]]);
-    total += fine.weights[best[k]];
+void Localizer::search_globally(double stamp_s) {
+  const RecoveryParams& rp = params_.recovery;
+  const std::vector<SourceBatch> coarse = held_scans(stamp_s, rp.global_readings);
+  const std::vector<SourceBatch> fine = held_scans(stamp_s, rp.readings);
+  const double scale = particles_.odom_scales.empty() ? 1.0 : particles_.odom_scales.front();
+  Rng rng(params_.seed, (0x8ULL << 60U) ^ (recovery_events_++ << 24U));
+  const Lattice lattice = global_candidates(ground_, rp, rng);
+  ParticleSet pool;
+  pool.poses.reserve(lattice.poses.size());
+  for (Pose3 p : lattice.poses) {
+    settle(p);
+    pool.poses.push_back(p);
   }
-  next.resize(n);
-  for (double& w : next.weights) w = total > 0.0 ? w / total : 1.0 / static_cast<double>(n);
-  particles_ = std::move(next);
+  pool.odom_scales.assign(pool.poses.size(), scale);
+  // Coarse to fine: the best 1 % (at least 256) each spread into 4, then the
+  // best 128 into 16, each round with the finer scan.
+  const std::size_t keep = std::max<std::size_t>(256, pool.size() / 100);
+  const std::array<SearchRound, 2> rounds{{{keep, 4}, {128, 16}}};
+  adopt_best(search(std::move(pool), coarse, fine, lattice, rounds, rng),
+             params_.reseed.max_particles);
 }
 
 PoseEstimate Localizer::estimate() const {

@@ -135,6 +135,25 @@ GroundHeight ElevationGrid::ground_at(double x_m, double y_m) const {
           elevation_m[i]};
 }
 
+std::optional<Extent> ElevationGrid::extent() const {
+  const GridGeometry& g = geometry;
+  if (g.width <= 0 || g.height <= 0) return std::nullopt;
+  const double w = g.width * g.resolution_m;
+  const double h = g.height * g.resolution_m;
+  const double c = std::cos(g.origin_yaw_rad);
+  const double s = std::sin(g.origin_yaw_rad);
+  Extent e{g.origin_x_m, g.origin_y_m, g.origin_x_m, g.origin_y_m};
+  for (const auto& [u, v] : {std::pair{w, 0.0}, {0.0, h}, {w, h}}) {
+    const double x = g.origin_x_m + c * u - s * v;
+    const double y = g.origin_y_m + s * u + c * v;
+    e.x_min = std::min(e.x_min, x);
+    e.y_min = std::min(e.y_min, y);
+    e.x_max = std::max(e.x_max, x);
+    e.y_max = std::max(e.y_max, y);
+  }
+  return e;
+}
+
 GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
   // The nearest cell, as ground_at finds it, from the one grid transform.
   const Eigen::Vector2d g = geometry.to_grid(x_m, y_m) / geometry.resolution_m;

@@ -158,7 +158,19 @@ if(Python3_FOUND)
             kidnaps.0.t=8.0 kidnaps.0.detect_quality_s kidnaps.0.recovery_s
             kidnap_rules.trace_factor=3.0 replay.recoveries false_confidence)
   set_tests_properties(cli.evaluate_kidnap_json PROPERTIES DEPENDS cli.evaluate_kidnap)
+  # Told nothing of where it starts, at a random pose on the yard.
+  add_test(NAME cli.evaluate_global
+    COMMAND ${cli} evaluate --world ${out}/yard.obj --route auto:25 --start random --global
+            --sensors 2d --seed 4 --json ${out}/global.json --quiet)
+  add_test(NAME cli.evaluate_global_json
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/global.json
+            init=global start=random global_converged_s start_pose.2 replay.recoveries)
+  set_tests_properties(cli.evaluate_global_json PROPERTIES DEPENDS cli.evaluate_global)
 endif()
+incline_cli_error(evaluate_random_start_csv_route "a random start needs an auto route"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --start random)
+incline_cli_error(evaluate_bad_start "--start: anywhere not in"
+                  evaluate --world ${out}/yard.obj --route auto:25 --start anywhere)
 incline_cli_error(evaluate_bad_kidnap "kidnap '8:1,2': expected T:DX,DY,DYAW \\(4 numbers\\)"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --kidnap 8:1,2)
 incline_cli_error(evaluate_kidnap_after_the_run "kidnap at 9000.000000 s: must be after the settle"

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -69,6 +71,54 @@ TEST(DiscCandidates, SeededShift) {
     EXPECT_EQ(la.poses[i].matrix(), lb.poses[i].matrix());
   }
   EXPECT_NE(la.poses.front().translation(), lc.poses.front().translation());
+}
+
+/// Ground on the disc of radius 3 m around (10, 0) inside a 40 x 20 m box.
+class DiscGround final : public ElevationMap {
+ public:
+  GroundHeight ground_at(double x, double y) const override {
+    if (x < -10 || x > 30 || y < -10 || y > 10) return {GroundStatus::kOffMap, 0.0F};
+    return {
+        std::hypot(x - 10.0, y) <= 3.0 ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
+        0.0F};
+  }
+  std::optional<Extent> extent() const override { return Extent{-10, -10, 30, 10}; }
+};
+
+class NoExtent final : public ElevationMap {
+ public:
+  GroundHeight ground_at(double, double) const override {
+    return {GroundStatus::kTraversable, 0.0F};
+  }
+};
+
+// The global lattice: only traversable points, every heading, within the
+// budget; a map without an extent or without ground is an error.
+TEST(GlobalCandidates, OnTheTraversableGroundOnly) {
+  const DiscGround ground;
+  RecoveryParams p;
+  p.global_step_m = 0.5;
+  p.global_yaw_bins = 8;
+  p.global_candidates = 100000;
+  Rng rng(5);
+  const Lattice l = global_candidates(ground, p, rng);
+  EXPECT_DOUBLE_EQ(l.step_m, 0.5);
+  const double points = std::numbers::pi * 9.0 / 0.25;
+  EXPECT_NEAR(static_cast<double>(l.poses.size()) / 8.0, points, 0.1 * points);
+  std::set<long> headings;
+  for (const Pose3& q : l.poses) {
+    EXPECT_LE(std::hypot(q.x() - 10.0, q.y()), 3.0);
+    headings.insert(std::lround(q.yaw() * 1000.0));
+  }
+  EXPECT_EQ(headings.size(), 8U);
+  p.global_candidates = 800;
+  Rng rng2(5);
+  const Lattice small = global_candidates(ground, p, rng2);
+  EXPECT_GT(small.step_m, 0.5);
+  EXPECT_LE(small.poses.size(), 800U * 13 / 10);
+  EXPECT_GT(small.poses.size(), 0U);
+  Rng rng3(5);
+  EXPECT_THROW((void)global_candidates(NoExtent{}, p, rng3), std::invalid_argument);
 }
 
 }  // namespace

@@ -134,6 +134,7 @@ struct RunResult {
   ParticleSet final_particles;
   std::size_t min_count{1000000}, max_count{0};
   std::size_t recoveries{0};
+  std::vector<double> recovery_stamps_s;  ///< of the corrections that searched
 };
 
 /// A person carries the robot at `stamp_s` by (dx, dy) and turns it by dyaw.
@@ -183,11 +184,18 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
                            rpy.pitch_rad - imu_bias_rad + 0.01 * noise.normal()});
     }
     if (k % 10 == 5) {
-      InputResult r = loc.add_scan(laser_scan(sim_caster, truth, t, noise), kLaserMount);
-      if (with_cloud) {
-        loc.add_cloud(lidar_cloud(sim_caster, truth, t, noise), kLidarMount);
+      // The laser when configured (the lidar-only runs leave it out).
+      InputResult r;
+      if (loc.params().source("laser") != nullptr) {
+        r = loc.add_scan(laser_scan(sim_caster, truth, t, noise), kLaserMount);
+        EXPECT_TRUE(r.accepted) << r.reason;
+        if (r.recovered) out.recovery_stamps_s.push_back(t);
       }
-      EXPECT_TRUE(r.accepted) << r.reason;
+      if (with_cloud) {
+        const InputResult c = loc.add_cloud(lidar_cloud(sim_caster, truth, t, noise), kLidarMount);
+        if (c.recovered) out.recovery_stamps_s.push_back(t);
+        r.corrected = r.corrected || c.corrected;
+      }
       if (r.corrected) {
         const PoseEstimate e = loc.estimate();
         out.errors_m.push_back((e.pose.translation() - truth.translation()).norm());
@@ -275,7 +283,8 @@ TEST(Localizer, TiltSearchCorrectsABiasedInclination) {
 TEST(Localizer, HealthyRunNeverRecovers) {
   const auto caster = raycast::make_caster(backends().front(), *world().tree);
   const RunResult r = drive(*caster, *caster, base_params(), 15.0, true);
-  EXPECT_EQ(r.recoveries, 0U);
+  EXPECT_EQ(r.recoveries, 0U) << "first at "
+                              << (r.recovery_stamps_s.empty() ? -1.0 : r.recovery_stamps_s[0]);
   EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
 }
 
@@ -295,6 +304,28 @@ TEST(Localizer, RecoversFromAKidnap) {
   EXPECT_LT(mean_tail(on.errors_m, on.errors_m.size() - 20), 0.05);
   EXPECT_EQ(off.recoveries, 0U);
   EXPECT_GT(error_at(off, 10.0), 0.5);
+}
+
+// Told nothing (init: global: drive()'s initial pose is ignored), the filter
+// finds the robot on the ramp world from its first scans, with the laser and lidar and with either
+// alone: the estimate is under 0.1 m a second later and stays there.
+TEST(Localizer, GlobalLocalizationFindsTheRobot) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  for (const char* sensors : {"both", "laser", "lidar"}) {
+    LocalizerParams p = base_params();
+    p.init = LocalizerParams::Init::kGlobal;
+    if (std::string(sensors) == "laser") p.sources.pop_back();
+    if (std::string(sensors) == "lidar") p.sources.erase(p.sources.begin());
+    const RunResult r = drive(*caster, *caster, p, 6.0, std::string(sensors) != "laser");
+    // The search runs on the first scans of every source.
+    ASSERT_GE(r.recoveries, 1U) << sensors;
+    EXPECT_LT(r.recovery_stamps_s.front(), 0.1) << sensors;
+    for (std::size_t i = 0; i < r.stamps_s.size(); ++i) {
+      if (r.stamps_s[i] >= 1.0) {
+        ASSERT_LT(r.errors_m[i], 0.1) << sensors << " at " << r.stamps_s[i];
+      }
+    }
+  }
 }
 
 // Same seed, 1 thread or 2 in the caster: bit-identical particles.

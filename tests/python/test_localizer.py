@@ -162,3 +162,20 @@ def test_bad_inputs_raise_naming_the_argument(room):
     with pytest.raises(ValueError, match="^base_to_sensor:"):
         loc.add_scan(0.0, "laser", np.ones(BEAMS), ANGLE_MIN, ANGLE_INC,
                      base_to_sensor=np.ones(5))
+
+
+def test_global_localization_from_python(room):
+    # Started far from the truth, then told it knows nothing: the first scan
+    # is searched for over the room, and the estimate ends on the truth.
+    loc = incline.Localizer(room, config(init_pose={"x": 2.0, "y": 2.0, "z": FLOOR_Z,
+                                                    "roll": 0, "pitch": 0, "yaw": 2.5}))
+    loc.reset_global()
+    x, y, _ = drive(room, loc, seconds=3.0)
+    pose, _, _ = loc.estimate()
+    assert math.hypot(pose[0, 3] - x, pose[1, 3] - y) < 0.1
+    assert loc.recoveries >= 1
+    # The same from the configuration.
+    glob = incline.Localizer(room, config(init="global"))
+    x, y, _ = drive(room, glob, seconds=3.0)
+    pose, _, _ = glob.estimate()
+    assert math.hypot(pose[0, 3] - x, pose[1, 3] - y) < 0.1

@@ -220,3 +220,21 @@ def test_evaluate_errors(yard, tmp_path):
     with pytest.raises(KeyboardInterrupt, match="stopped by the caller"):
         incline.evaluate(world=yard[0], route=yard[1], sensors="2d", map_resolution=0.2,
                          progress=stop)
+
+
+def test_evaluate_kidnap_and_global(yard):
+    args = dict(world=yard[0], route=yard[1], sensors="2d", seed=5, map_resolution=0.2)
+    got = incline.evaluate(**args, kidnaps=[(8.0, 0.8, -0.6, 0.2)])
+    (kidnap,) = got["kidnaps"]
+    # In the open yard the quality falls by a third, not under its threshold:
+    # the recovery's relative rule finds it all the same.
+    assert kidnap["t"] == 8.0 and kidnap["error_after_m"] > 0.5
+    assert kidnap["recovery_s"] is not None and got["replay"]["recoveries"] >= 1
+    with pytest.raises(ValueError, match=r"kidnaps: expected \(t, dx, dy, dyaw\)"):
+        incline.evaluate(**args, kidnaps=[(8.0, 0.8)])
+    glob = incline.evaluate(**{**args, "route": "auto:25"}, start="random",
+                            global_localization=True)
+    assert glob["init"] == "global" and glob["start"] == "random"
+    assert glob["global_converged_s"] is not None
+    with pytest.raises(ValueError, match="a random start needs an auto route"):
+        incline.evaluate(**args, start="random")

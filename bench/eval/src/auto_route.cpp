@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "incline/core/random.hpp"
@@ -251,12 +252,13 @@ AutoRoute make_auto_route(const TriangleMesh& world, const AutoRouteParams& p,
   for (const std::size_t i : ground.cells) {
     if (ground.covered[i] == 0) open.push_back(i);
   }
-  std::size_t here = pick(open.empty() ? ground.cells : open);
+  std::size_t here = pick(open.empty() || p.start_anywhere ? ground.cells : open);
   std::vector<std::int32_t> steps(g.cells(), -1);
   std::vector<std::uint32_t> parent(g.cells(), 0);
   std::vector<std::size_t> touched;
   AutoRoute out;
   out.points.push_back(centre(here));
+  if (p.start_anywhere) out.start_yaw_rad = rng.uniform(-std::numbers::pi, std::numbers::pi);
   bool indoor_next = has_covered;
   const auto max_steps = static_cast<std::int32_t>(p.max_leg_m / g.resolution_m);
   const auto min_steps = static_cast<std::int32_t>(p.min_leg_m / g.resolution_m);

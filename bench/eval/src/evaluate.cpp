@@ -96,18 +96,24 @@ void allow_time_for(const Route& route, SimulationParams& params) {
 }
 
 Route route_for(const std::string& route, const TriangleMesh& world, const std::string& world_name,
-                std::uint64_t seed) {
+                std::uint64_t seed, bool start_anywhere) {
   const std::optional<double> length = parse_auto_route(route);
+  if (!length && start_anywhere) {
+    throw std::invalid_argument(
+        "start: a random start needs an auto route (--route auto:LENGTH_M)");
+  }
   if (!length) return load_route(route);
   AutoRouteParams p;
   p.length_m = *length;
   p.seed = seed;
+  p.start_anywhere = start_anywhere;
   std::optional<Eigen::Vector2d> hint;
   if (world_name == "builtin") hint = builtin_route_start().head<2>();
   try {
     const AutoRoute a = make_auto_route(world, p, hint);
     Route r = route_from_points(a.points, route);
     r.covered_m = a.covered_m;
+    if (a.start_yaw_rad) r.start.z() = *a.start_yaw_rad;
     return r;
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("route " + route + " on " + world_name + ": " + e.what());
@@ -311,6 +317,7 @@ json replay_json(const Replay& r) {
           {"predict_ms_mean", r.timings.predict.mean_ms()},
           {"reseed_ms_mean", r.timings.reseed.mean_ms()},
           {"recoveries", r.recoveries_s.size()},
+          {"recovery_searches", r.recovery_searches},
           {"recover_ms_mean", r.timings.recover.mean_ms()},
           {"rejected_inputs", r.rejected},
           {"rejections", r.rejections},
@@ -412,8 +419,15 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   (void)checked_preset(o.preset, o.config);  // before the long work
   const TriangleMesh world = load_world(o.world);
   if (parse_auto_route(o.route)) report(callbacks, "planning the route " + o.route + " ...");
-  const Route route = o.waypoints.empty() ? route_for(o.route, world, o.world, o.seed)
-                                          : route_from_points(o.waypoints, o.route);
+  if (o.start != "route" && o.start != "random") {
+    throw std::invalid_argument("start: expected route or random, got '" + o.start + "'");
+  }
+  if (o.start == "random" && !o.waypoints.empty()) {
+    throw std::invalid_argument("start: a random start needs an auto route, not waypoints");
+  }
+  const Route route = o.waypoints.empty()
+                          ? route_for(o.route, world, o.world, o.seed, o.start == "random")
+                          : route_from_points(o.waypoints, o.route);
   report(callbacks, "simulating " + o.sensors + " on " + o.world + " ...");
   const auto t_sim = Clock::now();
   SimulationParams sp =
@@ -456,6 +470,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   params.init_pose =
       Pose3::from_xyz_rpy(start.x() + o.init_offset[0], start.y() + o.init_offset[1], start.z(),
                           r0.roll_rad, r0.pitch_rad, r0.yaw_rad + o.init_offset[2]);
+  if (o.global) params.init = LocalizerParams::Init::kGlobal;
   const std::string backend = o.backend.empty() ? params.backend : o.backend;
   Outcome r;
   if (backend == "mesh") {
@@ -497,6 +512,13 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   if (parse_auto_route(o.route)) j["route_covered_m"] = route.covered_m;
   j["false_confidence"] =
       false_confidence(r.replay, sim.run().ground_truth, params.reseed.good_quality_threshold);
+  j["start"] = o.start;
+  j["start_pose"] = {route.start.x(), route.start.y(), route.start.z()};
+  if (params.init == LocalizerParams::Init::kGlobal) {
+    const std::optional<double> t = converged_after(r.replay, sim.run().ground_truth);
+    j["init"] = "global";
+    j["global_converged_s"] = t ? json(*t) : json();
+  }
   KidnapRules rules;
   rules.low_quality = params.reseed.low_quality_threshold;
   const std::vector<KidnapOutcome> kidnaps =
@@ -547,6 +569,7 @@ json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
   if (o.config.empty() && !run.ground_truth.empty()) {
     params.init_pose = run.ground_truth.front().pose;  // no config: start at the truth
   }
+  if (o.global) params.init = LocalizerParams::Init::kGlobal;
   const std::string backend = o.backend.empty() ? params.backend : o.backend;
   Outcome r = localize_and_score(run, scans, map, params, backend, o.settle_s, progress);
   json j{{"run", o.run},

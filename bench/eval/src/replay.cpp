@@ -78,6 +78,7 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
   }
   out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count() - load_s;
   out.timings = loc.timings();
+  out.recovery_searches = loc.recovery_searches();
   if (progress) progress(1.0);
   return out;
 }
@@ -239,6 +240,27 @@ double false_confidence(const Replay& replay, const std::vector<StampedPose>& tr
     throw std::invalid_argument("false confidence: no estimate within the ground truth's span");
   }
   return static_cast<double>(wrong) / static_cast<double>(scored);
+}
+
+std::optional<double> converged_after(const Replay& replay, const std::vector<StampedPose>& truth,
+                                      double max_m, double max_yaw_rad) {
+  std::optional<double> since;  // the first step of the final run within bounds
+  bool any = false;
+  for (const Step& s : replay.steps) {
+    const std::optional<Pose3> gt = interpolate(truth, s.stamp_s);
+    if (!gt) continue;
+    any = true;
+    const bool within = (s.pose.translation() - gt->translation()).norm() < max_m &&
+                        std::abs(wrap_angle(s.pose.yaw() - gt->yaw())) < max_yaw_rad;
+    if (!within) {
+      since.reset();
+    } else if (!since) {
+      since = s.stamp_s;
+    }
+  }
+  if (!any) throw std::invalid_argument("convergence: no estimate within the ground truth's span");
+  if (!since) return std::nullopt;
+  return *since - truth.front().stamp_s;
 }
 
 }  // namespace incline::eval

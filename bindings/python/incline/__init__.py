@@ -72,6 +72,16 @@ class Localizer:
         """Starts over around ``pose`` with the configured initial spread."""
         self._impl.reset(pose)
 
+    def reset_global(self):
+        """Starts over knowing nothing: the first scans are searched for over
+        the whole map (global localization, ``init: global``)."""
+        self._impl.reset_global()
+
+    @property
+    def recoveries(self):
+        """Searches (kidnap recovery, global) that replaced the particles."""
+        return self._impl.recoveries
+
     def add_odometry(self, t, pose):
         """Odometry: the pose of the base in the odom frame at time ``t``."""
         return self._impl.add_odometry(t, pose)
@@ -171,11 +181,12 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
              sensors="2d,3d", backend=None, init_offset=(0.3 * 0.7071067811865476,
                                                              0.3 * 0.7071067811865476, 0.1),
              config=None, preset="default", seed=1, speed=1.0, settle=5.0, kidnaps=(),
-             plots=None, progress=None):
+             start="route", global_localization=False, plots=None, progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
-    ``world`` is "builtin" or a mesh file; ``route`` "builtin", a CSV of x,y,
-    or an (N, 2) array of waypoints (the first is the start); ``map`` "auto"
+    ``world`` is "builtin" or a mesh file; ``route`` "builtin", "auto:LENGTH_M"
+    (planned for the world and seed), a CSV of x,y, or an (N, 2) array of
+    waypoints (the first is the start); ``map`` "auto"
     (built from the world at ``map_resolution``) or a map YAML; ``backend``
     None takes the configuration's. Without ``config``, the localizer starts
     from ``preset`` ("default" or "paper", the paper's settings).
@@ -183,7 +194,10 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     ``kidnaps`` is a sequence of (t, dx, dy, dyaw): at data time t the
     simulated robot is carried by (dx, dy) m and turned by dyaw rad while
     its odometry sees nothing (``--kidnap``); the result's "kidnaps" then
-    says when the filter noticed and recovered.
+    says when the filter noticed and recovered. ``start`` "random" starts the
+    robot at a seeded random pose (an auto route only); with
+    ``global_localization`` the filter is not told where (``init: global``)
+    and the result's "global_converged_s" says when it found it.
 
     Returns the CLI's JSON as a dict: translation_mean_m, translation_max_m,
     yaw_mean_rad, yaw_max_rad, correct_ms_mean, realtime_factor, ... With
@@ -209,5 +223,7 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
         if len(values) != 4:
             raise ValueError("kidnaps: expected (t, dx, dy, dyaw) each")
         o.add_kidnap("%r:%r,%r,%r" % tuple(values))
+    o.start = start
+    o.global_localization = bool(global_localization)
     o.plots = _fspath_or_empty(plots)
     return _incline._evaluate(o, route, progress)

@@ -103,6 +103,16 @@ void bind_localizer(py::module_& m) {
             h.filter->reset(p);
           },
           py::arg("pose"))
+      .def("reset_global",
+           [](LocalizerHandle& h) {
+             const std::lock_guard<std::mutex> lock(h.busy);
+             h.filter->reset_global();
+           })
+      .def_property_readonly("recoveries",
+                             [](LocalizerHandle& h) {
+                               const std::lock_guard<std::mutex> lock(h.busy);
+                               return h.filter->recoveries();
+                             })
       .def(
           "add_odometry",
           [](LocalizerHandle& h, double t, const py::object& pose) {

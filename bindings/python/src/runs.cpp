@@ -292,7 +292,7 @@ py::object localize(const py::object& map, const py::object& run, const std::str
 py::object evaluate(eval::EvaluateOptions o, const py::object& route, const py::object& progress) {
   if (py::isinstance<py::str>(route) || py::hasattr(route, "__fspath__")) {
     o.route = path_string(route);
-    if (o.route != "builtin") existing_path(o.route, "route");
+    if (o.route != "builtin" && o.route.rfind("auto:", 0) != 0) existing_path(o.route, "route");
   } else {
     o.waypoints = waypoints_of(route);
     o.route = "<array>";
@@ -447,6 +447,8 @@ Do not change a Run from one thread while another writes or replays it.
       .def_readwrite("odometry_error", &eval::EvaluateOptions::odometry_error)
       .def_readwrite("settle_s", &eval::EvaluateOptions::settle_s)
       .def_readwrite("plots", &eval::EvaluateOptions::plots)
+      .def_readwrite("start", &eval::EvaluateOptions::start)
+      .def_readwrite("global_localization", &eval::EvaluateOptions::global)
       .def("add_kidnap", [](eval::EvaluateOptions& o, const std::string& text) {
         o.kidnaps.push_back(eval::parse_kidnap(text));
       });

@@ -4,6 +4,7 @@
 /// map. `core` declares it; `mapping::ElevationGrid` answers it.
 
 #include <cstdint>
+#include <optional>
 
 namespace incline {
 
@@ -20,6 +21,11 @@ struct GroundHeight {
   float z_m{0.0F};  ///< ground height, map frame
 };
 
+/// An axis-aligned box in the map frame, m.
+struct Extent {
+  double x_min{0.0}, y_min{0.0}, x_max{0.0}, y_max{0.0};
+};
+
 /// A 2.5D ground model: height at (x, y) in the map frame.
 class ElevationMap {
  public:
@@ -32,6 +38,9 @@ class ElevationMap {
   [[nodiscard]] virtual GroundHeight surface_at(double x_m, double y_m) const {
     return ground_at(x_m, y_m);
   }
+  /// A box holding every point `ground_at` can call traversable (where a
+  /// global search looks); nothing for a map without bounds.
+  [[nodiscard]] virtual std::optional<Extent> extent() const { return std::nullopt; }
 };
 
 }  // namespace incline

@@ -31,6 +31,12 @@ namespace incline {
 /// where its default comes from; the reasons and measurements behind the
 /// defaults are in bench/reports/parameter-defaults.md, by key.
 struct LocalizerParams {
+  /// How the filter starts (`init`).
+  enum class Init {
+    kPose,    ///< `pose`: around `init_pose`, spread by the init errors
+    kGlobal,  ///< `global`: nowhere known; the first scans are searched for over the map
+  };
+  Init init{Init::kPose};
   Pose3 init_pose;                    ///< `init_pose` {x, y, z, roll, pitch, yaw}; m, rad
   double init_error_x{0.1};           ///< std (m) of the initial x spread; upstream
   double init_error_y{0.1};           ///< std (m) of the initial y spread; upstream
@@ -65,7 +71,7 @@ struct InputResult {
   bool predicted{false};
   bool corrected{false};
   bool reseeded{false};
-  bool recovered{false};  ///< a recovery attempt ran (recovery.hpp)
+  bool recovered{false};  ///< a recovery search replaced the particles (recovery.hpp)
 };
 
 /// Wall time spent in one phase.
@@ -94,6 +100,12 @@ class Localizer {
   /// Starts over around `pose` with the configured init errors:
   /// (min + max) / 2 particles, as upstream.
   void reset(const Pose3& pose);
+  /// Starts over knowing nothing (global localization): the particles are
+  /// spread over the map's ground until every source has a scan (or 0.5 s
+  /// of scans), which are then searched for over the whole map, coarse to
+  /// fine (recovery.hpp, `global_*`). Throws std::invalid_argument when the
+  /// map has no traversable ground or no extent.
+  void reset_global();
 
   /// Odometry (odom -> base_footprint). Predicts when a prediction period
   /// has passed since the last one. Rejects non-finite and out-of-order input.
@@ -116,8 +128,12 @@ class Localizer {
   [[nodiscard]] double stamp_s() const { return stamp_s_; }
   /// Rays cast by the last correction.
   [[nodiscard]] std::size_t last_correction_rays() const { return last_rays_; }
-  /// Recovery attempts since construction or `reset`.
+  /// Recoveries since construction or `reset`: searches whose answer
+  /// replaced the particles (a global search counts).
   [[nodiscard]] std::size_t recoveries() const { return recoveries_; }
+  /// Searches since construction or `reset`, whether or not they replaced
+  /// the particles.
+  [[nodiscard]] std::size_t recovery_searches() const { return searches_; }
 
  private:
   void predict_to_latest();
@@ -135,8 +151,32 @@ class Localizer {
   /// attempt's radius and the current particles, scored on the sources'
   /// latest scans, thinned; the best 64 are refined by 16 jittered copies
   /// each, scored again, and the best of those (as many as there were
-  /// particles) become the set, weighted by that score.
-  void recover(double stamp_s);
+  /// particles) become the set, weighted by that score. A `hard` attempt
+  /// (the quality under its threshold) past `recovery_max_radius` searches
+  /// the whole map instead; a soft one keeps the particles unless its best
+  /// lies away from the current best and clearly outscores it. Returns
+  /// whether the particles were replaced.
+  bool recover(double stamp_s, bool hard);
+  /// The global search (recovery.hpp, `global_*`): the lattice over the
+  /// map's ground on a coarse scan, then two rounds of refinement; the best
+  /// `max_particles` become the set.
+  void search_globally(double stamp_s);
+  /// The sources' held scans no older than max_input_age, thinned to about
+  /// `readings` each, seen from where the particles are now.
+  [[nodiscard]] std::vector<SourceBatch> held_scans(double stamp_s, std::size_t readings) const;
+  /// One round of a search: the best `keep` and `copies` jittered copies of each.
+  struct SearchRound {
+    std::size_t keep;
+    std::size_t copies;
+  };
+  /// Scores `pool` on `coarse`; then per round keeps the best, adds their
+  /// copies (spread half a lattice step, halved each round) and scores all
+  /// on `fine`. Returns the last pool, weighted.
+  ParticleSet search(ParticleSet pool, const std::vector<SourceBatch>& coarse,
+                     const std::vector<SourceBatch>& fine, const Lattice& lattice,
+                     std::span<const SearchRound> rounds, Rng& rng);
+  /// The set becomes the best `count` of `pool`, with their weights.
+  void adopt_best(const ParticleSet& pool, std::size_t count);
   void settle(Pose3& pose) const;
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
@@ -170,13 +210,17 @@ class Localizer {
     Pose3 odom;
     double stamp_s{kNever};
   };
-  std::vector<HeldScan> held_;       // per source
-  std::vector<double> quality_ref_;  // per source, the moving average; NaN = none yet
-  std::vector<double> low_since_;    // per source, first of its run of low corrections; NaN = none
+  std::vector<HeldScan> held_;        // per source
+  std::vector<double> quality_ref_;   // per source, the slow reference average; NaN = none yet
+  std::vector<double> quality_fast_;  // per source, the fast average; NaN = none yet
+  std::vector<double> low_since_;     // per source, first of its run of low corrections; NaN = none
   std::optional<double> last_recovery_s_;  // of the latest attempt
   int recovery_attempts_{0};               // since quality was last good: the radius doubles
   std::uint64_t recovery_events_{0};
   std::size_t recoveries_{0};
+  std::size_t searches_{0};
+  bool global_pending_{false};           // reset_global: the search waits for scans
+  std::optional<double> pending_since_;  // stamp of the first scan it waited with
 };
 
 }  // namespace incline

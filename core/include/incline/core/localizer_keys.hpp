@@ -59,6 +59,9 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.count("max_particles", p.reseed.max_particles, 1, 1000000);
   v.count("min_particles", p.reseed.min_particles, 1, 1000000);
   v.count("particles_step", p.reseed.particles_step, 0, 1000000);
+  v.choice("init", p.init,
+           std::vector<std::pair<std::string, LocalizerParams::Init>>{
+               {"pose", LocalizerParams::Init::kPose}, {"global", LocalizerParams::Init::kGlobal}});
   v.pose("init_pose", p.init_pose);
   v.number("init_error_x", p.init_error_x, kNonNegative);
   v.number("init_error_y", p.init_error_y, kNonNegative);
@@ -97,6 +100,10 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.integer("recovery_yaw_bins", p.recovery.yaw_bins, 1, 3600);
   v.count("recovery_candidates", p.recovery.max_candidates, 1, 1000000);
   v.count("recovery_readings", p.recovery.readings, 1, 100000);
+  v.number("global_step", p.recovery.global_step_m, kPositive);
+  v.integer("global_yaw_bins", p.recovery.global_yaw_bins, 1, 3600);
+  v.count("global_candidates", p.recovery.global_candidates, 1, 10000000);
+  v.count("global_readings", p.recovery.global_readings, 1, 100000);
   v.number("predict_rate", p.predict_rate_hz, kPositiveRate);
   v.number("correct_rate", p.correct_rate_hz, kPositiveRate);
   v.number("reseed_rate", p.reseed_rate_hz, kPositiveRate);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "incline/core/elevation_map.hpp"
 #include "incline/core/pose.hpp"
 #include "incline/core/random.hpp"
 
@@ -23,10 +24,10 @@ struct RecoveryParams {
   /// starts an attempt, and attempts are this far apart; measured
   double after_s{0.5};
   /// `recovery_quality_drop`: a correction's quality is low when under
-  /// `low_quality_threshold`, or under this fraction of its source's recent
-  /// quality (a moving average that rises in about 0.5 s and falls in 5 s;
-  /// 0 = the threshold only); measured
-  double quality_drop{0.5};
+  /// `low_quality_threshold`, or when its source's quality averaged over
+  /// about 0.3 s is under this fraction of its reference (an average that
+  /// rises in about 0.5 s and falls in 5 s); 0 = the threshold only; measured
+  double quality_drop{0.8};
   double radius_m{2.0};      ///< m, `recovery_radius`: the first attempt's; measured
   double max_radius_m{8.0};  ///< m, `recovery_max_radius`: each failed attempt doubles it to this
   double step_m{0.25};       ///< m, `recovery_step`: lattice spacing (grown to fit the budget)
@@ -36,6 +37,15 @@ struct RecoveryParams {
   /// `recovery_readings`: readings of each source's latest scan that each
   /// candidate is scored on
   std::size_t readings{100};
+  /// Global search (`init: global`, `Localizer::reset_global`, and a
+  /// recovery whose radius has passed `recovery_max_radius`): a lattice
+  /// over the map's traversable ground.
+  double global_step_m{0.5};  ///< m, `global_step`: its spacing (grown to fit the budget)
+  int global_yaw_bins{16};    ///< `global_yaw_bins`
+  /// `global_candidates`: poses of its first, coarse round at most
+  std::size_t global_candidates{60000};
+  /// `global_readings`: readings per source of its coarse round
+  std::size_t global_readings{32};
 };
 
 /// Candidate poses and the lattice they are on.
@@ -53,5 +63,14 @@ struct Lattice {
 /// `params.max_candidates` poses.
 Lattice disc_candidates(const Pose3& centre, double radius_m, const RecoveryParams& params,
                         Rng& rng);
+
+/// Poses (x, y, yaw; z, roll, pitch 0, for the caller to settle) on a
+/// lattice over the traversable ground of `map` (`ground_at`'s status,
+/// within `map.extent()`), `params.global_yaw_bins` headings at each point,
+/// shifted by `rng`. The spacing is `params.global_step_m`, or more when the
+/// ground would need more than `params.global_candidates` poses. Throws
+/// std::invalid_argument when the map has no extent or no traversable
+/// point on the lattice.
+Lattice global_candidates(const ElevationMap& map, const RecoveryParams& params, Rng& rng);
 
 }  // namespace incline

@@ -72,6 +72,8 @@ class ElevationGrid final : public ElevationMap {
   /// the same diagonal), where those four cells are traversable; elsewhere
   /// the nearest cell's height.
   [[nodiscard]] GroundHeight surface_at(double x_m, double y_m) const override;
+  /// The bounding box of the grid's four corners (an empty grid: nothing).
+  [[nodiscard]] std::optional<Extent> extent() const override;
 };
 
 /// How a square of four ground cell centres a (c, r), b (c + 1, r),

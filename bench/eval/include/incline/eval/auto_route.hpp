@@ -29,6 +29,10 @@ struct AutoRouteParams {
   double max_leg_m{150.0};   ///< ... and at most this far
   double roof_min_m{2.0};    ///< covered: something occupied this far above the ground ...
   double roof_max_m{12.0};   ///< ... and at most this far
+  /// The start anywhere on the usable ground (default: on open ground when
+  /// the world has some), facing a seeded random heading rather than the
+  /// first leg (AutoRoute::start_yaw_rad).
+  bool start_anywhere{false};
 };
 
 struct AutoRoute {
@@ -36,6 +40,9 @@ struct AutoRoute {
   double length_m{0.0};
   double covered_m{0.0};  ///< of it, under a roof
   int legs{0};
+  /// With `start_anywhere`, the robot's heading at the start; else nothing
+  /// (it faces the first leg).
+  std::optional<double> start_yaw_rad;
 };
 
 /// Parses "auto:LENGTH_M" (LENGTH in (0, 100000]); nothing for another

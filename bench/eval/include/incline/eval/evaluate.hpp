@@ -41,9 +41,11 @@ struct Route {
 /// the second). Throws RunError / std::invalid_argument naming the file.
 Route load_route(const std::string& route);
 /// `route` for a run on `world`: "auto:LENGTH_M" made for the world and
-/// `seed` (auto_route.hpp), anything else as load_route reads it.
+/// `seed` (auto_route.hpp), anything else as load_route reads it. With
+/// `start_anywhere` (an auto route only, else std::invalid_argument), it
+/// starts on any usable ground at a random heading.
 Route route_for(const std::string& route, const TriangleMesh& world, const std::string& world_name,
-                std::uint64_t seed);
+                std::uint64_t seed, bool start_anywhere = false);
 /// Gives `params` time to drive `route`: at least three times its length at
 /// the cruise speed (long generated routes outlast the default hour).
 void allow_time_for(const Route& route, SimulationParams& params);
@@ -136,6 +138,13 @@ struct EvaluateOptions {
   /// The robot carried while the odometry sees nothing (`--kidnap`); the
   /// JSON's `kidnaps` then says how fast the filter noticed and recovered.
   std::vector<Kidnap> kidnaps;
+  /// "route": the route's start; "random": a seeded random pose on the
+  /// ground with room for the robot (auto routes only: the route is planned
+  /// from there).
+  std::string start{"route"};
+  /// Global localization whatever the configuration says (`init: global`):
+  /// the filter is not told where the robot starts.
+  bool global{false};
   std::string plots;  ///< folder for the outputs and summary.json; empty: none
 };
 
@@ -167,6 +176,7 @@ struct LocalizeOptions {
   std::string backend;            ///< empty: the config's
   std::string out;                ///< folder for the outputs and summary.json; empty: none
   double settle_s{5.0};
+  bool global{false};  ///< global localization (`init: global`) whatever the config says
 };
 
 /// Replays a run folder through the localizer as `incline localize`.

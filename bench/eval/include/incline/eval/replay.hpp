@@ -34,7 +34,8 @@ struct Replay {
   std::vector<double> correct_ms;  ///< every correction, in order
   std::vector<double> predict_ms;
   std::vector<double> reseed_ms;
-  std::vector<double> recoveries_s;  ///< odometry times of the recovery attempts
+  std::vector<double> recoveries_s;  ///< odometry times of the recoveries (Localizer::recoveries)
+  std::size_t recovery_searches{0};  ///< Localizer::recovery_searches
   double wall_s{0.0};                ///< replay time, excluding loading the scans' files
   double duration_s{0.0};            ///< the run's span of odometry time
   std::size_t rejected{0};
@@ -117,6 +118,14 @@ std::vector<KidnapOutcome> score_kidnaps(const Replay& replay,
 /// std::invalid_argument when no estimate is within the truth's span.
 double false_confidence(const Replay& replay, const std::vector<StampedPose>& truth,
                         double good_quality, double off_m = 0.5);
+
+/// Data time from the truth's start until the estimate is within `max_m`
+/// (3D) and `max_yaw_rad` of the truth and stays there for the rest of the
+/// replay (global localization's `global_converged_s`); nothing if it never
+/// settles so. Throws std::invalid_argument when no estimate is within the
+/// truth's span.
+std::optional<double> converged_after(const Replay& replay, const std::vector<StampedPose>& truth,
+                                      double max_m = 0.3, double max_yaw_rad = 0.1);
 
 /// Statistics of `values` (all zero when empty).
 ErrorStats stats(std::vector<double> values);
