@@ -167,6 +167,22 @@ if(Python3_FOUND)
             init=global start=random global_converged_s start_pose.2 replay.recoveries)
   set_tests_properties(cli.evaluate_global_json PROPERTIES DEPENDS cli.evaluate_global)
 endif()
+# Smokes of the kidnap and global-localization trial scripts (bench/kidnap/).
+if(TARGET _incline)
+  add_test(NAME cli.kidnap_trials_smoke
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${INCLINE_PYTHON_BUILD_DIR} INCLINE=${cli}
+            ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/kidnap/trials.py ${out}/kidnap_trials
+            --world ${out}/yard.obj --routes ${out}/yard_route.csv --trials 1 --sensors 2d
+            --min-before 6 --min-after 6 --plots 0)
+  add_test(NAME cli.global_trials_smoke
+    COMMAND ${CMAKE_COMMAND} -E env INCLINE=${cli}
+            ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/kidnap/global_trials.py
+            ${out}/global_trials --world ${out}/yard.obj --trials 1 --sensors 2d --route-m 20)
+  add_test(NAME cli.kidnap_trials_summary
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py
+            ${out}/kidnap_trials/summary.json summary.trials=1 summary.recovered trials.0.kidnap)
+  set_tests_properties(cli.kidnap_trials_summary PROPERTIES DEPENDS cli.kidnap_trials_smoke)
+endif()
 incline_cli_error(evaluate_random_start_csv_route "a random start needs an auto route"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --start random)
 incline_cli_error(evaluate_bad_start "--start: anywhere not in"

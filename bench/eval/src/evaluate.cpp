@@ -319,6 +319,7 @@ json replay_json(const Replay& r) {
           {"recoveries", r.recoveries_s.size()},
           {"recovery_searches", r.recovery_searches},
           {"recover_ms_mean", r.timings.recover.mean_ms()},
+          {"first_search_ms", r.recover_ms.empty() ? json() : json(r.recover_ms.front())},
           {"rejected_inputs", r.rejected},
           {"rejections", r.rejections},
           {"ignored_sensors", r.ignored_sensors}};

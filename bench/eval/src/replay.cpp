@@ -68,6 +68,9 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
       if (r.recovered) out.recoveries_s.push_back(loc.stamp_s());
+      if (loc.timings().recover.count > out.recover_ms.size()) {
+        out.recover_ms.push_back(1e3 * loc.timings().recover.last_s);
+      }
       note(r);
       if (progress && done % 50 == 0)
         progress(static_cast<double>(io + ii + is) / static_cast<double>(total));

@@ -36,6 +36,7 @@ struct Replay {
   std::vector<double> reseed_ms;
   std::vector<double> recoveries_s;  ///< odometry times of the recoveries (Localizer::recoveries)
   std::size_t recovery_searches{0};  ///< Localizer::recovery_searches
+  std::vector<double> recover_ms;    ///< every recovery or global search, in order
   double wall_s{0.0};                ///< replay time, excluding loading the scans' files
   double duration_s{0.0};            ///< the run's span of odometry time
   std::size_t rejected{0};
