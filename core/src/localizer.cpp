@@ -436,7 +436,7 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
              effective_fraction(particles_) < params_.reseed.ess_fraction) {
     const auto t1 = Clock::now();
     const std::size_t count = adapted_count(particles_.size(), quality_, params_.reseed);
-    renew(particles_, count, params_.reseed, params_.seed, reseed_events_++);
+    renew_by_mode(count, reseed_events_++);
     for (Pose3& p : particles_.poses) settle(p);
     record(times_.reseed, t1);
     last_reseed_s_ = stamp_s;
@@ -469,6 +469,51 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   // After the reseed: the candidates meet the next scan before any reseed.
   result.recovered = maybe_recover(source_index, stamp_s);
   return result;
+}
+
+void Localizer::renew_by_mode(std::size_t count, std::uint64_t event) {
+  // Modes lighter than this are let go (a likelihood ratio of about e^-9
+  // to the rest: the scans have told them apart); at most this many are
+  // kept, each with a tenth of the count or half of min_particles at least.
+  constexpr double kMinWeight = 1e-4;
+  constexpr std::size_t kMaxModes = 8;
+  const std::size_t least = std::max<std::size_t>(count / 10, params_.reseed.min_particles / 2);
+  std::vector<Mode> all = modes();
+  std::erase_if(all, [](const Mode& m) { return m.weight < kMinWeight; });
+  if (all.size() > kMaxModes) all.resize(kMaxModes);
+  if (all.size() <= 1) {
+    renew(particles_, count, params_.reseed, params_.seed, event << 4U);
+    return;
+  }
+  // Each mode renewed on its own, its share of the count as of its weight:
+  // one reseed over all would copy the few best, all from one of them.
+  double total = 0.0;
+  for (const Mode& m : all) total += m.weight;
+  ParticleSet next;
+  std::size_t given = 0;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const std::size_t share =
+        k + 1 == all.size() ? std::max<std::size_t>(least, count > given ? count - given : 0)
+                            : std::max<std::size_t>(
+                                  least, static_cast<std::size_t>(std::lround(
+                                             static_cast<double>(count) * all[k].weight / total)));
+    ParticleSet part;
+    for (const std::size_t i : all[k].members) {
+      part.poses.push_back(particles_.poses[i]);
+      part.weights.push_back(particles_.weights[i]);
+      part.odom_scales.push_back(particles_.odom_scales[i]);
+    }
+    part.resize(part.poses.size());
+    renew(part, share, params_.reseed, params_.seed, (event << 4U) | k);
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      next.poses.push_back(part.poses[i]);
+      next.odom_scales.push_back(part.odom_scales[i]);
+    }
+    given += share;
+  }
+  next.resize(next.poses.size());
+  next.set_uniform_weights();
+  particles_ = std::move(next);
 }
 
 bool Localizer::maybe_recover(std::size_t source_index, double stamp_s) {
@@ -662,9 +707,12 @@ void Localizer::search_globally(double stamp_s) {
 }
 
 PoseEstimate Localizer::estimate() const {
-  PoseEstimate e = incline::estimate(particles_);
+  const std::vector<Mode> all = modes();
+  PoseEstimate e = all.empty() ? PoseEstimate{} : all.front().estimate;
   e.quality = quality_;
   return e;
 }
+
+std::vector<Mode> Localizer::modes() const { return incline::modes(particles_); }
 
 }  // namespace incline

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -326,6 +328,85 @@ TEST(Localizer, GlobalLocalizationFindsTheRobot) {
       }
     }
   }
+}
+
+/// Two 5 x 5 m rooms 7 m apart, alike but for a pillar in the second, 1.5 m
+/// west of its centre: from the first room's centre facing east, the laser
+/// (270 degrees) cannot tell them apart; turned past 45 degrees, it can.
+struct TwinRooms {
+  std::unique_ptr<octomap::OcTree> tree = std::make_unique<octomap::OcTree>(0.1);
+  mapping::ElevationGrid grid;
+  TwinRooms() {
+    octomap::OcTree& t = *tree;
+    for (const double cx : {-3.5, 3.5}) {
+      raycast::add_box(t, {cx - 2.5, -2.5, -0.3}, {cx + 2.5, 2.5, 0.0});  // floor
+      raycast::add_box(t, {cx - 2.7, -2.7, -0.3}, {cx - 2.5, 2.7, 2.0});  // walls
+      raycast::add_box(t, {cx + 2.5, -2.7, -0.3}, {cx + 2.7, 2.7, 2.0});
+      raycast::add_box(t, {cx - 2.5, -2.7, -0.3}, {cx + 2.5, -2.5, 2.0});
+      raycast::add_box(t, {cx - 2.5, 2.5, -0.3}, {cx + 2.5, 2.7, 2.0});
+      raycast::add_box(t, {cx + 1.0, 1.0, 0.0}, {cx + 1.4, 1.4, 1.0});  // a box in each
+    }
+    raycast::add_box(t, {1.6, -0.2, 0.0}, {2.0, 0.2, 2.0});  // the second room's pillar
+    raycast::finish_tree(t);
+    mapping::GridGeometry& g = grid.geometry;
+    g.resolution_m = 0.1;
+    g.origin_x_m = -7.0;
+    g.origin_y_m = -3.0;
+    g.width = 140;
+    g.height = 60;
+    grid.elevation_m.assign(g.cells(), std::numeric_limits<float>::quiet_NaN());
+    grid.occupancy.assign(g.cells(), mapping::kUnknown);
+    for (int row = 0; row < g.height; ++row) {
+      for (int col = 0; col < g.width; ++col) {
+        const Eigen::Vector2d c = g.cell_centre(col, row);
+        const double dx = std::abs(c.x()) - 3.5;  // from either room's centre
+        if (std::abs(dx) > 2.2 || std::abs(c.y()) > 2.2) continue;
+        grid.elevation_m[grid.index(col, row)] = 0.0F;
+        grid.occupancy[grid.index(col, row)] = mapping::kFree;
+      }
+    }
+  }
+};
+
+// Global localization in the first room facing east: two modes, one per
+// room, until the robot turns and the second room's pillar (or its
+// absence) tells them apart: at 0.8 s both are there, at 8 s the first.
+TEST(Localizer, TwinRoomsKeepTwoModesUntilTheScansDiffer) {
+  const TwinRooms rooms;
+  const auto caster = raycast::make_caster(backends().front(), *rooms.tree);
+  LocalizerParams p = base_params();
+  p.sources.pop_back();  // the laser alone
+  p.init = LocalizerParams::Init::kGlobal;
+  Localizer loc(p, *caster, rooms.grid);
+  Rng noise(9);
+  const Pose3 at = Pose3::from_xyz_rpy(-3.5, 0.0, 0.0, 0, 0, 0);
+  std::vector<Mode> early;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * 0.01;
+    // Still for 1 s, then a half turn at 1 rad/s, then still.
+    const double yaw = std::clamp(t - 1.0, 0.0, std::numbers::pi);
+    const Pose3 truth = Pose3::from_xyz_rpy(-3.5, 0.0, 0.0, 0, 0, yaw);
+    ASSERT_TRUE(loc.add_odometry({t, Pose3::from_xyz_rpy(0, 0, 0, 0, 0, yaw)}).accepted);
+    if (k % 10 == 5) {
+      const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+      ASSERT_TRUE(r.accepted) << r.reason;
+    }
+    if (k == 80) early = loc.modes();
+  }
+  ASSERT_GE(early.size(), 2U);
+  const auto in_room = [](const Mode& m, double cx) {
+    return std::abs(m.estimate.pose.x() - cx) < 0.3 && std::abs(m.estimate.pose.y()) < 0.3;
+  };
+  // The two heaviest: one in each room, neither negligible.
+  EXPECT_TRUE((in_room(early[0], -3.5) && in_room(early[1], 3.5)) ||
+              (in_room(early[0], 3.5) && in_room(early[1], -3.5)))
+      << early[0].estimate.pose.x() << " " << early[1].estimate.pose.x();
+  EXPECT_GT(early[1].weight, 0.05);
+  const std::vector<Mode> late = loc.modes();
+  ASSERT_FALSE(late.empty());
+  EXPECT_TRUE(in_room(late[0], -3.5)) << late[0].estimate.pose.x();
+  EXPECT_GT(late[0].weight, 0.95);
+  EXPECT_LT((loc.estimate().pose.translation() - at.translation()).norm(), 0.1);
 }
 
 // Same seed, 1 thread or 2 in the caster: bit-identical particles.

@@ -174,6 +174,11 @@ def test_global_localization_from_python(room):
     pose, _, _ = loc.estimate()
     assert math.hypot(pose[0, 3] - x, pose[1, 3] - y) < 0.1
     assert loc.recoveries >= 1
+    modes = loc.modes
+    assert modes and modes[0]["pose"].shape == (4, 4) and modes[0]["covariance"].shape == (6, 6)
+    assert modes[0]["weight"] == max(m["weight"] for m in modes)
+    assert sum(m["particles"] for m in modes) == len(loc.weights)
+    assert np.allclose(modes[0]["pose"][:3, 3], pose[:3, 3])  # estimate() is the heaviest mode
     # The same from the configuration.
     glob = incline.Localizer(room, config(init="global"))
     x, y, _ = drive(room, glob, seconds=3.0)

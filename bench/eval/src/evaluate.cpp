@@ -34,7 +34,8 @@ using Clock = std::chrono::steady_clock;
 void write_steps_csv(const Replay& r, const fs::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
-  out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor\n";
+  out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor,"
+         "modes\n";
   out.precision(6);
   out << std::fixed;
   for (const Step& s : r.steps) {
@@ -42,7 +43,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
     out << s.stamp_s << ',' << s.pose.x() << ',' << s.pose.y() << ',' << s.pose.z() << ','
         << a.roll_rad << ',' << a.pitch_rad << ',' << a.yaw_rad << ',' << s.quality << ','
         << s.covariance_trace << ',' << s.particles << ',' << s.rays << ',' << s.correct_ms << ','
-        << s.sensor << '\n';
+        << s.sensor << ',' << s.modes << '\n';
   }
 }
 
@@ -307,6 +308,25 @@ json rays_per_particle_json(const Replay& r) {
   return j;
 }
 
+namespace {
+
+/// The hypotheses as [{weight, pose [x, y, z, roll, pitch, yaw], quality,
+/// particles}].
+json modes_json(const std::vector<Mode>& modes) {
+  json out = json::array();
+  for (const Mode& m : modes) {
+    const Pose3& p = m.estimate.pose;
+    const Rpy a = p.rpy();
+    out.push_back({{"weight", m.weight},
+                   {"pose", {p.x(), p.y(), p.z(), a.roll_rad, a.pitch_rad, a.yaw_rad}},
+                   {"quality", m.estimate.quality},
+                   {"particles", m.particles}});
+  }
+  return out;
+}
+
+}  // namespace
+
 json replay_json(const Replay& r) {
   return {{"corrections", r.steps.size()},
           {"rays_per_particle", rays_per_particle_json(r)},
@@ -320,6 +340,7 @@ json replay_json(const Replay& r) {
           {"recovery_searches", r.recovery_searches},
           {"recover_ms_mean", r.timings.recover.mean_ms()},
           {"first_search_ms", r.recover_ms.empty() ? json() : json(r.recover_ms.front())},
+          {"final_modes", modes_json(r.final_modes)},
           {"rejected_inputs", r.rejected},
           {"rejections", r.rejections},
           {"ignored_sensors", r.ignored_sensors}};

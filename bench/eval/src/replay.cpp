@@ -63,7 +63,7 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         const PoseEstimate e = loc.estimate();
         out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
                              loc.particles().size(), loc.last_correction_rays(),
-                             1e3 * loc.timings().correct.last_s, spec.name});
+                             1e3 * loc.timings().correct.last_s, spec.name, loc.modes().size()});
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
@@ -82,6 +82,7 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
   out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count() - load_s;
   out.timings = loc.timings();
   out.recovery_searches = loc.recovery_searches();
+  out.final_modes = loc.modes();
   if (progress) progress(1.0);
   return out;
 }

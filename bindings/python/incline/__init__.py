@@ -78,6 +78,12 @@ class Localizer:
         self._impl.reset_global()
 
     @property
+    def modes(self):
+        """The hypotheses, heaviest first: dicts of weight, pose (4x4),
+        covariance (6x6), quality and particles. ``estimate()`` is the first."""
+        return self._impl.modes
+
+    @property
     def recoveries(self):
         """Searches (kidnap recovery, global) that replaced the particles."""
         return self._impl.recoveries

@@ -167,6 +167,33 @@ void bind_localizer(py::module_& m) {
             return h.filter->add_cloud(cloud, extrinsic);
           },
           py::arg("t"), py::arg("sensor"), py::arg("points"), py::arg("base_to_sensor"))
+      .def_property_readonly(
+          "modes",
+          [](LocalizerHandle& h) {
+            std::vector<Mode> all;
+            {
+              const std::lock_guard<std::mutex> lock(h.busy);
+              all = h.filter->modes();
+            }
+            py::list out;
+            for (const Mode& mode : all) {
+              py::array_t<double> cov({6, 6});
+              auto c = cov.mutable_unchecked<2>();
+              for (int r = 0; r < 6; ++r) {
+                for (int k = 0; k < 6; ++k) c(r, k) = mode.estimate.covariance(r, k);
+              }
+              py::dict d;
+              d["weight"] = mode.weight;
+              d["pose"] = matrix_of(mode.estimate.pose);
+              d["covariance"] = cov;
+              d["quality"] = mode.estimate.quality;
+              d["particles"] = mode.particles;
+              out.append(d);
+            }
+            return out;
+          },
+          "The hypotheses: clusters of particles, heaviest first, each a dict of weight, "
+          "pose (4x4), covariance (6x6), quality and particles.")
       .def("estimate",
            [](LocalizerHandle& h) {
              PoseEstimate e;

@@ -2,6 +2,8 @@
 /// \file
 /// The filter's answer: the weighted mean pose and its 6x6 covariance.
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "incline/core/particles.hpp"
@@ -23,5 +25,19 @@ struct PoseEstimate {
 /// reference/mh_amcl_upstream.md O5), weighted covariance. Weights need not
 /// be normalised; all-zero weights count as uniform.
 PoseEstimate estimate(const ParticleSet& particles);
+
+/// One hypothesis of where the robot is: a cluster of particles.
+struct Mode {
+  PoseEstimate estimate;  ///< of its particles alone; quality: theirs (Eq. 9)
+  double weight{0.0};     ///< the sum of its particles' normalised weights
+  std::size_t particles{0};
+  std::vector<std::size_t> members;  ///< its particles' indices, heaviest first
+};
+
+/// The modes of `particles`, heaviest first. Particles, heaviest first,
+/// each join the first mode whose seed (its first, heaviest particle) is
+/// within `radius_m` in x, y and `yaw_rad` in yaw, or seed a new one.
+/// Deterministic: ties go by index.
+std::vector<Mode> modes(const ParticleSet& particles, double radius_m = 0.5, double yaw_rad = 0.35);
 
 }  // namespace incline

@@ -119,8 +119,14 @@ class Localizer {
   /// A point set of a `pointcloud` source.
   InputResult add_cloud(const PointCloud& cloud, const Pose3& base_to_sensor);
 
-  /// Weighted mean pose, covariance and quality of the current particles.
+  /// The heaviest mode's weighted mean pose and covariance (its particles
+  /// alone: a second hypothesis does not pull the answer between the two),
+  /// with the last correction's quality (Eq. 9 over every particle).
   [[nodiscard]] PoseEstimate estimate() const;
+  /// Every mode (cluster of particles within 0.5 m and 0.35 rad of its
+  /// heaviest), heaviest first, each with its weight, pose, covariance and
+  /// quality: the hypotheses the filter keeps.
+  [[nodiscard]] std::vector<Mode> modes() const;
   [[nodiscard]] const ParticleSet& particles() const { return particles_; }
   [[nodiscard]] const PhaseTimes& timings() const { return times_; }
   [[nodiscard]] const LocalizerParams& params() const { return params_; }
@@ -177,6 +183,11 @@ class Localizer {
                      std::span<const SearchRound> rounds, Rng& rng);
   /// The set becomes the best `count` of `pool`, with their weights.
   void adopt_best(const ParticleSet& pool, std::size_t count);
+  /// The reseed (resampling.hpp) into about `count` particles, mode by mode
+  /// (each of weight >= 0.1 %, at most 8, a share of the count as of its
+  /// weight but a tenth at least) so that a second hypothesis is not lost
+  /// to the first's few best particles.
+  void renew_by_mode(std::size_t count, std::uint64_t event);
   void settle(Pose3& pose) const;
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;

@@ -25,6 +25,7 @@ struct Step {
   std::size_t rays{0};
   double correct_ms{0.0};
   std::string sensor;
+  std::size_t modes{1};  ///< Localizer::modes, the hypotheses kept
 };
 
 /// What a replay produced.
@@ -37,6 +38,7 @@ struct Replay {
   std::vector<double> recoveries_s;  ///< odometry times of the recoveries (Localizer::recoveries)
   std::size_t recovery_searches{0};  ///< Localizer::recovery_searches
   std::vector<double> recover_ms;    ///< every recovery or global search, in order
+  std::vector<Mode> final_modes;     ///< the hypotheses at the end
   double wall_s{0.0};                ///< replay time, excluding loading the scans' files
   double duration_s{0.0};            ///< the run's span of odometry time
   std::size_t rejected{0};
