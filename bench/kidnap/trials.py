@@ -117,17 +117,18 @@ def markdown(rows, s, args):
         f"{100 * s['recovered']:.0f} % (median {s['recovery_s_median']:.2f} s)",
         f"- false confidence (quality above good while > 0.5 m off): "
         f"{100 * s['false_confidence']:.2f} % of {s['estimates']} estimates",
-        f"- a recovery attempt: {s['recover_ms_mean']:.0f} ms mean",
+        f"- a search (recovery or not): {s['recover_ms_mean']:.0f} ms mean",
         "",
         "| trial | route | seed | t s | move m | turn rad | quality s | trace s | recovered s "
-        "| attempts | error mean m |",
+        "| recoveries / searches | error mean m |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
         lines.append(
             f"| {r['trial']} | {r['route']} | {r['seed']} | {r['t']:.2f} | {r['move_m']:.2f} "
             f"| {r['dyaw']:.2f} | {sec(r['detect_quality_s'])} | {sec(r['detect_trace_s'])} "
-            f"| {sec(r['recovery_s'])} | {r['recoveries']} | {r['translation_mean_m']:.3f} |")
+            f"| {sec(r['recovery_s'])} | {r['recoveries']} / {r['searches']} "
+            f"| {r['translation_mean_m']:.3f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -189,6 +190,7 @@ def main():
                      "detect_quality_s": k["detect_quality_s"],
                      "detect_trace_s": k["detect_trace_s"], "recovery_s": k["recovery_s"],
                      "recoveries": j["replay"]["recoveries"],
+                     "searches": j["replay"]["recovery_searches"],
                      "recover_ms_mean": j["replay"]["recover_ms_mean"],
                      "false_confidence": j["false_confidence"],
                      "samples": j["replay"]["corrections"],

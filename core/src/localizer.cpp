@@ -686,7 +686,22 @@ bool Localizer::recover(double stamp_s, bool hard) {
 
 void Localizer::search_globally(double stamp_s) {
   const RecoveryParams& rp = params_.recovery;
-  const std::vector<SourceBatch> coarse = held_scans(stamp_s, rp.global_readings);
+  // The coarse round on the point clouds when there are any: a 3D scan
+  // tells places apart at a lattice step where a 2D one, much of it "no
+  // return" in the open or the ground on a slope, misleads (the built-in
+  // world, seed 300: 3D alone converged at once, 2D + 3D after 21 s, and
+  // at once with this).
+  const auto clouds_only = [](std::vector<SourceBatch> scans) {
+    if (std::any_of(scans.begin(), scans.end(), [](const SourceBatch& b) {
+          return b.source->type == SourceParams::Type::kPointCloud;
+        })) {
+      std::erase_if(scans, [](const SourceBatch& b) {
+        return b.source->type != SourceParams::Type::kPointCloud;
+      });
+    }
+    return scans;
+  };
+  const std::vector<SourceBatch> coarse = clouds_only(held_scans(stamp_s, rp.global_readings));
   const std::vector<SourceBatch> fine = held_scans(stamp_s, rp.readings);
   const double scale = particles_.odom_scales.empty() ? 1.0 : particles_.odom_scales.front();
   Rng rng(params_.seed, (0x8ULL << 60U) ^ (recovery_events_++ << 24U));
