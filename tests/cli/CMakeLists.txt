@@ -130,6 +130,11 @@ add_test(NAME cli.localize_yard_terrain
   COMMAND ${cli} localize --map ${out}/yard_map/yard.yaml --run ${out}/yard_run --backend terrain
           --json ${out}/localize_terrain.json --quiet)
 set_tests_properties(cli.localize_yard_terrain PROPERTIES DEPENDS "cli.simulate_yard;cli.map_build_yard")
+# Told nothing of where the run starts: found from its first scans.
+add_test(NAME cli.localize_yard_global
+  COMMAND ${cli} localize --map ${out}/yard_map/yard.yaml --run ${out}/yard_run --global
+          --json ${out}/localize_global.json --quiet)
+set_tests_properties(cli.localize_yard_global PROPERTIES DEPENDS "cli.simulate_yard;cli.map_build_yard")
 add_test(NAME cli.evaluate_yard
   COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
           --backend embree --seed 3 --imu-noise 0.004 --json ${out}/evaluate.json
@@ -144,6 +149,10 @@ if(Python3_FOUND)
             ${out}/localize_terrain.json backend=terrain replay.corrections
             metrics.translation_mean_m)
   set_tests_properties(cli.localize_terrain_json PROPERTIES DEPENDS cli.localize_yard_terrain)
+  add_test(NAME cli.localize_global_json
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py
+            ${out}/localize_global.json replay.recoveries=1 metrics.translation_mean_m)
+  set_tests_properties(cli.localize_global_json PROPERTIES DEPENDS cli.localize_yard_global)
   add_test(NAME cli.evaluate_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/evaluate.json
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
