@@ -638,7 +638,7 @@ bool Localizer::recover(double stamp_s, bool hard) {
   const RecoveryParams& rp = params_.recovery;
   double radius = rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30));
   if (radius > rp.max_radius_m * (1.0 + 1e-9)) {
-    if (hard) {
+    if (hard && ground_.extent()) {
       search_globally(stamp_s);  // the discs found nothing: the whole map
       return true;
     }
