@@ -644,14 +644,19 @@ bool Localizer::recover(double stamp_s, bool hard) {
     }
     radius = rp.max_radius_m;
   }
-  const std::vector<SourceBatch> scans = held_scans(stamp_s, rp.readings);
+  const std::vector<SourceBatch> scans =
+      held_scans(stamp_s, hard ? rp.readings : std::max<std::size_t>(1, rp.readings / 4));
   const std::vector<std::size_t> order = heaviest_first(particles_);
   const Pose3 centre = particles_.poses[order.front()];
   // The odometry's scale error is the robot's, not the place's: candidates
   // take the best particle's guess of it.
   const double scale = particles_.odom_scales[order.front()];
   Rng rng(params_.seed, (0x7ULL << 60U) ^ (recovery_events_++ << 24U));
-  const Lattice lattice = disc_candidates(centre, radius, rp, rng);
+  // A soft search only has to show whether anything away from the current
+  // best is clearly better: a quarter of the poses and of the readings.
+  RecoveryParams lattice_params = rp;
+  if (!hard) lattice_params.max_candidates = std::max<std::size_t>(1, rp.max_candidates / 4);
+  const Lattice lattice = disc_candidates(centre, radius, lattice_params, rng);
   // The current particles compete with the lattice.
   ParticleSet pool;
   pool.poses = particles_.poses;
@@ -662,8 +667,8 @@ bool Localizer::recover(double stamp_s, bool hard) {
     pool.poses.push_back(p);
     pool.odom_scales.push_back(scale);
   }
-  constexpr std::array<SearchRound, 1> kRounds{{{64, 16}}};
-  const ParticleSet found = search(std::move(pool), scans, scans, lattice, kRounds, rng);
+  const std::array<SearchRound, 1> rounds{{{hard ? 64U : 16U, 16}}};
+  const ParticleSet found = search(std::move(pool), scans, scans, lattice, rounds, rng);
   if (!hard) {
     const auto near = [&](const Pose3& p) {
       return (p.translation() - centre.translation()).head<2>().norm() < kNear_m &&

@@ -159,7 +159,8 @@ class Localizer {
   /// each, scored again, and the best of those (as many as there were
   /// particles) become the set, weighted by that score. A `hard` attempt
   /// (the quality under its threshold) past `recovery_max_radius` searches
-  /// the whole map instead; a soft one keeps the particles unless its best
+  /// the whole map instead; a soft one (a quarter of the poses and
+  /// readings, the best 16 refined) keeps the particles unless its best
   /// lies away from the current best and clearly outscores it. Returns
   /// whether the particles were replaced.
   bool recover(double stamp_s, bool hard);
