@@ -57,15 +57,6 @@ SourceBatch thinned(const SourceBatch& batch, std::size_t stride) {
   return sparse;
 }
 
-/// Indices of the particles by weight, heaviest first; ties by index.
-std::vector<std::size_t> heaviest_first(const ParticleSet& p) {
-  std::vector<std::size_t> order(p.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return p.weights[a] > p.weights[b]; });
-  return order;
-}
-
 InputResult rejected(std::string reason) {
   InputResult r;
   r.accepted = false;

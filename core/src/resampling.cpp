@@ -28,18 +28,9 @@ double scale_of(const ParticleSet& p, std::size_t i) {
   return i < p.odom_scales.size() ? p.odom_scales[i] : 1.0;
 }
 
-/// Indices of the particles sorted by weight, heaviest first; ties by index.
-std::vector<std::size_t> by_weight(const ParticleSet& p) {
-  std::vector<std::size_t> order(p.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return p.weights[a] > p.weights[b]; });
-  return order;
-}
-
 void reseed(const ParticleSet& in, ParticleSet& out, std::size_t count, const ReseedParams& params,
             std::uint64_t seed, std::uint64_t event) {
-  const std::vector<std::size_t> order = by_weight(in);
+  const std::vector<std::size_t> order = heaviest_first(in);
   const auto frac = [&](double f) {
     return static_cast<std::size_t>(std::floor(static_cast<double>(count) * f));
   };
@@ -85,6 +76,14 @@ void low_variance(const ParticleSet& in, ParticleSet& out, std::size_t count,
 }
 
 }  // namespace
+
+std::vector<std::size_t> heaviest_first(const ParticleSet& p) {
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p.weights[a] > p.weights[b]; });
+  return order;
+}
 
 std::size_t adapted_count(std::size_t count, double quality, const ReseedParams& params) {
   std::size_t next = count;

@@ -60,10 +60,13 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         r = loc.add_cloud(cloud, spec.base_to_sensor);
       }
       if (r.corrected) {
-        const PoseEstimate e = loc.estimate();
+        // estimate() is the heaviest mode: cluster once for both.
+        const std::vector<Mode> modes = loc.modes();
+        PoseEstimate e = modes.empty() ? PoseEstimate{} : modes.front().estimate;
+        e.quality = loc.quality();
         out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
                              loc.particles().size(), loc.last_correction_rays(),
-                             1e3 * loc.timings().correct.last_s, spec.name, loc.modes().size()});
+                             1e3 * loc.timings().correct.last_s, spec.name, modes.size()});
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);

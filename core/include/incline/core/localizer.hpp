@@ -132,6 +132,8 @@ class Localizer {
   [[nodiscard]] const LocalizerParams& params() const { return params_; }
   /// Stamp of the state the particles are in (latest odometry used), s.
   [[nodiscard]] double stamp_s() const { return stamp_s_; }
+  /// Eq. (9) of the last correction (what estimate() reports as quality).
+  [[nodiscard]] double quality() const { return quality_; }
   /// Rays cast by the last correction.
   [[nodiscard]] std::size_t last_correction_rays() const { return last_rays_; }
   /// Recoveries since construction or `reset`: searches whose answer

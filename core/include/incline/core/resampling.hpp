@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "incline/core/particles.hpp"
 
@@ -36,6 +37,9 @@ struct ReseedParams {
   double low_quality_threshold{0.25};  ///< below: the count grows a step; paper configs
   double good_quality_threshold{0.5};  ///< above: it shrinks by one; paper configs
 };
+
+/// Indices of the particles sorted by weight, heaviest first; ties by index.
+std::vector<std::size_t> heaviest_first(const ParticleSet& particles);
 
 /// The particle count for the next set, from the current count and quality,
 /// clamped to [min, max].
