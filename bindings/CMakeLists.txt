@@ -9,7 +9,7 @@ if(INCLINE_BUILD_CLI)
     cli/eval_commands.cpp
     cli/world_commands.cpp)
   target_link_libraries(incline PRIVATE
-    incline::raycast incline::mapping incline::eval CLI11::CLI11 incline_warnings)
+    incline::raycast incline::mapping incline::eval CLI11::CLI11 TBB::tbb incline_warnings)
   target_compile_definitions(incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}")
   install(TARGETS incline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -59,6 +59,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.init_offset = {o.init_offset[0], o.init_offset[1], o.init_offset[2]};
   e.config = o.config;
   e.preset = o.preset;
+  e.overrides = o.overrides;
   e.seed = o.seed;
   e.speed_mps = o.speed_mps;
   e.imu_noise_rad = o.imu_noise_rad;
@@ -106,6 +107,7 @@ int run_localize(const EvalOptions& o) {
   l.run = o.run;
   l.config = o.config;
   l.preset = o.preset;
+  l.overrides = o.overrides;
   l.backend = o.run_backend;
   l.out = o.out;
   l.settle_s = o.settle_s;
@@ -224,6 +226,9 @@ void add_preset_option(CLI::App* cmd, EvalOptions& o) {
          "worlds)")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
+  cmd->add_option("--set", o.overrides,
+                  "KEY=VALUE: set a localizer key over the config or preset (repeatable; "
+                  "correction_sources.NAME.KEY for a source's key, VALUE is YAML)");
 }
 
 void add_eval_options(CLI::App* cmd, EvalOptions& o) {

@@ -18,6 +18,7 @@ struct EvalOptions {
   std::vector<double> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
   std::string config;             ///< localizer YAML; default: built-in defaults
   std::string preset{"default"};  ///< without --config: the preset to start from
+  std::vector<std::string> overrides;  // --set KEY=VALUE
   std::string run;                ///< localize: run folder
   std::string run_backend;        ///< localize: backend; empty = the config's
   std::uint64_t seed{1};

@@ -2,8 +2,10 @@
 
 #include <exception>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
 
 #include "bench_commands.hpp"
 #include "eval_commands.hpp"
@@ -15,6 +17,22 @@ int main(int argc, char** argv) {
   CLI::App app{"incline: 6-DoF localization on non-planar terrain, with Embree ray casting"};
   app.set_version_flag("--version", std::string("incline ") + INCLINE_VERSION);
   app.require_subcommand(1);
+  // Before the subcommand runs (its callback): a cap on every TBB thread of
+  // the process (the simulator, the map build, the ray casters), for runs
+  // that share a machine, such as the workers of a sweep.
+  std::unique_ptr<tbb::global_control> thread_cap;
+  app.add_option_function<int>(
+         "--threads",
+         [&thread_cap](int n) {
+           if (n > 0) {
+             thread_cap = std::make_unique<tbb::global_control>(
+                 tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+           }
+         },
+         "use at most N threads for everything the command does (before the command: "
+         "incline --threads 1 evaluate ...); 0 = all cores")
+      ->check(CLI::Range(0, 4096))
+      ->trigger_on_parse();
   int exit_code = 0;
   incline::cli::RaycastOptions raycast;
   incline::cli::add_raycast_commands(app, raycast, exit_code);

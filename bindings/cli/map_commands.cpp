@@ -49,7 +49,13 @@ int run_info(const MapOptions& o) {
 
 int run_build(const MapOptions& o) {
   using Clock = std::chrono::steady_clock;
-  if (o.seed.size() != 2 && o.seed.size() != 3) {
+  std::vector<double> seed = o.seed;
+  if (seed.empty() && o.input == "builtin") {  // the built-in route's start
+    const Eigen::Vector3d start = eval::builtin_route_start();
+    seed = {start.x(), start.y()};
+  }
+  if (seed.empty()) throw std::invalid_argument("--seed: give X,Y (required but for builtin)");
+  if (seed.size() != 2 && seed.size() != 3) {
     throw std::invalid_argument("--seed must be X,Y or X,Y,Z");
   }
   if (!(o.resolution_m > 0.0)) throw std::invalid_argument("--resolution must be > 0");
@@ -66,9 +72,9 @@ int run_build(const MapOptions& o) {
   std::cerr << "      " << voxels.size() << " occupied voxels (" << elapsed() << " s)\n";
   std::cerr << "[2/4] flood-filling the elevation from the seed ...\n";
   mapping::ElevationBuildParams params;
-  params.seed_x_m = o.seed[0];
-  params.seed_y_m = o.seed[1];
-  if (o.seed.size() == 3) params.seed_z_m = o.seed[2];
+  params.seed_x_m = seed[0];
+  params.seed_y_m = seed[1];
+  if (seed.size() == 3) params.seed_z_m = seed[2];
   params.step_m = o.step_m;
   params.clearance_m = o.clearance_m;
   params.robot_height_m = o.robot_height_m;
@@ -155,9 +161,10 @@ void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
       ->required();
   build->add_option("--resolution", o.resolution_m, "voxel and cell size, metres")
       ->capture_default_str();
-  build->add_option("--seed", o.seed, "where the flood fill starts: X,Y[,Z]")
-      ->delimiter(',')
-      ->required();
+  build->add_option("--seed", o.seed,
+                    "where the flood fill starts: X,Y[,Z] (for builtin, default: its route's "
+                    "start)")
+      ->delimiter(',');
   build->add_option("--step", o.step_m, "largest climbable height change between cells, m")
       ->capture_default_str();
   build->add_option("--clearance", o.clearance_m, "obstacles start this high above the ground, m")

@@ -14,7 +14,8 @@ target_compile_definitions(_incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}"
 set(INCLINE_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 set_target_properties(_incline PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${INCLINE_PYTHON_BUILD_DIR}/incline)
-set(incline_py_files incline/__init__.py)
+set(incline_py_files incline/__init__.py incline/sweep/__init__.py incline/sweep/__main__.py
+  incline/sweep/spec.py incline/sweep/tasks.py incline/sweep/results.py)
 foreach(f IN LISTS incline_py_files)
   configure_file(${f} ${INCLINE_PYTHON_BUILD_DIR}/${f} COPYONLY)
 endforeach()
@@ -31,5 +32,7 @@ set(INCLINE_PYTHON_INSTALL_DIR ${incline_py_default} CACHE STRING
     "Where `cmake --install` puts the incline package (relative to the prefix)")
 install(TARGETS _incline LIBRARY DESTINATION ${INCLINE_PYTHON_INSTALL_DIR}/incline
         COMPONENT python)
-install(FILES ${incline_py_files} DESTINATION ${INCLINE_PYTHON_INSTALL_DIR}/incline
-        COMPONENT python)
+foreach(f IN LISTS incline_py_files)
+  get_filename_component(dir ${f} DIRECTORY)  # incline or incline/sweep
+  install(FILES ${f} DESTINATION ${INCLINE_PYTHON_INSTALL_DIR}/${dir} COMPONENT python)
+endforeach()

@@ -284,6 +284,54 @@ LocalizerParams load_localizer_params(const std::filesystem::path& path) {
   return parse_localizer_params(text.str(), path.string());
 }
 
+void apply_localizer_overrides(LocalizerParams& lp, const std::vector<std::string>& assignments,
+                               const std::string& origin) {
+  const Reader r(origin);
+  const Preset& base = preset("default");
+  const std::string sources_prefix = "correction_sources.";
+  for (const std::string& assignment : assignments) {
+    const std::size_t eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ConfigError(origin, "'" + assignment + "' is not KEY=VALUE");
+    }
+    const std::string key = assignment.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(assignment.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      r.fail(key, std::string("has a value that is not YAML: ") + e.what());
+    }
+    if (key == "preset") r.fail(key, "cannot be set here: name it in the config or with --preset");
+    YAML::Node one(YAML::NodeType::Map);
+    const std::size_t dot = key.find('.', sources_prefix.size());
+    if (key.rfind(sources_prefix, 0) == 0 && dot != std::string::npos) {
+      const std::string name = key.substr(sources_prefix.size(), dot - sources_prefix.size());
+      const auto it = std::find_if(lp.sources.begin(), lp.sources.end(),
+                                   [&](const SourceParams& s) { return s.name == name; });
+      if (it == lp.sources.end()) {
+        std::string known;
+        for (const SourceParams& s : lp.sources) known += (known.empty() ? "" : ", ") + s.name;
+        r.fail(sources_prefix + name, "names no source (the sources: " +
+                                          (known.empty() ? std::string("none") : known) + ")");
+      }
+      KeyReader reader(r, sources_prefix + name + ".", base);
+      keys::visit_source_keys(*it, reader);
+      one[key.substr(dot + 1)] = value;
+      reader.read(one);
+    } else {
+      KeyReader reader(r, "", base);
+      keys::visit_localizer_keys(lp, reader);
+      one[key] = value;
+      reader.read(one);
+    }
+  }
+  try {
+    lp.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(origin, e.what());
+  }
+}
+
 std::string localizer_params_yaml(const LocalizerParams& p) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);

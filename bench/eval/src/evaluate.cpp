@@ -230,7 +230,8 @@ const Preset& checked_preset(const std::string& name, const std::string& config)
 
 LocalizerParams localizer_params_for(const Run& run, const std::string& config,
                                      std::optional<std::uint64_t> seed,
-                                     const std::string& preset_name) {
+                                     const std::string& preset_name,
+                                     const std::vector<std::string>& overrides) {
   const Preset* base = &checked_preset(preset_name, config);
   LocalizerParams p;
   if (!config.empty()) {
@@ -244,6 +245,7 @@ LocalizerParams localizer_params_for(const Run& run, const std::string& config,
     for (const SensorSpec& s : run.sensors) p.sources.push_back(base->source(s.name, s.type));
   }
   if (seed) p.seed = *seed;
+  if (!overrides.empty()) mapping::apply_localizer_overrides(p, overrides, "--set");
   return p;
 }
 
@@ -483,7 +485,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
     map = mapping::load_map(o.map);
   }
   const double map_s = std::chrono::duration<double>(Clock::now() - t_map).count();
-  LocalizerParams params = localizer_params_for(sim.run(), o.config, o.seed, o.preset);
+  LocalizerParams params = localizer_params_for(sim.run(), o.config, o.seed, o.preset, o.overrides);
   for (double v : o.init_offset) {
     if (!std::isfinite(v)) throw std::invalid_argument("init offset must be finite");
   }
@@ -518,6 +520,7 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
          {"init_offset", o.init_offset},
          {"config", o.config},
          {"preset", o.preset},
+         {"set", o.overrides},
          {"speed_mps", o.speed_mps},
          {"imu_noise_rad", o.imu_noise_rad},
          {"odometry_error", o.odometry_error},
@@ -587,7 +590,7 @@ json localize(const LocalizeOptions& o, const std::function<void(double)>& progr
 json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
               const LocalizeOptions& o, const std::function<void(double)>& progress,
               Outcome* kept) {
-  LocalizerParams params = localizer_params_for(run, o.config, std::nullopt, o.preset);
+  LocalizerParams params = localizer_params_for(run, o.config, std::nullopt, o.preset, o.overrides);
   if (o.config.empty() && !run.ground_truth.empty()) {
     params.init_pose = run.ground_truth.front().pose;  // no config: start at the truth
   }

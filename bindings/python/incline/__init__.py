@@ -163,6 +163,22 @@ class Localizer:
         return self._impl.config_yaml()
 
 
+def override_assignments(overrides):
+    """``{key: value}`` as the CLI's ``--set`` texts, ``["key=value", ...]``:
+    each value written as YAML (JSON is YAML), so 0.05, True and "terrain"
+    arrive as a number, a flag and a word."""
+    if overrides is None:
+        return []
+    if not isinstance(overrides, dict):
+        raise TypeError("overrides: expected a dict of key: value")
+    out = []
+    for key, value in overrides.items():
+        if not isinstance(key, str) or not key:
+            raise ValueError("overrides: keys must be non-empty strings")
+        out.append(key + "=" + _json.dumps(value))
+    return out
+
+
 def _fspath_or_empty(value):
     return "" if value is None else _os.fspath(value)
 
@@ -186,7 +202,7 @@ def localize(map, run, *, config=None, backend=None, out=None, settle=5.0, progr
 def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1,
              sensors="2d,3d", backend=None, init_offset=(0.3 * 0.7071067811865476,
                                                              0.3 * 0.7071067811865476, 0.1),
-             config=None, preset="default", seed=1, speed=1.0, settle=5.0, kidnaps=(),
+             config=None, preset="default", overrides=None, seed=1, speed=1.0, settle=5.0, kidnaps=(),
              start="route", global_localization=False, plots=None, progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
@@ -196,6 +212,8 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     (built from the world at ``map_resolution``) or a map YAML; ``backend``
     None takes the configuration's. Without ``config``, the localizer starts
     from ``preset`` ("default" or "paper", the paper's settings).
+    ``overrides`` ({key: value}) sets localizer keys over either, as the
+    CLI's ``--set KEY=VALUE`` ("correction_sources.NAME.KEY" for a source's).
 
     ``kidnaps`` is a sequence of (t, dx, dy, dyaw): at data time t the
     simulated robot is carried by (dx, dy) m and turned by dyaw rad while
@@ -221,6 +239,7 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     o.init_offset = offset
     o.config = _fspath_or_empty(config)
     o.preset = preset
+    o.overrides = override_assignments(overrides)
     o.seed = int(seed)
     o.speed_mps = float(speed)
     o.settle_s = float(settle)

@@ -441,6 +441,7 @@ Do not change a Run from one thread while another writes or replays it.
       .def_readwrite("init_offset", &eval::EvaluateOptions::init_offset)
       .def_readwrite("config", &eval::EvaluateOptions::config)
       .def_readwrite("preset", &eval::EvaluateOptions::preset)
+      .def_readwrite("overrides", &eval::EvaluateOptions::overrides)
       .def_readwrite("seed", &eval::EvaluateOptions::seed)
       .def_readwrite("speed_mps", &eval::EvaluateOptions::speed_mps)
       .def_readwrite("imu_noise_rad", &eval::EvaluateOptions::imu_noise_rad)

@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "incline/core/localizer.hpp"
 #include "incline/mapping/octree_io.hpp"
@@ -48,6 +49,16 @@ LocalizerParams load_localizer_params(const std::filesystem::path& path);
 
 /// The same from YAML text; `origin` names it in error messages.
 LocalizerParams parse_localizer_params(const std::string& yaml, const std::string& origin);
+
+/// Sets keys of `params` from `KEY=VALUE` assignments (the CLI's `--set`):
+/// KEY is a key of the configuration (`max_particles`) or
+/// `correction_sources.NAME.KEY` for a key of the source NAME; VALUE is YAML
+/// (`0.05`, `true`, `terrain`, `{type: laser}`). Read and checked as a file's
+/// keys are, in order, then the whole is validated; ConfigError names
+/// `origin` and the key. `correction_sources` given whole starts each source
+/// from the default preset's settings for its type.
+void apply_localizer_overrides(LocalizerParams& params, const std::vector<std::string>& assignments,
+                               const std::string& origin);
 
 /// `params` as YAML that `parse_localizer_params` reads back to the same values.
 std::string localizer_params_yaml(const LocalizerParams& params);

@@ -71,10 +71,13 @@ SimulationParams simulation_params(
 /// evaluation's initial offset; another preset keeps its own). `seed`, when
 /// given, replaces the file's or the preset's seed. Throws
 /// std::invalid_argument for an unknown preset, or a preset other than
-/// `default` together with a config (the file names its own).
+/// `default` together with a config (the file names its own). Last, the
+/// `overrides` (`KEY=VALUE`, mapping::apply_localizer_overrides) set keys
+/// over all of that; a wrong one throws mapping::ConfigError naming it.
 LocalizerParams localizer_params_for(const Run& run, const std::string& config,
                                      std::optional<std::uint64_t> seed,
-                                     const std::string& preset = "default");
+                                     const std::string& preset = "default",
+                                     const std::vector<std::string>& overrides = {});
 
 /// A replay and, when the run has ground truth, its score.
 struct Outcome {
@@ -129,6 +132,7 @@ struct EvaluateOptions {
   std::array<double, 3> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
   std::string config;             ///< localizer YAML; empty: `localizer_params_for` defaults
   std::string preset{"default"};  ///< without `config`: the preset to start from
+  std::vector<std::string> overrides;  ///< `KEY=VALUE` keys set over the config (`--set`)
   std::uint64_t seed{1};
   double speed_mps{1.0};
   double imu_noise_rad{SimulationParams{}.imu_noise_rad};  ///< simulated IMU roll/pitch std
@@ -173,6 +177,7 @@ struct LocalizeOptions {
   std::string run;                ///< run folder
   std::string config;             ///< localizer YAML; empty: defaults, starting at the truth if any
   std::string preset{"default"};  ///< without `config`: the preset to start from
+  std::vector<std::string> overrides;  ///< `KEY=VALUE` keys set over the config (`--set`)
   std::string backend;            ///< empty: the config's
   std::string out;                ///< folder for the outputs and summary.json; empty: none
   double settle_s{5.0};
