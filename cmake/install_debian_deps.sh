@@ -18,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   python3-dev pybind11-dev python3-numpy       # bindings: the Python module
   python3-pytest                               # its tests
+  python3-yaml python3-pandas python3-matplotlib   # incline.sweep: specs, tables, plots
+  python3-distributed python3-dask             # incline.sweep: runs on a Dask cluster
   clang-format         # lint target
   time                 # bench/outdoor_scale: GNU time for wall time and peak memory
 )

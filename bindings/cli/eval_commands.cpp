@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <tbb/global_control.h>
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
@@ -78,7 +79,9 @@ json evaluate_with_progress(const EvalOptions& o) {
   eval::EvaluateCallbacks callbacks;
   callbacks.stage = [](std::string_view stage) { std::cerr << stage << "\n"; };
   callbacks.progress = std::ref(bar);
-  const json j = eval::evaluate(evaluate_options(o), callbacks);
+  json j = eval::evaluate(evaluate_options(o), callbacks);
+  // The most threads the run could use (incline --threads, else the cores).
+  j["threads"] = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   if (!o.plots.empty()) std::cerr << "wrote " << o.plots << "/summary.json\n";
   return j;
 }

@@ -16,11 +16,11 @@ struct EvalOptions {
   std::string sensors{"2d,3d"};
   std::string backend;  ///< evaluate/demo: empty = the config's
   std::vector<double> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
-  std::string config;             ///< localizer YAML; default: built-in defaults
-  std::string preset{"default"};  ///< without --config: the preset to start from
+  std::string config;                  ///< localizer YAML; default: built-in defaults
+  std::string preset{"default"};       ///< without --config: the preset to start from
   std::vector<std::string> overrides;  // --set KEY=VALUE
-  std::string run;                ///< localize: run folder
-  std::string run_backend;        ///< localize: backend; empty = the config's
+  std::string run;                     ///< localize: run folder
+  std::string run_backend;             ///< localize: backend; empty = the config's
   std::uint64_t seed{1};
   double speed_mps{1.0};
   double imu_noise_rad{0.01};        ///< simulated IMU roll/pitch std (SimulationParams)

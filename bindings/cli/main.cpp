@@ -4,10 +4,11 @@
 #include <iostream>
 #include <memory>
 
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include "bench_commands.hpp"
+#include "checks.hpp"
 #include "eval_commands.hpp"
 #include "map_commands.hpp"
 #include "raycast_commands.hpp"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
          },
          "use at most N threads for everything the command does (before the command: "
          "incline --threads 1 evaluate ...); 0 = all cores")
-      ->check(CLI::Range(0, 4096))
+      ->check(incline::cli::integer_in(0, 4096))
       ->trigger_on_parse();
   int exit_code = 0;
   incline::cli::RaycastOptions raycast;

@@ -161,9 +161,10 @@ void add_map_commands(CLI::App& app, MapOptions& o, int& exit_code) {
       ->required();
   build->add_option("--resolution", o.resolution_m, "voxel and cell size, metres")
       ->capture_default_str();
-  build->add_option("--seed", o.seed,
-                    "where the flood fill starts: X,Y[,Z] (for builtin, default: its route's "
-                    "start)")
+  build
+      ->add_option("--seed", o.seed,
+                   "where the flood fill starts: X,Y[,Z] (for builtin, default: its route's "
+                   "start)")
       ->delimiter(',');
   build->add_option("--step", o.step_m, "largest climbable height change between cells, m")
       ->capture_default_str();

@@ -196,6 +196,15 @@ incline_cli_error(evaluate_random_start_csv_route "a random start needs an auto 
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --start random)
 incline_cli_error(evaluate_bad_start "--start: anywhere not in"
                   evaluate --world ${out}/yard.obj --route auto:25 --start anywhere)
+incline_cli_error(evaluate_set_unknown_key "--set: unknown key 'particles' \\(known: "
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --set particles=5)
+incline_cli_error(evaluate_set_unknown_source "--set: key 'correction_sources.rear' names no source"
+                  evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
+                  --set correction_sources.rear.max_readings=5)
+incline_cli_error(negative_threads "--threads: must be a whole number in \\[0, 4096\\], got '-3'"
+                  --threads -3 evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv)
+incline_cli_error(map_build_mesh_without_seed "--seed: give X,Y \\(required but for builtin\\)"
+                  map build --input ${out}/yard.obj --out ${out}/noseed.yaml)
 incline_cli_error(evaluate_bad_kidnap "kidnap '8:1,2': expected T:DX,DY,DYAW \\(4 numbers\\)"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --kidnap 8:1,2)
 incline_cli_error(evaluate_kidnap_after_the_run "kidnap at 9000.000000 s: must be after the settle"

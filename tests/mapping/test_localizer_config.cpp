@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -229,6 +230,64 @@ TEST(LocalizerConfig, AnUnknownPresetNamesTheKnownOnes) {
   EXPECT_NE(e.find("default, paper"), std::string::npos) << e;
   EXPECT_NE(error_of("preset: [paper]\n" + src).find("'preset' must be a string"),
             std::string::npos);
+}
+
+/// The message of the ConfigError that `--set` assignments throw ("" if none).
+std::string override_error(const std::vector<std::string>& sets) {
+  LocalizerParams p = parse_localizer_params(kSources, "cfg.yaml");
+  try {
+    apply_localizer_overrides(p, sets, "--set");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LocalizerConfig, OverridesSetKeysOverAConfigAndLeaveTheRest) {
+  LocalizerParams p = parse_localizer_params("max_particles: 300\n" + kSources, "cfg.yaml");
+  apply_localizer_overrides(
+      p,
+      {"min_particles=50", "backend=octomap", "planar=true",
+       "correction_sources.pc_0.max_perception_distance=30", "init_pose={x: 2, yaw: 0.5}"},
+      "--set");
+  EXPECT_EQ(p.reseed.max_particles, 300U);  // the config's, untouched
+  EXPECT_EQ(p.reseed.min_particles, 50U);
+  EXPECT_EQ(p.backend, "octomap");
+  EXPECT_TRUE(p.terrain.planar);
+  ASSERT_EQ(p.sources.size(), 2U);
+  EXPECT_DOUBLE_EQ(p.sources[1].max_perception_distance, 30.0);
+  EXPECT_EQ(p.sources[1].max_readings, 9000U);                     // the config's
+  EXPECT_DOUBLE_EQ(p.sources[0].distance_perception_error, 0.15);  // the other source's
+  EXPECT_DOUBLE_EQ(p.init_pose.x(), 2.0);
+  // Later assignments win, as a later flag does.
+  apply_localizer_overrides(p, {"min_particles=60", "min_particles=70"}, "--set");
+  EXPECT_EQ(p.reseed.min_particles, 70U);
+}
+
+TEST(LocalizerConfig, ABadOverrideNamesTheKeyAndTheOrigin) {
+  auto has = [](const std::string& e, const std::string& part) {
+    return e.find(part) != std::string::npos;
+  };
+  std::string e = override_error({"particles=5"});
+  EXPECT_TRUE(has(e, "--set") && has(e, "unknown key 'particles'") && has(e, "max_particles")) << e;
+  e = override_error({"max_particles"});
+  EXPECT_TRUE(has(e, "'max_particles' is not KEY=VALUE")) << e;
+  e = override_error({"=5"});
+  EXPECT_TRUE(has(e, "is not KEY=VALUE")) << e;
+  e = override_error({"max_particles=lots"});
+  EXPECT_TRUE(has(e, "'max_particles' must be an integer")) << e;
+  e = override_error({"correction_sources.rear.max_readings=5"});
+  EXPECT_TRUE(has(e, "'correction_sources.rear'") && has(e, "front_laser, pc_0")) << e;
+  e = override_error({"correction_sources.pc_0.colour=red"});
+  EXPECT_TRUE(has(e, "unknown key 'correction_sources.pc_0.colour'")) << e;
+  e = override_error({"preset=paper"});
+  EXPECT_TRUE(has(e, "'preset' cannot be set here")) << e;
+  e = override_error({"max_particles=[1, 2"});
+  EXPECT_TRUE(has(e, "'max_particles' has a value that is not YAML")) << e;
+  // Each key is fine alone; together they fail the whole's validation.
+  e = override_error({"min_particles=500", "max_particles=100"});
+  EXPECT_TRUE(has(e, "--set") && has(e, "min_particles")) << e;
+  EXPECT_EQ(override_error({"max_particles=400"}), "");
 }
 
 TEST(LocalizerConfig, MissingFileIsAnError) {

@@ -37,16 +37,8 @@ from .spec import Spec, SpecError, load  # noqa: F401  (the public API)
 __all__ = ["Spec", "SpecError", "load", "run", "pending", "records", "report"]
 
 
-def _version():
-    try:
-        from .. import __version__
-        return __version__
-    except ImportError:  # the compiled module is absent: the package's files alone
-        return ""
-
-
 def _spec(spec):
-    return spec if isinstance(spec, Spec) else load(spec, version=_version())
+    return spec if isinstance(spec, Spec) else load(spec)
 
 
 def _record_path(out, run_id):

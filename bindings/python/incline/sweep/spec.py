@@ -211,10 +211,21 @@ def _short_hash(obj):
     return hashlib.sha1(_canonical(obj).encode()).hexdigest()[:16]
 
 
-def load(path, version=""):
+def _package_version():
+    try:
+        from .. import __version__
+        return __version__
+    except ImportError:  # the package's files without the compiled module
+        return ""
+
+
+def load(path, version=None):
     """Reads and checks the spec at ``path``; returns a Spec. ``version``
-    (the incline version) is part of every run's and map's identity."""
+    (default: the incline package's) is part of every run's and map's
+    identity, so a new release does not reuse an old one's results."""
     path = os.fspath(path)
+    if version is None:
+        version = _package_version()
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()

@@ -130,8 +130,8 @@ struct EvaluateOptions {
   /// DX, DY (m), DYAW (rad) of the initial estimate from the true start:
   /// 0.3 m diagonally and 0.1 rad, the paper's offset.
   std::array<double, 3> init_offset{0.3 * 0.7071067811865476, 0.3 * 0.7071067811865476, 0.1};
-  std::string config;             ///< localizer YAML; empty: `localizer_params_for` defaults
-  std::string preset{"default"};  ///< without `config`: the preset to start from
+  std::string config;                  ///< localizer YAML; empty: `localizer_params_for` defaults
+  std::string preset{"default"};       ///< without `config`: the preset to start from
   std::vector<std::string> overrides;  ///< `KEY=VALUE` keys set over the config (`--set`)
   std::uint64_t seed{1};
   double speed_mps{1.0};
@@ -178,8 +178,8 @@ struct LocalizeOptions {
   std::string config;             ///< localizer YAML; empty: defaults, starting at the truth if any
   std::string preset{"default"};  ///< without `config`: the preset to start from
   std::vector<std::string> overrides;  ///< `KEY=VALUE` keys set over the config (`--set`)
-  std::string backend;            ///< empty: the config's
-  std::string out;                ///< folder for the outputs and summary.json; empty: none
+  std::string backend;                 ///< empty: the config's
+  std::string out;                     ///< folder for the outputs and summary.json; empty: none
   double settle_s{5.0};
   bool global{false};  ///< global localization (`init: global`) whatever the config says
 };
