@@ -14,7 +14,8 @@
 # 0.01); SENSORS="2d,3d" limits the terrain set to those sensor sets (default
 # "2d 3d 2d,3d"); SEED=S (default 1); ROUTES="GLOB..." replaces the five
 # routes (e.g. bench/routes/confirm/*.csv, the same routes driven backwards,
-# never tuned on).
+# never tuned on). The same grid as a sweep (Dask, resumable):
+# bench/sweeps/paper.yaml, tabulated by bench/paper_table.py --sweep DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${INCLINE_BUILD_DIR:-build}

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Summarises bench/paper_experiment.sh's JSON files as Markdown tables.
+"""Summarises the paper experiment's runs as Markdown tables.
 
-Usage: python3 bench/paper_table.py OUT   (OUT as given to paper_experiment.sh)
+Usage: python3 bench/paper_table.py OUT           (OUT as given to paper_experiment.sh)
+       python3 bench/paper_table.py --sweep DIR   (DIR of python3 -m incline.sweep
+                                                   bench/sweeps/paper.yaml --out DIR)
 Standard library only.
 """
+import csv
 import glob
 import json
 import os
@@ -29,13 +32,49 @@ def load(out):
     return runs
 
 
+def _number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def load_sweep(out):
+    """The same from a sweep's results.csv: route (the CSV's name), sensors
+    ("2d,3d" as "2d+3d"), variant (the spec's label); nested JSON keys
+    (translation_2d.mean) become nested again."""
+    runs = {}
+    with open(os.path.join(out, "results.csv"), newline="", encoding="utf-8") as f:
+        for row in csv.DictReader(f):
+            if row["status"] != "ok":
+                print(f"paper_table: run {row['id']} failed: {row['status']}", file=sys.stderr)
+                continue
+            j = {}
+            for key, value in row.items():
+                if value == "":
+                    continue
+                node = j
+                *parents, leaf = key.split(".")
+                for p in parents:
+                    node = node.setdefault(p, {})
+                node[leaf] = _number(value)
+            route = os.path.splitext(os.path.basename(row["route"]))[0]
+            runs[(route, row["sensors"].replace(",", "+"), row["label"])] = j
+    return runs
+
+
 def mean(values):
     return sum(values) / len(values) if values else float("nan")
 
 
 def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else "out/paper"
-    runs = load(out)
+    args = sys.argv[1:]
+    if args[:1] == ["--sweep"]:
+        if len(args) != 2:
+            sys.exit("usage: paper_table.py --sweep DIR")
+        runs = load_sweep(args[1])
+    else:
+        runs = load(args[0] if args else "out/paper")
     routes = sorted({r for r, _, _ in runs})
     print("| route | sensors | backend | mean (3D) m | max m | 2D mean m | yaw mean rad | yaw max rad"
           " | ms/correction | real-time factor |")

@@ -202,6 +202,27 @@ def test_evaluate_from_a_preset(yard, tmp_path):
         incline.evaluate(**args, preset="paper", config=config)
 
 
+def test_evaluate_with_overrides_is_the_cli_with_set(yard, tmp_path):
+    args = dict(world=yard[0], route=yard[1], sensors="2d", seed=5, map_resolution=0.2)
+    got = incline.evaluate(**args, overrides={"max_particles": 120, "backend": "embree",
+                                              "correction_sources.laser.effective_readings": 40})
+    cli = cli_json(tmp_path, "evaluate", "--world", yard[0], "--route", yard[1], "--sensors",
+                   "2d", "--seed", 5, "--map-resolution", 0.2, "--quiet",
+                   "--set", "max_particles=120", "--set", "backend=\"embree\"",
+                   "--set", "correction_sources.laser.effective_readings=40")
+    assert got["set"] == cli["set"] == ["max_particles=120", 'backend="embree"',
+                                        "correction_sources.laser.effective_readings=40"]
+    assert got["backend"] == "embree"  # the key, over the default preset's terrain
+    assert got["translation_mean_m"] == cli["translation_mean_m"]
+    assert got["translation_mean_m"] != incline.evaluate(**args)["translation_mean_m"]
+    with pytest.raises(ValueError, match="--set: unknown key 'particles'"):
+        incline.evaluate(**args, overrides={"particles": 5})
+    with pytest.raises(ValueError, match="'max_particles' must be an integer"):
+        incline.evaluate(**args, overrides={"max_particles": "many"})
+    with pytest.raises(TypeError, match="overrides: expected a dict"):
+        incline.evaluate(**args, overrides=["max_particles=5"])
+
+
 def test_evaluate_errors(yard, tmp_path):
     with pytest.raises(ValueError, match="sensors: unknown sensor 'sonar'"):
         incline.evaluate(world=yard[0], route=yard[1], sensors="sonar")

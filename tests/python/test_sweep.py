@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from conftest import CLI
+from conftest import CLI, SHARED, SOURCE
 
 distributed = pytest.importorskip("distributed", reason="python3-distributed is not installed")
 pd = pytest.importorskip("pandas", reason="python3-pandas is not installed")
@@ -168,6 +168,19 @@ def test_the_summary_is_an_error_without_a_successful_run():
     ok = pd.DataFrame([{"id": "a", "status": "ok", "translation_mean_m": 0.1}])
     with pytest.raises(ValueError, match="report.metrics: translation_men_m is in no run"):
         sweep.results.summarise(ok, [], ["translation_men_m"])
+
+
+def test_the_shipped_specs_load(monkeypatch):
+    smoke = sweep.load(SOURCE / "bench" / "sweeps" / "smoke.yaml")
+    assert len(smoke.runs) >= 6 and len(smoke.maps) == 1
+    assert len(sweep.load(SOURCE / "bench" / "sweeps" / "overhead.yaml").runs) == 20
+    if not (SHARED / "worlds" / "simple_uneven_house.dae").exists():
+        pytest.skip(f"shared data absent: {SHARED} (the paper specs need its world)")
+    monkeypatch.setenv("INCLINE_SHARED_DATA", str(SHARED))
+    paper = sweep.load(SOURCE / "bench" / "sweeps" / "paper.yaml")
+    assert len(paper.runs) == 5 * 5  # five routes x (3 sensor sets, planar, octomap)
+    assert {r["label"] for r in paper.runs} == {"embree", "planar", "octomap"}
+    assert len(sweep.load(SOURCE / "bench" / "sweeps" / "throughput.yaml").runs) == 20
 
 
 # --- running ----------------------------------------------------------------

@@ -154,6 +154,7 @@ def run(spec, out, *, scheduler=None, workers=None, map_cache=None, quiet=False,
     walls = []  # the runs' own seconds (their child processes), this session's
     if todo:
         client, cluster = _client(scheduler, workers)
+        session["cluster_ready_s"] = time.monotonic() - t0
         try:
             info = client.scheduler_info()["workers"]
             session["workers"] = len(info)
@@ -168,10 +169,10 @@ def run(spec, out, *, scheduler=None, workers=None, map_cache=None, quiet=False,
                     _tasks.ensure_map, spec.maps[key], cache, cli, spec.run_settings["threads"],
                     key=f"map-{key}", pure=False)
             futures = {}
-            for r in todo:
+            for i, r in enumerate(todo):  # started in the spec's order (higher priority first)
                 f = client.submit(_run_after_map, map_futures[r["map"]], r, spec.maps[r["map"]],
                                   cache, spec.run_settings, cli, plots_root,
-                                  key=f"run-{r['id']}", pure=False)
+                                  key=f"run-{r['id']}", pure=False, priority=len(todo) - i)
                 futures[f] = r
             from distributed import as_completed
             for f in as_completed(list(futures)):
@@ -189,6 +190,7 @@ def run(spec, out, *, scheduler=None, workers=None, map_cache=None, quiet=False,
         except KeyboardInterrupt:
             interrupted = True
         finally:
+            session["last_result_s"] = time.monotonic() - t0
             client.close()
             if cluster is not None:
                 cluster.close()

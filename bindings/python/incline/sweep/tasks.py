@@ -142,7 +142,8 @@ def evaluate_run(run, map_job, cache_dir, settings, cli_hint=None, plots_root=No
     """Runs one evaluation; returns its record: id, status ("ok" or the
     error), the evaluate JSON as ``metrics`` (when ok), wall_s, worker."""
     record = {"id": run["id"], "label": run["label"], "params": run["params"],
-              "keys": run["keys"], "worker": f"{socket.gethostname()}:{os.getpid()}"}
+              "keys": run["keys"], "worker": f"{socket.gethostname()}:{os.getpid()}",
+              "started": time.time()}
     t0 = time.monotonic()
     try:
         cli = find_cli(cli_hint)
@@ -171,6 +172,7 @@ def evaluate_run(run, map_job, cache_dir, settings, cli_hint=None, plots_root=No
                 record["status"] = f"error: unreadable evaluate JSON: {e}"
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+    record["finished"] = time.time()
     return record
 
 
