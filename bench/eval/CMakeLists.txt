@@ -14,7 +14,7 @@ incline_add_module(eval
   src/render.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(incline_eval PUBLIC incline::core incline::raycast incline::mapping
-                      nlohmann_json::nlohmann_json PRIVATE yaml-cpp PkgConfig::cairo)
+                      nlohmann_json::nlohmann_json PRIVATE TBB::tbb yaml-cpp PkgConfig::cairo)
 if(INCLINE_WITH_EMBREE)
   target_compile_definitions(incline_eval PRIVATE INCLINE_HAVE_EMBREE)
 endif()

@@ -3,7 +3,11 @@
 # (ten 2D runs on the paper world) with one single-threaded worker and then
 # with two, on one prebuilt map, and checks that both give the same numbers;
 # then bench/sweeps/overhead.yaml (twenty 10 m runs) with one and two workers.
-# Writes OUT/scaling.json and prints it. Run it alone on the machine.
+# The machine's own ceiling comes last: the same throughput runs as bare
+# incline processes without Dask, one at a time and two at a time (two
+# processes side by side on this 2-core VM are not always 2x: they share
+# caches and memory). Writes OUT/scaling.json and prints it. Run it alone on
+# the machine.
 # Usage: bench/sweeps/scaling.sh [OUT]   (default out/sweep-scaling)
 # Environment: INCLINE_BUILD_DIR (default build), INCLINE_CLI, PYTHONPATH
 # (default: the build's python folder).
@@ -32,6 +36,28 @@ PY
   done
 done
 $py - "$out" <<'PY'
+# Bare processes: the sweep's commands, run by a thread pool of 1 and of 2.
+import concurrent.futures, json, os, subprocess, sys, tempfile, time
+from incline import sweep
+from incline.sweep import tasks
+out = sys.argv[1]
+spec = sweep.load("bench/sweeps/throughput.yaml")
+cli = tasks.find_cli()
+scratch = tempfile.mkdtemp()
+cmds = [tasks.evaluate_command(cli, r, tasks.ensure_map(spec.maps[r["map"]], f"{out}/maps"),
+                               spec.run_settings, f"{scratch}/{r['id']}.json") for r in spec.runs]
+bare = {}
+for n in (1, 2):
+    t0 = time.monotonic()
+    with concurrent.futures.ThreadPoolExecutor(n) as pool:
+        codes = list(pool.map(lambda c: subprocess.run(c, stderr=subprocess.DEVNULL).returncode,
+                              cmds))
+    bare[n] = time.monotonic() - t0
+    assert codes == [0] * len(cmds), codes
+    print(f"bare processes, {n} at a time: {bare[n]:.1f} s", file=sys.stderr)
+json.dump(bare, open(os.path.join(out, "bare.json"), "w"))
+PY
+$py - "$out" <<'PY'
 import json, os, sys
 import pandas as pd
 out = sys.argv[1]
@@ -52,6 +78,11 @@ for spec in ("throughput", "overhead"):
         "overhead_s_per_run_one": s[1].get("overhead_s_per_run"),
         "overhead_s_per_run_two": s[2].get("overhead_s_per_run"),
         "same_numbers": bool(same)}
+bare = json.load(open(os.path.join(out, "bare.json")))
+report["bare_processes"] = {"one_at_a_time_s": bare["1"], "two_at_a_time_s": bare["2"],
+                            "speedup": bare["1"] / bare["2"]}
+report["throughput"]["speedup_over_bare_speedup"] = (report["throughput"]["speedup"]
+                                                     / report["bare_processes"]["speedup"])
 with open(os.path.join(out, "scaling.json"), "w") as f:
     json.dump(report, f, indent=1)
 print(json.dumps(report, indent=1))

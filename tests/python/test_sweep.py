@@ -140,6 +140,10 @@ def test_a_route_glob_expands_sorted_and_paths_take_environment_variables(tmp_pa
     ("grid: {seed: [1, 2]}\nreport: {group_by: [sensor]}", "report.group_by[0]",
      "names no parameter"),
     ("grid: {seed: 1}\nreport: {metrics: []}", "report.metrics", "must be a list of metric"),
+    ("grid: {keys: {particles: [5]}}", "keys", "--set: unknown key 'particles'"),
+    ("grid: {keys: {max_particles: [100, many]}}", "keys", "'max_particles' must be an integer"),
+    ("grid: {sensors: 2d, keys: {correction_sources.lidar.max_readings: 5}}", "keys",
+     "'correction_sources.lidar' names no source (the sources: laser)"),
 ])
 def test_a_bad_spec_names_the_file_and_the_key(tmp_path, text, key, what):
     message = spec_error(tmp_path, text)
@@ -323,18 +327,19 @@ def test_an_interrupted_sweep_resumes_with_only_the_missing_runs(tmp_path):
 
 def test_a_failed_run_is_recorded_and_the_sweep_goes_on(tmp_path):
     need_cli()
+    # The second run's kidnap is long after its end: evaluate refuses it.
     spec_path = write_spec(tmp_path, "failing", seeds="1",
-                           extra="keys: {reseed_method: [low_variance, sideways]}",
-                           group_by="[reseed_method]")
+                           extra='kidnap: [null, "9000:1,0,0"]', group_by="[kidnap]")
     out = tmp_path / "out"
     table = sweep.run(spec_path, out, workers=1, quiet=True)
     assert len(table) == 2
-    by_method = dict(zip(table["reseed_method"], table["status"]))
-    assert by_method["low_variance"] == "ok"
-    assert "reseed_method" in by_method["sideways"] and "sideways" in by_method["sideways"]
-    assert by_method["sideways"].startswith("error: exit 1")
+    good, bad = table.iloc[0], table.iloc[1]
+    assert pd.isna(good["kidnap"]) and bad["kidnap"] == "9000:1,0,0"
+    assert good["status"] == "ok"
+    assert bad["status"].startswith("error: exit 1: incline: error: kidnap at 9000"), bad["status"]
+    assert pd.isna(bad["translation_mean_m"])
     summary = pd.read_csv(out / "summary.csv")
-    row = summary[summary["reseed_method"] == "sideways"].iloc[0]
+    row = summary[summary["kidnap"] == "9000:1,0,0"].iloc[0]
     assert row["runs"] == 0 and row["failed"] == 1
     assert pd.isna(row["translation_mean_m.mean"])  # no score from no data
     assert (out / "plots" / "distributions.png").stat().st_size > 0

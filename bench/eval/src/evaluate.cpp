@@ -14,6 +14,7 @@
 
 #include <octomap/OcTree.h>
 #include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include "incline/eval/auto_route.hpp"
 #include "incline/eval/plots.hpp"
@@ -511,27 +512,30 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   } else {
     r = localize_and_score(sim.run(), sim, map, params, backend, o.settle_s, callbacks.progress);
   }
-  json j{{"world", o.world},
-         {"route", o.route},
-         {"map", o.map},
-         {"sensors", o.sensors},
-         {"backend", backend},
-         {"seed", o.seed},
-         {"init_offset", o.init_offset},
-         {"config", o.config},
-         {"preset", o.preset},
-         {"set", o.overrides},
-         {"speed_mps", o.speed_mps},
-         {"imu_noise_rad", o.imu_noise_rad},
-         {"odometry_error", o.odometry_error},
-         {"settle_s", o.settle_s},
-         {"route_length_m", route.length_m},
-         {"replay", replay_json(r.replay)},
-         {"simulate_s", simulate_s},
-         {"map_s", map_s},
-         {"caster", caster_json(r)},
-         {"peak_rss_mb", peak_rss_mb()},
-         {"total_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  json j{
+      {"world", o.world},
+      {"route", o.route},
+      {"map", o.map},
+      {"sensors", o.sensors},
+      {"backend", backend},
+      {"seed", o.seed},
+      {"init_offset", o.init_offset},
+      {"config", o.config},
+      {"preset", o.preset},
+      {"set", o.overrides},
+      {"speed_mps", o.speed_mps},
+      {"imu_noise_rad", o.imu_noise_rad},
+      {"odometry_error", o.odometry_error},
+      {"settle_s", o.settle_s},
+      {"route_length_m", route.length_m},
+      {"replay", replay_json(r.replay)},
+      {"simulate_s", simulate_s},
+      {"map_s", map_s},
+      {"caster", caster_json(r)},
+      {"peak_rss_mb", peak_rss_mb()},
+      // The most threads the run could use (incline --threads, else the cores).
+      {"threads", tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)},
+      {"total_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
   const json m = metrics_json(r.metrics);
   for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
   if (parse_auto_route(o.route)) j["route_covered_m"] = route.covered_m;

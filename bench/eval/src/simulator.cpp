@@ -112,7 +112,7 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
   run_.world = "simulated";
   if (p.laser) {
     SensorSpec s;
-    s.name = "laser";
+    s.name = kSimulatedLaser;
     s.type = SourceParams::Type::kLaser;
     s.pattern = "hokuyo-ut";
     s.rate_hz = p.laser_rate_hz;
@@ -126,7 +126,7 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
   }
   if (p.lidar) {
     SensorSpec s;
-    s.name = "lidar";
+    s.name = kSimulatedLidar;
     s.type = SourceParams::Type::kPointCloud;
     s.pattern = p.lidar_pattern;
     s.rate_hz = p.lidar_rate_hz;

@@ -453,6 +453,26 @@ Do not change a Run from one thread while another writes or replays it.
       .def("add_kidnap", [](eval::EvaluateOptions& o, const std::string& text) {
         o.kidnaps.push_back(eval::parse_kidnap(text));
       });
+  m.def(
+      "_check_overrides",
+      [](const std::vector<std::string>& overrides, const std::string& sensors,
+         const std::string& preset, const std::string& config) {
+        // The localizer an evaluation of `sensors` starts from, without
+        // simulating: its sources are the simulated sensors'.
+        const eval::SimulationParams sp = eval::simulation_params(sensors, 1.0, 1);
+        eval::Run run;
+        auto add = [&run](const char* name, SourceParams::Type type) {
+          eval::SensorSpec s;
+          s.name = name;
+          s.type = type;
+          run.sensors.push_back(s);
+        };
+        if (sp.laser) add(eval::kSimulatedLaser, SourceParams::Type::kLaser);
+        if (sp.lidar) add(eval::kSimulatedLidar, SourceParams::Type::kPointCloud);
+        eval::localizer_params_for(run, config, std::nullopt, preset, overrides);
+      },
+      py::arg("overrides"), py::arg("sensors"), py::arg("preset"), py::arg("config"),
+      "Raises ValueError naming the key when `incline evaluate --sensors S --set ...` would.");
   m.def("_evaluate", &evaluate, py::arg("options"), py::arg("route"), py::arg("progress"));
   m.def("_localize", &localize, py::arg("map"), py::arg("run"), py::arg("config"),
         py::arg("backend"), py::arg("out"), py::arg("settle"), py::arg("progress"));

@@ -112,10 +112,31 @@ def _clock(seconds):
     return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
 
 
+# A sweep's tasks are long child processes the worker only waits for: the
+# stack profiler (every 10 ms), the event-loop tick check (20 ms) and the
+# monitors (100-500 ms) would take CPU from the runs on a machine they fill
+# (10 % per run on 2 cores, measured), and tell nothing here. External
+# workers take the same through DASK_DISTRIBUTED__... variables.
+QUIET_DASK = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.profile.interval": "10s",
+    "distributed.worker.profile.cycle": "100s",
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 def _client(scheduler, workers):
     """A Dask client: to ``scheduler`` when given, else a local cluster of
     ``workers`` single-threaded processes (default: one per core)."""
-    from distributed import Client, LocalCluster
+    try:
+        import dask
+        from distributed import Client, LocalCluster
+    except ImportError as e:
+        raise ImportError(f"incline.sweep runs on Dask: {e} (Debian: apt-get install "
+                          "python3-distributed)") from None
+    dask.config.set(QUIET_DASK)
     if scheduler:
         return Client(scheduler), None
     n = workers or os.cpu_count() or 1

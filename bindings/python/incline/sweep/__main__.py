@@ -51,7 +51,7 @@ def main(argv=None):
                     map_cache=args.map_cache, quiet=args.quiet)
     except KeyboardInterrupt:
         return 130
-    except (OSError, FileNotFoundError) as e:
+    except (OSError, ImportError) as e:
         print(f"incline.sweep: error: {e}", file=sys.stderr)
         return 2
     failed = int((table["status"] != "ok").sum()) if len(table) else 0

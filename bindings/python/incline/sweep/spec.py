@@ -203,6 +203,27 @@ def _expand_routes(c, values, key):
     return out
 
 
+def _check_keys(c, runs, config):
+    """The localizer keys of every run, checked now as ``incline evaluate
+    --set`` would check them (a wrong key fails here, not in every run)."""
+    try:
+        from .. import _incline
+    except ImportError:  # the package's files without the compiled module
+        return
+    seen = set()
+    for r in runs:
+        p = r["params"]
+        assignments = [f"{k}={json.dumps(v)}" for k, v in sorted(r["keys"].items())]
+        key = (tuple(assignments), p["sensors"], p["preset"])
+        if key in seen or not assignments:
+            continue
+        seen.add(key)
+        try:
+            _incline._check_overrides(assignments, p["sensors"], p["preset"], config or "")
+        except ValueError as e:
+            c.fail("keys", f"({', '.join(assignments)}; sensors {p['sensors']}): {e}")
+
+
 def _canonical(obj):
     return json.dumps(obj, sort_keys=True, separators=(",", ":"))
 
@@ -368,6 +389,7 @@ def load(path, version=None):
                         "config": config_digest, "settle": run["settle"], "version": version}
             runs.append({"id": _short_hash(identity), "label": label, "params": params,
                          "keys": keys, "map": map_key, "world_input": world["input"]})
+    _check_keys(c, runs, run["config"])
     ids = [r["id"] for r in runs]
     if len(set(ids)) != len(ids):
         c.fail("combinations", "name the same run twice (two identical combinations)")

@@ -29,6 +29,11 @@ struct Kidnap {
   double dyaw_rad{0.0};
 };
 
+/// The names of the simulated sensors in a run (and so of the sources that
+/// an evaluation's localizer gets for them).
+inline constexpr const char* kSimulatedLaser = "laser";
+inline constexpr const char* kSimulatedLidar = "lidar";
+
 /// What is simulated. Defaults from the evaluation issue.
 struct SimulationParams {
   double speed_mps{1.0};  ///< cruise speed over the ground
