@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <span>
+#include <string>
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -41,12 +42,25 @@ const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
   return scene;
 }
 
+/// Throws MapError naming `path` when a face of mesh `m` indexes past its
+/// vertices (Assimp passes a PLY's indexes through unchecked).
+void check_face(const fs::path& path, unsigned m, unsigned f, const aiFace& face,
+                unsigned vertices) {
+  for (unsigned k = 0; k < face.mNumIndices; ++k) {
+    if (face.mIndices[k] >= vertices) {
+      throw MapError(path, "mesh " + std::to_string(m) + " face " + std::to_string(f) +
+                               " indexes vertex " + std::to_string(face.mIndices[k]) +
+                               " of a mesh with " + std::to_string(vertices) + " vertices");
+    }
+  }
+}
+
 }  // namespace
 
-/// Everything `scene` holds: triangles, lines and points as degenerate
-/// triangles (a, b, b) and (a, a, a); or, when no mesh of it has a face,
-/// its vertices as a point cloud in `cloud`.
-void collect_geometry(const aiScene* scene, TriangleMesh& mesh,
+/// Everything `scene` (read from `path`) holds: triangles, lines and points
+/// as degenerate triangles (a, b, b) and (a, a, a); or, when no mesh of it
+/// has a face, its vertices as a point cloud in `cloud`.
+void collect_geometry(const fs::path& path, const aiScene* scene, TriangleMesh& mesh,
                       std::vector<Eigen::Vector3f>& cloud) {
   bool faces = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m)
@@ -63,6 +77,7 @@ void collect_geometry(const aiScene* scene, TriangleMesh& mesh,
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
       const aiFace& face = in->mFaces[f];
       if (face.mNumIndices == 0 || face.mNumIndices > 3) continue;
+      check_face(path, m, f, face, in->mNumVertices);
       const unsigned last = face.mNumIndices - 1;
       mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[std::min(1U, last)],
                                   base + face.mIndices[last]);
@@ -88,6 +103,7 @@ TriangleMesh load_mesh(const fs::path& path) {
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
+      check_face(path, m, f, face, mesh->mNumVertices);
       out.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1],
                                  base + face.mIndices[2]);
     }
@@ -126,7 +142,7 @@ OccupiedVoxels voxelise_file(const fs::path& path, double resolution_m) {
   std::vector<Eigen::Vector3f> cloud;
   {
     Assimp::Importer importer;
-    collect_geometry(import_scene(importer, path), mesh, cloud);
+    collect_geometry(path, import_scene(importer, path), mesh, cloud);
   }
   try {
     if (!cloud.empty()) return voxelise_points(cloud, resolution_m);

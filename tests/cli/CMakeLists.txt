@@ -203,6 +203,16 @@ incline_cli_error(evaluate_set_unknown_source "--set: key 'correction_sources.re
                   --set correction_sources.rear.max_readings=5)
 incline_cli_error(negative_threads "--threads: must be a whole number in \\[0, 4096\\], got '-3'"
                   --threads -3 evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv)
+# A PLY face indexing past its vertices (Assimp passes it through): named, no crash.
+file(WRITE ${out}/bad_face.ply "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
+file(WRITE ${out}/bad_face_route.csv "0,0\n0.5,0\n")
+incline_cli_error(map_build_ply_face_past_vertices
+                  "bad_face\\.ply: mesh 0 face 0 indexes vertex 7 of a mesh with 3 vertices"
+                  map build --input ${out}/bad_face.ply --seed 0,0 --out ${out}/bad_face/m.yaml)
+incline_cli_error(simulate_ply_face_past_vertices
+                  "bad_face\\.ply: mesh 0 face 0 indexes vertex 7 of a mesh with 3 vertices"
+                  simulate --world ${out}/bad_face.ply --route ${out}/bad_face_route.csv
+                  --sensors 2d --out ${out}/bad_face_run)
 incline_cli_error(map_build_mesh_without_seed "--seed: give X,Y \\(required but for builtin\\)"
                   map build --input ${out}/yard.obj --out ${out}/noseed.yaml)
 incline_cli_error(evaluate_bad_kidnap "kidnap '8:1,2': expected T:DX,DY,DYAW \\(4 numbers\\)"
