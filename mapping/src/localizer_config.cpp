@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -56,8 +57,11 @@ class Reader {
   void each(const YAML::Node& map, const std::string& prefix,
             const std::map<std::string, Setter>& setters) const {
     if (!map.IsMap()) fail(prefix.empty() ? "(root)" : prefix, "must be a map of key: value");
+    std::set<std::string> seen;
     for (const auto& kv : map) {
       const std::string key = kv.first.as<std::string>();
+      // yaml-cpp keeps both copies and `node[key]` finds the first: neither wins here.
+      if (!seen.insert(key).second) fail(prefix + key, "is given twice");
       const auto it = setters.find(key);
       if (it == setters.end()) {
         std::string known;

@@ -33,9 +33,12 @@ class YamlKeys {
     static const std::set<std::string> kKnown{
         "image", "resolution",      "origin",     "negate",     "occupied_thresh", "free_thresh",
         "mode",  "elevation_image", "min_height", "max_height", "octomap_file",    "binary"};
+    std::set<std::string> seen;
     for (const auto& kv : root_) {
       const auto key = kv.first.as<std::string>();
       if (kKnown.count(key) == 0) throw MapError(path, "unknown key '" + key + "'");
+      // YAML readers differ on which of two copies wins: neither does here.
+      if (!seen.insert(key).second) throw MapError(path, "key '" + key + "' is given twice");
     }
   }
 
@@ -244,6 +247,11 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
     s.has_elevation = true;
     s.min_height_m = keys.number("min_height");
     s.max_height_m = keys.number("max_height");
+    if (s.min_height_m > s.max_height_m) {
+      throw MapError(yaml_path, "'min_height' (" + std::to_string(s.min_height_m) +
+                                    ") is above 'max_height' (" + std::to_string(s.max_height_m) +
+                                    ")");
+    }
     const fs::path ele_path = keys.file("elevation_image");
     const GrayImage ele = read_pgm(ele_path);
     if (ele.width != image.width || ele.height != image.height) {

@@ -1,6 +1,7 @@
 // Point clouds through PCL, kept in this one file: PCL's headers (Boost, VTK)
 // are heavy.
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -33,6 +34,10 @@ void check_pcd_header(const std::filesystem::path& path) {
                                            "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
   std::set<std::string> seen;
   std::set<std::string> fields;
+  std::vector<std::uint64_t> sizes;
+  std::vector<std::uint64_t> counts;
+  std::uint64_t points = 0;
+  std::string data;
   std::string line;
   int lines = 0;
   while (std::getline(in, line) && ++lines < 64) {
@@ -51,11 +56,14 @@ void check_pcd_header(const std::filesystem::path& path) {
     if (key == "FIELDS") {
       for (std::string f; ls >> f;) fields.insert(f);
     }
+    if (key == "SIZE" || key == "COUNT") {
+      for (std::uint64_t v = 0; ls >> v;) (key == "SIZE" ? sizes : counts).push_back(v);
+    }
+    if (key == "POINTS" && !(ls >> points)) throw MapError(path, "PCD with a bad POINTS line");
     if (key == "DATA") {
-      std::string kind;
-      ls >> kind;
-      if (kind != "ascii" && kind != "binary" && kind != "binary_compressed") {
-        throw MapError(path, "PCD with an unknown DATA kind '" + kind + "'");
+      ls >> data;
+      if (data != "ascii" && data != "binary" && data != "binary_compressed") {
+        throw MapError(path, "PCD with an unknown DATA kind '" + data + "'");
       }
       break;
     }
@@ -65,6 +73,40 @@ void check_pcd_header(const std::filesystem::path& path) {
   }
   if (fields.count("x") == 0 || fields.count("y") == 0 || fields.count("z") == 0) {
     throw MapError(path, "PCD without x, y and z fields");
+  }
+  if (points == 0) throw MapError(path, "the PCD holds no points (POINTS 0)");
+  // What the body can hold, before PCL sizes its buffers by the header: a
+  // header that lies must not make the reader ask for gigabytes.
+  const std::streamoff body_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto body =
+      static_cast<std::uint64_t>(std::max<std::streamoff>(0, in.tellg() - body_start));
+  const auto claim = [&](const std::string& what) {
+    return MapError(path, "the header says " + std::to_string(points) + " points, but " + what);
+  };
+  if (data == "ascii" && points > body / 2) {  // a point is at least "0\n" per line
+    throw claim("the file's " + std::to_string(body) + " bytes of rows cannot hold them");
+  }
+  if (data == "binary_compressed") {
+    std::uint64_t stride = 0;
+    for (std::size_t i = 0; i < sizes.size(); ++i)
+      stride += sizes[i] * (i < counts.size() ? counts[i] : 1);
+    std::uint32_t packed[2] = {0, 0};  // compressed size, uncompressed size
+    in.seekg(body_start);
+    if (body < sizeof packed || !in.read(reinterpret_cast<char*>(packed), sizeof packed)) {
+      throw claim("the compressed body is missing");
+    }
+    if (packed[0] > body - sizeof packed) {
+      throw claim("the body says " + std::to_string(packed[0]) + " compressed bytes and the file " +
+                  "holds " + std::to_string(body - sizeof packed));
+    }
+    // LZF turns at most 3 bytes into 264: nothing decompresses to more than
+    // about 90 times its size.
+    constexpr std::uint64_t kLzfRatio = 100;
+    if (stride == 0 || points > (kLzfRatio * packed[0] + 1024) / stride ||
+        packed[1] > kLzfRatio * packed[0] + 1024) {
+      throw claim(std::to_string(packed[0]) + " compressed bytes cannot hold them");
+    }
   }
 }
 

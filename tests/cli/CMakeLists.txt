@@ -86,7 +86,7 @@ file(WRITE ${out}/nan.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCO
 file(WRITE ${out}/empty.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n")
 incline_cli_error(map_build_all_nan_cloud "nan\\.pcd: the point cloud has no finite points"
                   map build --input ${out}/nan.pcd --seed 0,0 --out ${out}/x.yaml)
-incline_cli_error(map_build_empty_cloud "empty\\.pcd: .*(no finite points|cannot read)"
+incline_cli_error(map_build_empty_cloud "empty\\.pcd: the PCD holds no points \\(POINTS 0\\)"
                   map build --input ${out}/empty.pcd --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_missing_input "missing\\.dae: file not found"
                   map build --input ${out}/missing.dae --seed 0,0 --out ${out}/x.yaml)

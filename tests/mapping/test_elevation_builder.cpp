@@ -1,6 +1,8 @@
 // The elevation flood fill on worlds built in code, with answers by hand.
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -309,6 +311,50 @@ TEST(PointClouds, PcdLoadsAndBadCloudsAreErrors) {
   std::ofstream(dir / "junk.pcd") << "hello";  // PCL's own reader crashes on this one
   EXPECT_THROW((void)voxelise_file(dir / "junk.pcd", 0.1), MapError);
   EXPECT_THROW((void)voxelise_file(dir / "absent.pcd", 0.1), MapError);
+  fs::remove_all(dir);
+}
+
+// Headers that lie about their size fail at once with a message, before
+// PCL sizes a buffer by them (they took 11.7 GB / 58 s and 7.1 GB / 23 s),
+// and an empty cloud never reaches PCL (undefined behaviour there).
+TEST(PointClouds, AHeaderThatLiesAboutItsSizeIsAnErrorBeforeAnyBuffer) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("incline_pcd_lie_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto header = [](std::uint64_t n, const char* data) {
+    return "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+           std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) +
+           "\nDATA " + data + "\n";
+  };
+  const auto message = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    try {
+      (void)voxelise_file(dir / name, 0.1);
+    } catch (const MapError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string e = message("empty.pcd", header(0, "ascii"));
+  EXPECT_NE(e.find("empty.pcd: the PCD holds no points"), std::string::npos) << e;
+  e = message("ascii.pcd", header(1000000000, "ascii") + "1 2 3\n");
+  EXPECT_NE(e.find("ascii.pcd: the header says 1000000000 points, but the file's 6 bytes"),
+            std::string::npos)
+      << e;
+  // binary_compressed: 10 bytes said to unpack to 300 M points.
+  std::string body(8, '\0');
+  const std::uint32_t sizes[2] = {10U, 300000000U * 12U};
+  std::memcpy(body.data(), sizes, sizeof sizes);
+  e = message("lzf.pcd", header(300000000, "binary_compressed") + body + std::string(10, 'x'));
+  EXPECT_NE(e.find("lzf.pcd: the header says 300000000 points, but 10 compressed bytes"),
+            std::string::npos)
+      << e;
+  e = message("cut_lzf.pcd", header(10, "binary_compressed") + body);  // says 10 bytes, has 0
+  EXPECT_NE(e.find("the body says 10 compressed bytes and the file holds 0"), std::string::npos)
+      << e;
+  // A truthful small cloud still loads.
+  std::ofstream(dir / "two.pcd") << header(2, "ascii") << "0.05 0.05 0.05\n1.05 0.05 0.05\n";
+  EXPECT_EQ(voxelise_file(dir / "two.pcd", 0.1).size(), 2U);
   fs::remove_all(dir);
 }
 

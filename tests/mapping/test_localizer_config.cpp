@@ -87,6 +87,10 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
     EXPECT_NE(e.find(needle), std::string::npos) << "wanted '" << needle << "' in: " << e;
   };
   expect_error(kSources + "max_particle: 100\n", "unknown key 'max_particle'");
+  expect_error(kSources + "max_particles: 100\nmax_particles: 200\n",
+               "key 'max_particles' is given twice");
+  expect_error("correction_sources:\n  l: {type: laser, max_readings: 5, max_readings: 6}\n",
+               "key 'correction_sources.l.max_readings' is given twice");
   expect_error(kSources + "max_particles: many\n", "'max_particles' must be an integer");
   expect_error(kSources + "init_error_x: [1, 2]\n", "'init_error_x' must be a number");
   expect_error(kSources + "init_error_x: .nan\n", "'init_error_x' must be finite");

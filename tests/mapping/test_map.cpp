@@ -230,6 +230,11 @@ TEST_F(MapFiles, RoundTripKeepsLayersWithinOneStep) {
 TEST_F(MapFiles, BadYamlKeys) {
   pgm("occ.pgm", std::vector<std::uint16_t>(8, 254));
   expect_error(write("unknown.yaml", yaml("colour: red\n")), "unknown key 'colour'");
+  expect_error(write("twice.yaml", yaml("resolution: 0.25\n")), "key 'resolution' is given twice");
+  pgm("flat_ele.pgm", std::vector<std::uint16_t>(8, 128));
+  expect_error(write("upside.yaml",
+                     yaml("elevation_image: flat_ele.pgm\nmin_height: 4.0\nmax_height: -1.0\n")),
+               "'min_height' (4.000000) is above 'max_height' (-1.000000)");
   expect_error(write("missing.yaml",
                      "image: occ.pgm\norigin: [0, 0, 0]\nnegate: 0\n"
                      "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
