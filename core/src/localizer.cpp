@@ -245,6 +245,14 @@ void Localizer::settle(Pose3& pose) const {
 InputResult Localizer::add_odometry(const Odometry& odometry) {
   if (!std::isfinite(odometry.stamp_s)) return rejected("odometry stamp is not finite");
   if (!odometry.odom_to_base.all_finite()) return rejected("odometry pose is not finite");
+  // Farther than any robot drives: its steps would lose every digit of the
+  // particles' poses (1e300 turned them all into NaN).
+  constexpr double kMaxOdometry_m = 1e7;
+  if (odometry.odom_to_base.translation().cwiseAbs().maxCoeff() > kMaxOdometry_m) {
+    return rejected("odometry position " + std::to_string(odometry.odom_to_base.x()) + ", " +
+                    std::to_string(odometry.odom_to_base.y()) + ", " +
+                    std::to_string(odometry.odom_to_base.z()) + " m is beyond 1e7 m");
+  }
   if (!odometry_.empty() && !(odometry.stamp_s > odometry_.back().stamp_s)) {
     return rejected("odometry out of order: stamp " + format_s(odometry.stamp_s) +
                     " is not after the previous " + format_s(odometry_.back().stamp_s));
@@ -291,6 +299,14 @@ InputResult Localizer::add_inclination(const Inclination& inclination) {
   if (!std::isfinite(inclination.stamp_s)) return rejected("inclination stamp is not finite");
   if (!std::isfinite(inclination.roll_rad) || !std::isfinite(inclination.pitch_rad)) {
     return rejected("inclination roll/pitch is not finite");
+  }
+  // A ground robot on its wheels: |roll|, |pitch| <= 90 degrees (100 was
+  // accepted and averaged in; degrees passed as radians look like this).
+  constexpr double kHalfPi = 1.5707963267948966;
+  if (std::abs(inclination.roll_rad) > kHalfPi || std::abs(inclination.pitch_rad) > kHalfPi) {
+    return rejected("inclination roll " + std::to_string(inclination.roll_rad) + " / pitch " +
+                    std::to_string(inclination.pitch_rad) +
+                    " rad is beyond +-pi/2 (radians expected, not degrees)");
   }
   if (inclination_ && !(inclination.stamp_s > inclination_->stamp_s)) {
     return rejected("inclination out of order: stamp " + format_s(inclination.stamp_s) +

@@ -513,6 +513,15 @@ TEST(Localizer, RejectsBadAndLateInputsWithAReason) {
   as_cloud.points = {{1, 0, 0}};
   EXPECT_THROW(loc.add_cloud(as_cloud, kLaserMount), std::invalid_argument);
   EXPECT_FALSE(loc.add_inclination({3.0, std::nan(""), 0.0}).accepted);
+  r = loc.add_inclination({3.0, 100.0, 0.0});  // degrees, or nonsense
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("beyond +-pi/2"), std::string::npos) << r.reason;
+  EXPECT_TRUE(loc.add_inclination({3.0, 0.1, -0.2}).accepted);
+  r = loc.add_odometry({3.5, Pose3(Eigen::Vector3d(1e300, 0, 0), Eigen::Quaterniond::Identity())});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("beyond 1e7 m"), std::string::npos) << r.reason;
+  EXPECT_TRUE(loc.add_odometry({3.6, Pose3()}).accepted);
+  EXPECT_TRUE(loc.estimate().pose.all_finite());
   // Weights stay a distribution through it all.
   double total = 0;
   for (double w : loc.particles().weights) total += w;
