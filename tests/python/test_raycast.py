@@ -115,6 +115,12 @@ def test_inputs_are_read_in_place_or_refused(room):
         caster.cast(origins, directions, np.ones(100, np.float64))
     with pytest.raises(ValueError, match="max_range"):
         caster.cast(origins, directions, np.ones(7, np.float32))
+    # Not pybind11's generic "Unable to cast": the argument and what it got.
+    with pytest.raises(ValueError, match=r"max_range: expected a number or a float32 array, got str"):
+        caster.cast(origins, directions, "30")
+    with pytest.raises(ValueError, match=r"max_range: .* got NoneType"):
+        caster.cast(origins, directions, None)
+    assert caster.cast(origins, directions, 30)[0].shape == (100,)  # an int is a number
     with pytest.raises(ValueError, match="origin"):
         caster.cast_ray([0, 0], [1, 0, 0])
 

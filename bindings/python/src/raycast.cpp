@@ -69,7 +69,14 @@ RayColumns columns(const py::handle& origins, const py::handle& directions,
     keep[2] = a;
     rays.max_ranges_m = {static_cast<const float*>(a.data()), static_cast<std::size_t>(a.shape(0))};
   } else {
-    scalar_range = static_cast<float>(max_range.cast<double>());
+    // A number only: a string or None would get pybind11's "Unable to cast".
+    if (py::isinstance<py::str>(max_range) || py::isinstance<py::bytes>(max_range) ||
+        max_range.is_none() || !PyNumber_Check(max_range.ptr())) {
+      bad_argument("max_range", "expected a number or a float32 array, got " +
+                                    std::string(py::str(py::type::of(max_range).attr("__name__"))));
+    }
+    scalar_range = static_cast<float>(
+        static_cast<double>(py::float_(py::reinterpret_borrow<py::object>(max_range))));
     rays.max_ranges_m = {&scalar_range, 1};
   }
   return rays;
