@@ -59,6 +59,18 @@ GrayImage read_pgm(const fs::path& path) {
   if (maxv <= 0 || maxv > 65535) throw MapError(path, "PGM maximum value outside 1..65535");
   GrayImage img{static_cast<int>(w), static_cast<int>(h), static_cast<int>(maxv), {}};
   const std::size_t n = static_cast<std::size_t>(w * h);
+  // The header's size against what the file can hold, before the pixels are
+  // allocated (a 21-byte header once asked for 4 GB): binary pixels are 1 or
+  // 2 bytes after one whitespace byte, ascii ones at least a digit and a
+  // separator.
+  const std::size_t bpp = maxv > 255 ? 2 : 1;
+  const std::size_t body = bytes.size() > pos ? bytes.size() - pos : 0;
+  const std::size_t room = ascii ? (body + 1) / 2 : (body > 0 ? (body - 1) / bpp : 0);
+  if (n > room) {
+    throw MapError(path, "truncated PGM: the header says " + std::to_string(w) + " x " +
+                             std::to_string(h) + " pixels, the file holds at most " +
+                             std::to_string(room));
+  }
   img.pixels.resize(n);
   if (ascii) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -71,7 +83,6 @@ GrayImage read_pgm(const fs::path& path) {
     return img;
   }
   ++pos;  // exactly one whitespace byte ends a binary header
-  const std::size_t bpp = maxv > 255 ? 2 : 1;
   if (bytes.size() < pos + n * bpp)
     throw MapError(path, "truncated PGM: fewer pixels than its size");
   for (std::size_t i = 0; i < n; ++i) {

@@ -276,6 +276,19 @@ TEST_F(MapFiles, BadImages) {
                      "image: cut.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                      "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
                "cut.pgm: truncated PGM");
+  // A header asking for 1.6 G pixels in 21 bytes: refused before any allocation.
+  write("huge.pgm", "P2\n40000 40000\n255\n0\n");
+  expect_error(write("huge.yaml",
+                     "image: huge.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "huge.pgm: truncated PGM: the header says 40000 x 40000 pixels, the file holds "
+               "at most 2");
+  write("huge5.pgm", "P5\n40000 40000\n255\n\xfe\xfe");
+  expect_error(write("huge5.yaml",
+                     "image: huge5.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "huge5.pgm: truncated PGM: the header says 40000 x 40000 pixels, the file "
+               "holds at most 2");
   expect_error(write("gone.yaml",
                      "image: gone.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                      "occupied_thresh: 0.65\nfree_thresh: 0.25\n"),
