@@ -23,15 +23,29 @@ VoxelGrid::VoxelGrid(const octomap::OcTree& tree) {
   VoxelKey hi{std::numeric_limits<int>::min(), std::numeric_limits<int>::min(),
               std::numeric_limits<int>::min()};
   bool any = false;
+  double voxels = 0.0;  // finest-level voxels the leaves expand to
+  int largest = 1;
   detail::for_each_occupied_leaf(tree, frame_, [&](const VoxelKey& leaf_lo, int size) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], leaf_lo[a]);
       hi[a] = std::max(hi[a], leaf_lo[a] + size - 1);
     }
+    voxels += static_cast<double>(size) * size * size;
+    largest = std::max(largest, size);
     ++occupied_leaves_;
     any = true;
   });
   if (!any) return;
+  // A valid tree of a few coarse leaves can stand for 10^9 and more voxels
+  // (a 71-byte file took 49 s and 1.1 GB here): refused, with what it asked.
+  constexpr double kMaxVoxels = static_cast<double>(std::size_t{1} << 29U);
+  if (voxels > kMaxVoxels) {
+    throw std::runtime_error(
+        "the octree's " + std::to_string(occupied_leaves_) + " occupied leaves expand to " +
+        std::to_string(static_cast<unsigned long long>(voxels)) +
+        " voxels at its resolution (the largest leaf " + std::to_string(largest) + "^3), over " +
+        "the voxel grid's limit of 2^29: a tree pruned to coarse leaves over a large space");
+  }
   min_ = lo;
   max_ = hi;
   std::size_t bricks_total = 1;

@@ -71,3 +71,26 @@ TEST(VoxelGrid, KeySpaceRoundsLikeOctomap) {
 
 }  // namespace
 }  // namespace incline::raycast
+
+// A valid tree whose one occupied leaf sits at depth 6 stands for 1024^3
+// voxels: refused at once with the count, not expanded for a minute.
+TEST(VoxelGrid, RefusesCoarseLeavesThatExpandPastItsLimit) {
+  octomap::OcTree tree(0.1);
+  tree.updateNode(octomap::point3d(0.05F, 0.05F, 0.05F), false);  // creates the root
+  octomap::OcTreeNode* node = tree.getRoot();
+  ASSERT_NE(node, nullptr);
+  // A path that the free voxel's does not take: its key (2^15 on each
+  // axis) goes through the root's child 7; this one through child 0.
+  ASSERT_FALSE(tree.nodeChildExists(node, 0));
+  for (int depth = 1; depth <= 6; ++depth) node = tree.createNodeChild(node, depth == 1 ? 0 : 7);
+  node->setLogOdds(2.0F);
+  tree.updateInnerOccupancy();
+  try {
+    const incline::raycast::VoxelGrid grid(tree);
+    FAIL() << "expected an error, got " << grid.occupied_count() << " voxels";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("expand to 1073741824 voxels"), std::string::npos) << what;
+    EXPECT_NE(what.find("1024^3"), std::string::npos) << what;
+  }
+}
