@@ -25,6 +25,7 @@ paths, and ``DIR`` (for the map cache) on a shared file system, or a map
 cache of its own (``--map-cache``), where it then builds the map once.
 """
 
+import json
 import logging
 import os
 import sys
@@ -46,7 +47,6 @@ def _record_path(out, run_id):
 
 
 def _read_record(out, run_id):
-    import json
     try:
         with open(_record_path(out, run_id), encoding="utf-8") as f:
             return json.load(f)
@@ -157,7 +157,6 @@ def run(spec, out, *, scheduler=None, workers=None, map_cache=None, quiet=False,
     ``out``. Returns the results table (pandas DataFrame, every run of the
     spec that has a record). KeyboardInterrupt stops the sweep (what
     finished is kept) and is raised again."""
-    import json
     spec = _spec(spec)
     out = os.fspath(out)
     os.makedirs(os.path.join(out, "runs"), exist_ok=True)

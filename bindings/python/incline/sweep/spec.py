@@ -295,8 +295,9 @@ def load(path, version=None):
         axes[pname] = _grid_values(c, pname, node, f"grid.{pname}")
     key_axes = {}
     if "keys" in grid:
-        c.keys_of(grid["keys"], "grid.keys", tuple(grid["keys"] or {}))
-        for k, node in (grid["keys"] or {}).items():
+        if not isinstance(grid["keys"], dict):
+            c.fail("grid.keys", "must be a map of localizer key: values")
+        for k, node in grid["keys"].items():
             values = _values(node)
             if not values:
                 c.fail(f"grid.keys.{k}", "must list at least one value")
