@@ -185,6 +185,8 @@ def test_the_shipped_specs_load(monkeypatch):
     assert len(paper.runs) == 5 * 5  # five routes x (3 sensor sets, planar, octomap)
     assert {r["label"] for r in paper.runs} == {"embree", "planar", "octomap"}
     assert len(sweep.load(SOURCE / "bench" / "sweeps" / "throughput.yaml").runs) == 20
+    recovery = sweep.load(SOURCE / "bench" / "sweeps" / "recovery.yaml")
+    assert len(recovery.runs) == 5 * 2 * 2 * 2 and len(recovery.maps) == 2
 
 
 # --- running ----------------------------------------------------------------
