@@ -54,6 +54,12 @@ find_package(assimp REQUIRED)
 # The evaluation's pictures are drawn with Cairo (fonts: fonts-dejavu-core).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(cairo REQUIRED IMPORTED_TARGET cairo)
+# ROS 2 bags (incline::eval): SQLite3 storage, MCAP's zstd and lz4 chunks and
+# its CRC-32 (zlib).
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
+pkg_check_modules(zstd REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(lz4 REQUIRED IMPORTED_TARGET liblz4)
 # Debian 12's PCL pulls in VTK, whose targets need MPI::MPI_C: find MPI first
 # (see debian12_build_notes.md in the shared reference folder).
 find_package(MPI REQUIRED COMPONENTS C)

@@ -19,3 +19,8 @@ target_link_libraries(correction_bench PRIVATE incline::raycast incline::mapping
 target_compile_definitions(correction_bench PRIVATE
   INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}"
   $<$<BOOL:${INCLINE_WITH_EMBREE}>:INCLINE_HAVE_EMBREE>)
+
+add_executable(bag_bench bag_bench.cpp)
+target_link_libraries(bag_bench PRIVATE incline::eval benchmark::benchmark
+                      $<BUILD_INTERFACE:incline_warnings>)
+target_compile_definitions(bag_bench PRIVATE INCLINE_SHARED_DATA_DIR="${INCLINE_SHARED_DATA_DIR}")

@@ -7,7 +7,8 @@ if(INCLINE_BUILD_CLI)
     cli/map_commands.cpp
     cli/bench_commands.cpp
     cli/eval_commands.cpp
-    cli/world_commands.cpp)
+    cli/world_commands.cpp
+    cli/bag_commands.cpp)
   target_link_libraries(incline PRIVATE
     incline::raycast incline::mapping incline::eval CLI11::CLI11 TBB::tbb incline_warnings)
   target_compile_definitions(incline PRIVATE INCLINE_VERSION="${PROJECT_VERSION}")

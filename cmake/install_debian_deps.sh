@@ -15,6 +15,7 @@ packages=(
   libpcl-dev           # mapping: PCD point clouds (about 3 minutes to install)
   libcli11-dev         # bindings: the incline CLI
   nlohmann-json3-dev   # bindings: JSON reports
+  libsqlite3-dev libzstd-dev liblz4-dev zlib1g-dev   # eval: ROS 2 bags (SQLite3, MCAP chunks)
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   python3-dev pybind11-dev python3-numpy       # bindings: the Python module
   python3-pytest                               # its tests

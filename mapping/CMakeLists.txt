@@ -12,6 +12,7 @@ incline_add_module(mapping
   src/pcd_source.cpp
   src/ground_surface.cpp
   src/map_casters.cpp
+  src/scan_map.cpp
   src/localizer_config.cpp
   src/map_localizer.cpp)
 target_link_libraries(incline_mapping PUBLIC incline::core incline::raycast incline::octomap

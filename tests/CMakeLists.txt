@@ -36,6 +36,9 @@ incline_add_test(test_mapping LINK incline::mapping incline::octomap TBB::tbb SO
   mapping/test_voxelise.cpp)
 incline_add_test(test_localizer LINK incline::mapping incline::octomap SOURCES
   mapping/test_localizer.cpp)
+# ROS 2 bags: the test writes MCAP chunks with the compressors themselves.
+incline_add_test(test_bag LINK incline::eval PkgConfig::zstd PkgConfig::lz4 ZLIB::ZLIB SOURCES
+  eval/test_rosbag.cpp)
 incline_add_test(test_eval_maps LINK incline::eval incline::octomap SOURCES
   eval/test_workload.cpp eval/test_shared_map_agreement.cpp eval/test_render.cpp)
 if(INCLINE_WITH_EMBREE)  # the simulator casts with Embree

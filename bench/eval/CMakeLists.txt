@@ -11,10 +11,16 @@ incline_add_module(eval
   src/workload.cpp
   src/figure.cpp
   src/plots.cpp
-  src/render.cpp)
+  src/render.cpp
+  src/cdr.cpp
+  src/rosbag.cpp
+  src/rosbag_sqlite.cpp
+  src/rosbag_mcap.cpp
+  src/bag_run.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(incline_eval PUBLIC incline::core incline::raycast incline::mapping
-                      nlohmann_json::nlohmann_json PRIVATE TBB::tbb yaml-cpp PkgConfig::cairo)
+                      nlohmann_json::nlohmann_json PRIVATE TBB::tbb yaml-cpp PkgConfig::cairo
+                      SQLite::SQLite3 ZLIB::ZLIB PkgConfig::zstd PkgConfig::lz4)
 if(INCLINE_WITH_EMBREE)
   target_compile_definitions(incline_eval PRIVATE INCLINE_HAVE_EMBREE)
 endif()

@@ -108,6 +108,11 @@ int run_localize(const EvalOptions& o) {
   eval::LocalizeOptions l;
   l.map = o.map;
   l.run = o.run;
+  l.bag = o.bag;
+  l.bag_options.base_frame = o.base_frame;
+  l.bag_options.odom_frame = o.odom_frame;
+  l.bag_options.odom_topic = o.odom_topic;
+  l.bag_options.imu_topic = o.imu_topic;
   l.config = o.config;
   l.preset = o.preset;
   l.overrides = o.overrides;
@@ -115,10 +120,26 @@ int run_localize(const EvalOptions& o) {
   l.out = o.out;
   l.settle_s = o.settle_s;
   l.global = o.global;
-  std::cerr << "loading the run and the map " << o.map << " ...\n";
+  std::cerr << "loading the " << (o.bag.empty() ? "run" : "bag") << " and the map " << o.map
+            << " ...\n";
   Progress bar("localizing", o.quiet);
   const json j = eval::localize(l, std::ref(bar));
   write_json(o.json_out, j);
+  if (j.contains("bag")) {
+    const json& b = j["bag"];
+    for (const json& s : b["sources"]) {
+      std::printf("source %s: %s\n", s["sensor"].get<std::string>().c_str(),
+                  s["topic"].get<std::string>().c_str());
+    }
+    for (const json& s : b["skipped"]) {
+      std::printf("skipped %s: %s\n", s["topic"].get<std::string>().c_str(),
+                  s["why"].get<std::string>().c_str());
+    }
+    std::printf(
+        "odometry from %s (%s -> %s)%s\n", b["odometry"].get<std::string>().c_str(),
+        b["odom_frame"].get<std::string>().c_str(), b["base_frame"].get<std::string>().c_str(),
+        b["imu"].is_null() ? "" : (", inclination from " + b["imu"].get<std::string>()).c_str());
+  }
   const json& r = j["replay"];
   std::printf(
       "%zu corrections over %.1f s of data in %.1f s (real-time factor %.1f), %.2f ms per "
@@ -268,7 +289,29 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
 
   CLI::App* loc = app.add_subcommand("localize", "replay a run through the localizer");
   loc->add_option("--map", o.map, "map YAML")->required();
-  loc->add_option("--run", o.run, "run folder")->required();
+  CLI::Option* run_opt = loc->add_option("--run", o.run, "run folder");
+  CLI::Option* bag_opt =
+      loc->add_option("--bag", o.bag,
+                      "a ROS 2 bag (its folder, or a .db3 / .mcap file) instead of --run: "
+                      "LaserScan and PointCloud2 topics on the robot, odometry from "
+                      "nav_msgs/Odometry or TF, roll and pitch from an Imu; the config's "
+                      "correction_sources.NAME.topic picks topics");
+  run_opt->excludes(bag_opt);
+  loc->add_option("--base-frame", o.base_frame,
+                  "--bag: the robot's base frame (default: the config's base_frame, else the "
+                  "odometry's child frame)")
+      ->needs(bag_opt);
+  loc->add_option("--odom-frame", o.odom_frame,
+                  "--bag: the odometry frame (default: the config's odom_frame, else the "
+                  "odometry's frame_id)")
+      ->needs(bag_opt);
+  loc->add_option("--odom-topic", o.odom_topic,
+                  "--bag: a nav_msgs/Odometry topic, or tf (default: the bag's one Odometry "
+                  "topic, else TF)")
+      ->needs(bag_opt);
+  loc->add_option("--imu-topic", o.imu_topic,
+                  "--bag: a sensor_msgs/Imu topic, or none (default: the bag's one Imu topic)")
+      ->needs(bag_opt);
   loc->add_option("--config", o.config, "localizer YAML (default: built-in defaults)");
   add_preset_option(loc, o);
   loc->add_option("--backend", o.run_backend, "embree, octomap or terrain (default: the config's)")
@@ -279,7 +322,12 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   loc->add_flag("--global", o.global,
                 "global localization: ignore the config's init_pose and search the map for "
                 "the first scans (init: global)");
-  loc->callback([&] { exit_code = run_localize(o); });
+  loc->callback([&, run_opt, bag_opt] {
+    if (run_opt->count() + bag_opt->count() == 0) {
+      throw CLI::RequiredError("--run or --bag");
+    }
+    exit_code = run_localize(o);
+  });
 
   CLI::App* ev = app.add_subcommand("evaluate", "simulate, localize and score");
   add_eval_options(ev, o);

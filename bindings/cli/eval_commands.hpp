@@ -21,6 +21,8 @@ struct EvalOptions {
   std::vector<std::string> overrides;  // --set KEY=VALUE
   std::string run;                     ///< localize: run folder
   std::string run_backend;             ///< localize: backend; empty = the config's
+  std::string bag;                     ///< localize: a ROS 2 bag instead of --run
+  std::string base_frame, odom_frame, odom_topic, imu_topic;  ///< localize --bag: TF and topics
   std::uint64_t seed{1};
   double speed_mps{1.0};
   double imu_noise_rad{0.01};        ///< simulated IMU roll/pitch std (SimulationParams)

@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
+#include "bag_commands.hpp"
 #include "bench_commands.hpp"
 #include "checks.hpp"
 #include "eval_commands.hpp"
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
   incline::cli::add_bench_commands(app, bench, exit_code);
   incline::cli::EvalOptions eval;
   incline::cli::add_eval_commands(app, eval, exit_code);
+  incline::cli::BagOptions bag;
+  incline::cli::add_bag_commands(app, bag, exit_code);
   incline::cli::WorldOptions world;
   incline::cli::add_world_commands(app, world, exit_code);
   try {

@@ -73,6 +73,7 @@ Readings select_readings(const Scan2D& scan, const SourceParams& source, float& 
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const float r = scan.ranges_m[i];
     if (std::isnan(r) || r < scan.range_min_m || r <= 0.0F) continue;
+    if (!source.use_no_return && r > max_range_m) continue;
     if (!sub.keep()) continue;
     const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
     out.directions.emplace_back(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)),
@@ -92,6 +93,7 @@ Readings select_readings(const PointCloud& cloud, const SourceParams& source, fl
     if (p.hasNaN()) continue;
     const float r = p.norm();
     if (!(r > 0.0F) || r < min_range) continue;
+    if (!source.use_no_return && r > max_range_m) continue;
     if (!sub.keep()) continue;
     if (std::isinf(r)) continue;  // an infinite point has no direction
     out.directions.push_back(p / r);

@@ -11,6 +11,7 @@
 
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/pgm.hpp"
+#include "incline/raycast/octree_boxes.hpp"
 
 namespace incline::mapping {
 namespace {
@@ -31,8 +32,9 @@ class YamlKeys {
     }
     if (!root_.IsMap()) throw MapError(path, "not a map YAML (expected key: value pairs)");
     static const std::set<std::string> kKnown{
-        "image", "resolution",      "origin",     "negate",     "occupied_thresh", "free_thresh",
-        "mode",  "elevation_image", "min_height", "max_height", "octomap_file",    "binary"};
+        "image",        "resolution", "origin",          "negate",     "occupied_thresh",
+        "free_thresh",  "mode",       "elevation_image", "min_height", "max_height",
+        "octomap_file", "binary",     "wall_height"};
     std::set<std::string> seen;
     for (const auto& kv : root_) {
       const auto key = kv.first.as<std::string>();
@@ -282,8 +284,44 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
       }
       map.octree = load_octree(octo);
     }
+    if (keys.has("wall_height")) {
+      throw MapError(yaml_path, "'wall_height' is for maps without an octomap_file");
+    }
+  } else if (keys.has("elevation_image")) {
+    if (keys.has("wall_height")) {
+      throw MapError(yaml_path, "'wall_height' is for Nav2 maps (no elevation_image)");
+    }
+  } else {
+    // A Nav2 map: occupancy alone. The floor is at z 0 and each occupied
+    // cell a wall from it up to wall_height.
+    s.wall_height_m = keys.has("wall_height") ? keys.number("wall_height") : options.wall_height_m;
+    if (!(s.wall_height_m >= 0.0 && s.wall_height_m <= 1000.0)) {
+      throw MapError(yaml_path, "key 'wall_height' must be in [0, 1000] m");
+    }
+    if (options.octomap && s.wall_height_m > 0.0)
+      map.octree = extruded_walls(grid, s.wall_height_m);
   }
   return map;
+}
+
+std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, double height_m) {
+  const GridGeometry& g = grid.geometry;
+  auto tree = std::make_shared<octomap::OcTree>(g.resolution_m);
+  // One box per occupied cell (its centre's voxel column): a rotated grid's
+  // cells do not line up with the axis-aligned voxels.
+  const double half = 0.5 * g.resolution_m;
+  for (int r = 0; r < g.height; ++r) {
+    for (int c = 0; c < g.width; ++c) {
+      if (grid.occupancy[grid.index(c, r)] < 50) continue;
+      const Eigen::Vector2d p = g.cell_centre(c, r);
+      const octomap::OcTreeKey key = tree->coordToKey(p.x(), p.y(), 0.0);
+      const octomap::point3d centre = tree->keyToCoord(key);
+      raycast::add_box(*tree, Eigen::Vector3d(centre.x() - half, centre.y() - half, 0.0),
+                       Eigen::Vector3d(centre.x() + half, centre.y() + half, height_m));
+    }
+  }
+  raycast::finish_tree(*tree);
+  return tree;
 }
 
 void save_map(const Map& map, const fs::path& yaml_path) {
@@ -323,7 +361,26 @@ void save_map(const Map& map, const fs::path& yaml_path) {
       ele.pixels[px] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * ele_max));
     }
   }
+  // A Nav2 map (walls made from its occupancy) saves as one: the walls are
+  // made again when it loads.
+  const bool nav2 = map.source.wall_height_m > 0.0 && !map.source.has_elevation;
   write_pgm(dir / image_name, occ);
+  if (nav2) {
+    std::ofstream out(yaml_path);
+    if (!out) throw MapError(yaml_path, "cannot open for writing");
+    out.precision(9);
+    out << "image: " << image_name << "\n"
+        << "mode: trinary\n"
+        << "resolution: " << g.resolution_m << "\n"
+        << "origin: [" << g.origin_x_m << ", " << g.origin_y_m << ", " << g.origin_yaw_rad << "]\n"
+        << "negate: 0\n"
+        << "occupied_thresh: 0.65\n"
+        << "free_thresh: 0.196\n"
+        << "#  incline: occupied cells are walls from z 0 to this height (m)\n"
+        << "wall_height: " << map.source.wall_height_m << "\n";
+    if (!out) throw MapError(yaml_path, "write failed");
+    return;
+  }
   write_pgm(dir / ele_name, ele);
   if (map.octree) {
     const fs::path octo = dir / octo_name;

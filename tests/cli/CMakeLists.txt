@@ -313,3 +313,58 @@ file(WRITE ${out}/other_sensor.yaml "correction_sources:\n  rear_laser: {type: l
 incline_cli_error(evaluate_config_names_no_run_sensor "names none of the run's sensors \\(laser\\)"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
                   --config ${out}/other_sensor.yaml)
+
+# ROS 2 bags: the shared real bags (skipped when absent), and bad bags.
+get_filename_component(shared_bags "${PROJECT_SOURCE_DIR}/../shared/data/bags" ABSOLUTE)
+set(neato ${shared_bags}/danpark13_neato_obstacle_avoider)
+if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
+  add_test(NAME cli.bag_info_neato COMMAND ${cli} bag info ${neato} --json ${out}/bag_info.json)
+  add_test(NAME cli.bag_info_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/bag_info.json
+            storage=sqlite3 topics.0.name topics.0.type topics.0.count duration_s frames.0.parent
+            messages=1545)
+  set_tests_properties(cli.bag_info_json_keys PROPERTIES DEPENDS cli.bag_info_neato)
+  add_test(NAME cli.bag_info_mcap
+    COMMAND ${cli} bag info ${shared_bags}/abitobot_imu_jointstates_mcap)
+  set_tests_properties(cli.bag_info_mcap PROPERTIES
+    PASS_REGULAR_EXPRESSION "/imu/data +sensor_msgs/msg/Imu +4712")
+  # The Neato end to end: a flat map from its own scans at its odometry's
+  # poses, then localized on it. The recovery is off: on this bag (about 20
+  # returns per scan, quality around the low threshold) its searches jump
+  # (issue 20), and this test is about reading the bag.
+  add_test(NAME cli.bag_map_neato
+    COMMAND ${cli} bag map ${neato} --out ${out}/neato_map.yaml --config
+            ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml)
+  add_test(NAME cli.bag_convert_neato
+    COMMAND ${cli} bag convert ${neato} --out ${out}/neato_run --config
+            ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml)
+  add_test(NAME cli.localize_bag_neato
+    COMMAND ${cli} localize --bag ${neato} --map ${out}/neato_map.yaml --config
+            ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml --set recovery=false --out ${out}/neato_loc
+            --quiet --json ${out}/neato_loc.json)
+  set_tests_properties(cli.localize_bag_neato PROPERTIES DEPENDS cli.bag_map_neato)
+  # numpy: Debian's interpreter, the one the Python module is built for.
+  add_test(NAME cli.localize_bag_neato_follows_odometry
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_bag_trajectory.py
+            ${out}/neato_loc/trajectory.tum ${out}/neato_run/odometry.csv 100 0.5 0.5)
+  set_tests_properties(cli.localize_bag_neato_follows_odometry PROPERTIES
+    DEPENDS "cli.localize_bag_neato;cli.bag_convert_neato")
+  add_test(NAME cli.localize_bag_json_keys
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/neato_loc.json
+            bag.base_frame=base_footprint bag.odometry=/odom bag.sources.0.topic=/scan
+            bag.time_origin_ns replay.corrections)
+  set_tests_properties(cli.localize_bag_json_keys PROPERTIES DEPENDS cli.localize_bag_neato)
+  incline_cli_error(bag_unknown_topic "source 'front' reads topic /front_scan, which is not in the bag"
+                    bag convert ${neato} --out ${out}/never --config ${out}/front.yaml)
+  file(WRITE ${out}/front.yaml "correction_sources:\n  front: {type: laser, topic: /front_scan}\n")
+  incline_cli_error(bag_wrong_type "odometry topic /scan is sensor_msgs/msg/LaserScan"
+                    bag convert ${neato} --out ${out}/never --odom-topic /scan)
+endif()
+file(MAKE_DIRECTORY ${out}/empty_bag)
+incline_cli_error(bag_no_metadata "empty_bag: no metadata.yaml in the bag folder"
+                  bag info ${out}/empty_bag)
+incline_cli_error(bag_missing "missing_bag: no such bag folder or file" bag info ${out}/missing_bag)
+file(WRITE ${out}/not_a_bag.mcap "hello")
+incline_cli_error(bag_wrong_magic "not_a_bag\\.mcap: neither an MCAP nor a SQLite3 file"
+                  bag info ${out}/not_a_bag.mcap)
+incline_cli_error(localize_run_and_bag "excludes" localize --run ${out}/r --bag ${out}/b --map m.yaml)

@@ -146,6 +146,30 @@ TEST(SelectReadings, CloudDirectionsAndSkips) {
   EXPECT_EQ(r.ranges_m[1], kInf);
 }
 
+// use_no_return false: readings with no return (+inf, beyond the cast
+// range) are skipped, not scored as "nothing there" (a driver's dropped
+// readings, as the Neato's).
+TEST(SelectReadings, NoReturnReadingsSkippedWhenAsked) {
+  Scan2D scan;
+  scan.angle_increment_rad = 0.1;
+  scan.range_max_m = 30.0F;
+  scan.ranges_m = {2.0F, kInf, 12.0F, 3.0F};
+  PointCloud cloud;
+  cloud.points = {{3, 4, 0}, {0, 0, 20}};
+  SourceParams source;
+  source.max_perception_distance = 10.0;
+  float max_range = 0;
+  EXPECT_EQ(select_readings(scan, source, max_range).ranges_m.size(), 4U);
+  source.use_no_return = false;
+  const Readings r = select_readings(scan, source, max_range);
+  ASSERT_EQ(r.ranges_m.size(), 2U);
+  EXPECT_EQ(r.ranges_m[0], 2.0F);
+  EXPECT_EQ(r.ranges_m[1], 3.0F);
+  EXPECT_NEAR(r.directions[1].x(), std::cos(0.3), 1e-6);  // the fourth beam's direction
+  source.type = SourceParams::Type::kPointCloud;
+  EXPECT_EQ(select_readings(cloud, source, max_range).ranges_m.size(), 1U);
+}
+
 // max_readings thins a scan evenly after point_step: exactly the cap, the
 // first reading kept, the kept ones spread over the whole scan in order.
 TEST(SelectReadings, MaxReadingsThinsEvenly) {

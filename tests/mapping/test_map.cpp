@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include "incline/mapping/map.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/pgm.hpp"
+#include "incline/mapping/scan_map.hpp"
 #include "test_maps.hpp"
 
 namespace incline::mapping {
@@ -296,6 +298,88 @@ TEST_F(MapFiles, BadImages) {
   write("bad.ot", "# Octomap OcTree file\nid OcTree\nsize 3\nres 0.1\ndata\n\x01");
   expect_error(write("octo.yaml", yaml("octomap_file: bad.ot\nbinary: false\n")),
                "bad.ot: truncated");
+}
+
+}  // namespace
+}  // namespace incline::mapping
+
+namespace incline::mapping {
+namespace {
+
+/// Occupied voxels of `tree` whose centre is within `r` of (x, y, z).
+std::size_t occupied_near(const octomap::OcTree& tree, double x, double y, double z, double r) {
+  std::size_t n = 0;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    if (std::abs(c.x() - x) <= r + 0.5 * it.getSize() &&
+        std::abs(c.y() - y) <= r + 0.5 * it.getSize() &&
+        std::abs(c.z() - z) <= r + 0.5 * it.getSize()) {
+      ++n;
+    }
+  }
+  return n;
+}
+
+TEST_F(MapFiles, ANav2MapLoadsAsFlatGroundWithItsOccupiedCellsAsWalls) {
+  // Top row: free, occupied, free, free; bottom row all free.
+  pgm("occ.pgm", {254, 0, 254, 254, 254, 254, 254, 254});
+  const Map m = load_map(write("nav2.yaml", yaml()));
+  ASSERT_NE(m.octree, nullptr);
+  EXPECT_DOUBLE_EQ(m.octree->getResolution(), 0.5);
+  EXPECT_DOUBLE_EQ(m.source.wall_height_m, 2.0);
+  // The occupied cell (col 1, row 1) is centred at (100.75, 50.75): a wall
+  // from 0 to 2 m; its free neighbours have none.
+  EXPECT_GT(occupied_near(*m.octree, 100.75, 50.75, 1.75, 0.01), 0U);
+  EXPECT_GT(occupied_near(*m.octree, 100.75, 50.75, 0.25, 0.01), 0U);
+  EXPECT_EQ(occupied_near(*m.octree, 100.75, 50.75, 2.25, 0.01), 0U);
+  EXPECT_EQ(occupied_near(*m.octree, 100.25, 50.75, 1.0, 0.01), 0U);
+  EXPECT_EQ(m.grid.ground_at(100.25, 50.25).z_m, 0.0F);
+  // The YAML's wall_height wins; 0 makes none.
+  const Map tall = load_map(write("tall.yaml", yaml("wall_height: 3.0\n")));
+  EXPECT_GT(occupied_near(*tall.octree, 100.75, 50.75, 2.75, 0.01), 0U);
+  EXPECT_EQ(load_map(write("none.yaml", yaml("wall_height: 0\n"))).octree, nullptr);
+  expect_error(write("bad.yaml", yaml("wall_height: -1\n")), "'wall_height' must be in [0, 1000]");
+  // A map with its own elevation or OctoMap takes no walls.
+  pgm("ele.pgm", std::vector<std::uint16_t>(8, 128));
+  expect_error(write("ele.yaml", yaml("elevation_image: ele.pgm\nmin_height: 0\nmax_height: 1\n"
+                                      "wall_height: 2\n")),
+               "'wall_height' is for Nav2 maps");
+  // Saved, it is a Nav2 map again.
+  save_map(m, dir_ / "saved.yaml");
+  EXPECT_FALSE(fs::exists(dir_ / "saved_ele.pgm"));
+  const Map back = load_map(dir_ / "saved.yaml");
+  ASSERT_NE(back.octree, nullptr);
+  EXPECT_EQ(back.grid.occupancy, m.grid.occupancy);
+}
+
+TEST(ScanMap, BeamsInASquareRoomMakeItsWallsAndFreeInside) {
+  // A robot at the centre of a 4 m square room, a beam per degree.
+  std::vector<PlanarBeam> beams;
+  for (int k = 0; k < 360; ++k) {
+    const double a = k * M_PI / 180.0;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double t = 2.04 / std::max(std::abs(d.x()), std::abs(d.y()));  // walls at |x|, |y| = 2.04
+    beams.push_back({Eigen::Vector2d::Zero(), t * d, true});
+  }
+  ScanMapParams p;
+  p.resolution_m = 0.1;
+  const Map m = scan_map(beams, p);
+  int col = 0;
+  int row = 0;
+  ASSERT_TRUE(m.grid.geometry.cell_of(2.04, 0.05, col, row));
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(col, row)], kOccupied);
+  ASSERT_TRUE(m.grid.geometry.cell_of(1.0, 0.05, col, row));
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(col, row)], kFree);
+  ASSERT_TRUE(m.grid.geometry.cell_of(2.6, 0.05, col, row));
+  EXPECT_EQ(m.grid.occupancy[m.grid.index(col, row)], kUnknown);  // behind the wall
+  ASSERT_NE(m.octree, nullptr);
+  EXPECT_GT(occupied_near(*m.octree, 2.04, 0.05, 1.0, 0.05), 0U);
+  EXPECT_THROW((void)scan_map({}, p), std::invalid_argument);
+  p.max_cells = 100;
+  EXPECT_THROW((void)scan_map(beams, p), std::invalid_argument);
+  beams[3].end.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)scan_map(beams, ScanMapParams{}), std::invalid_argument);
 }
 
 }  // namespace

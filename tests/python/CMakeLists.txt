@@ -17,7 +17,7 @@ set(env
   INCLINE_VERSION=${PROJECT_VERSION}
   INCLINE_SHARED_DATA_DIR=${INCLINE_SHARED_DATA_DIR}
   INCLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR})
-foreach(suite module maps raycast localizer runs readme sweep)
+foreach(suite module maps raycast localizer runs readme sweep bag)
   add_test(NAME python.${suite}
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py

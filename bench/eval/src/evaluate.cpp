@@ -15,6 +15,7 @@
 #include <octomap/OcTree.h>
 #include <sys/resource.h>
 #include <tbb/global_control.h>
+#include <yaml-cpp/yaml.h>
 
 #include "incline/eval/auto_route.hpp"
 #include "incline/eval/plots.hpp"
@@ -581,10 +582,52 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   return j;
 }
 
+namespace {
+
+/// True when the YAML file `path` has the top-level key `key`.
+bool names_key(const std::string& path, const std::string& key) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    return root.IsMap() && static_cast<bool>(root[key]);
+  } catch (const YAML::Exception&) {
+    return false;  // the config's own reader says what is wrong with it
+  }
+}
+
+}  // namespace
+
 json localize(const LocalizeOptions& o, const std::function<void(double)>& progress,
               Outcome* kept) {
-  if (o.run.empty()) throw std::invalid_argument("run: name the run folder");
+  if (o.run.empty() == o.bag.empty()) {
+    throw std::invalid_argument("run: name a run folder or a bag (one of them)");
+  }
   if (o.map.empty() || o.map == "auto") throw std::invalid_argument("map: name a map YAML");
+  if (!o.bag.empty()) {
+    const ros::Bag bag = ros::Bag::open(o.bag);
+    ros::BagRunOptions bo = o.bag_options;
+    if (!o.config.empty()) {
+      // The config names the frames and, per source, the topic it reads.
+      const LocalizerParams p = mapping::load_localizer_params(o.config);
+      if (bo.base_frame.empty()) bo.base_frame = p.base_frame;
+      if (bo.odom_frame.empty()) bo.odom_frame = p.odom_frame;
+      if (bo.sources.empty()) {
+        for (const SourceParams& s : p.sources) {
+          bo.sources.emplace_back(s.name, s.topic.empty() ? "/" + s.name : s.topic);
+        }
+      }
+    }
+    const ros::BagRun br = ros::bag_to_run(bag, bo);
+    const mapping::Map map = mapping::load_map(o.map);
+    LocalizeOptions lo = o;
+    // A bag has no truth to start at: where its odometry starts, unless
+    // the config says where (init_pose) or to search (init: global).
+    lo.init_at_odometry = o.config.empty() || !names_key(o.config, "init_pose");
+    json j = localize(map, br.run, *br.scans, lo, progress, kept);
+    j["run"] = o.bag;
+    j["bag"] = ros::bag_run_json(br);
+    if (!o.out.empty()) write_json(fs::path(o.out) / "summary.json", j);
+    return j;
+  }
   const Run run = read_run(o.run);
   const DiskScans scans(run, o.run);
   const mapping::Map map = mapping::load_map(o.map);
@@ -597,6 +640,8 @@ json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
   LocalizerParams params = localizer_params_for(run, o.config, std::nullopt, o.preset, o.overrides);
   if (o.config.empty() && !run.ground_truth.empty()) {
     params.init_pose = run.ground_truth.front().pose;  // no config: start at the truth
+  } else if (o.init_at_odometry && !run.odometry.empty()) {
+    params.init_pose = run.odometry.front().odom_to_base;
   }
   if (o.global) params.init = LocalizerParams::Init::kGlobal;
   const std::string backend = o.backend.empty() ? params.backend : o.backend;

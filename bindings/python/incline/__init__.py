@@ -22,6 +22,8 @@ import os as _os
 
 from . import _incline
 from ._incline import (  # noqa: F401  (the public API)
+    Bag,
+    BagError,
     InputResult,
     Map,
     MapError,
@@ -37,7 +39,7 @@ from ._incline import (  # noqa: F401  (the public API)
 __version__ = _incline.__version__
 
 __all__ = [
-    "InputResult", "Localizer", "Map", "MapError", "RayCaster", "RayStatus", "Run", "RunError",
+    "Bag", "BagError", "InputResult", "Localizer", "Map", "MapError", "RayCaster", "RayStatus", "Run", "RunError",
     "backends", "evaluate", "localize", "read_tum", "simulate", "write_tum", "__version__",
 ]
 

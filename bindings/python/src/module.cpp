@@ -2,6 +2,7 @@
 // package's __init__.py adds the Pythonic layer: config dicts, RayStatus.
 
 #include "convert.hpp"
+#include "incline/eval/rosbag.hpp"
 #include "incline/eval/run.hpp"
 #include "incline/mapping/localizer_config.hpp"
 #include "incline/mapping/octree_io.hpp"
@@ -17,6 +18,7 @@ PYBIND11_MODULE(_incline, m) {
   // A bad localizer config: a MapError too, as it was before it had a type of its own.
   py::register_exception<incline::mapping::ConfigError>(m, "ConfigError", map_error.ptr());
   py::register_exception<incline::eval::RunError>(m, "RunError", PyExc_ValueError);
+  py::register_exception<incline::eval::ros::BagError>(m, "BagError", PyExc_ValueError);
   bind_maps(m);
   bind_raycast(m);
   bind_localizer(m);

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "convert.hpp"
+#include "incline/eval/bag_run.hpp"
 #include "incline/eval/evaluate.hpp"
 #include "incline/eval/outdoor_world.hpp"
 #include "incline/eval/run.hpp"
@@ -422,6 +423,91 @@ Do not change a Run from one thread while another writes or replays it.
         return "<incline.Run " + std::to_string(h.run.sensors.size()) + " sensors, " +
                std::to_string(h.run.scans.size()) + " scans, " +
                std::to_string(h.run.duration_s()) + " s>";
+      });
+
+  py::class_<eval::ros::Bag, std::shared_ptr<eval::ros::Bag>>(m, "Bag", R"doc(
+A ROS 2 bag (rosbag2: SQLite3 .db3 or MCAP .mcap), read without ROS: a bag
+folder with its metadata.yaml, or one storage file. Bad bags raise
+BagError (a ValueError) naming the file.
+
+    bag = incline.Bag("recording/")
+    bag.topics            # [{'name': '/scan', 'type': 'sensor_msgs/msg/LaserScan', 'count': 153, ...}]
+    bag.info()            # what `incline bag info --json` writes (one pass: counts, duration, TF frames)
+    run = bag.to_run()    # an incline.Run: scans, clouds, odometry and IMU chosen as `incline bag convert` does
+    incline.localize(map, run, config)
+)doc")
+      .def(py::init([](const py::object& path) {
+             const std::string p = path_string(path);
+             py::gil_scoped_release release;
+             return std::make_shared<eval::ros::Bag>(eval::ros::Bag::open(p));
+           }),
+           py::arg("path"))
+      .def_property_readonly("path", [](const eval::ros::Bag& b) { return b.path().string(); })
+      .def_property_readonly("storage", &eval::ros::Bag::storage_identifier)
+      .def_property_readonly("files",
+                             [](const eval::ros::Bag& b) {
+                               std::vector<std::string> f;
+                               for (const auto& p : b.files()) f.push_back(p.string());
+                               return f;
+                             })
+      .def_property_readonly("topics",
+                             [](const eval::ros::Bag& b) {
+                               py::list out;
+                               for (const eval::ros::TopicInfo& t : b.topics()) {
+                                 py::dict d;
+                                 d["name"] = t.name;
+                                 d["type"] = t.type;
+                                 d["count"] = t.count;
+                                 d["metadata_count"] = t.metadata_count
+                                                           ? py::object(py::int_(*t.metadata_count))
+                                                           : py::object(py::none());
+                                 out.append(d);
+                               }
+                               return out;
+                             })
+      .def("info",
+           [](const eval::ros::Bag& b) {
+             nlohmann::json j;
+             {
+               py::gil_scoped_release release;
+               j = eval::ros::summary_json(b, eval::ros::summarize(b));
+             }
+             return to_python(j);
+           })
+      .def(
+          "to_run",
+          [](const eval::ros::Bag& b, const std::string& base_frame, const std::string& odom_frame,
+             const std::string& odom_topic, const std::string& imu_topic,
+             const std::map<std::string, std::string>& sources) {
+            eval::ros::BagRunOptions o;
+            o.base_frame = base_frame;
+            o.odom_frame = odom_frame;
+            o.odom_topic = odom_topic;
+            o.imu_topic = imu_topic;
+            for (const auto& [name, topic] : sources) o.sources.emplace_back(name, topic);
+            auto h = std::make_shared<RunHandle>();
+            {
+              py::gil_scoped_release release;
+              eval::ros::BagRun br = eval::ros::bag_to_run(b, o);
+              h->run = std::move(br.run);
+              for (std::size_t i = 0; i < h->run.scans.size(); ++i) {
+                if (h->run.sensors[h->run.scans[i].sensor].type == SourceParams::Type::kLaser) {
+                  h->lasers[i] = br.scans->laser(i);
+                } else {
+                  h->clouds[i] = br.scans->cloud(i);
+                }
+              }
+            }
+            return h;
+          },
+          py::arg("base_frame") = "", py::arg("odom_frame") = "", py::arg("odom_topic") = "",
+          py::arg("imu_topic") = "", py::arg("sources") = std::map<std::string, std::string>{},
+          "The bag as an incline.Run (scans in memory); `sources` maps a sensor name to its "
+          "topic (default: every LaserScan and PointCloud2 on the robot). Times start at the "
+          "first odometry stamp.")
+      .def("__repr__", [](const eval::ros::Bag& b) {
+        return "<incline.Bag " + b.path().string() + " (" + b.storage_identifier() + ", " +
+               std::to_string(b.topics().size()) + " topics)>";
       });
 
   m.def("simulate", &simulate, py::arg("world") = "builtin", py::arg("route") = "builtin",

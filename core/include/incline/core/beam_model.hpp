@@ -22,6 +22,9 @@ namespace incline {
 struct SourceParams {
   enum class Type { kLaser, kPointCloud };
   std::string name;  ///< as named in the inputs
+  /// A ROS 2 bag's topic this source reads (`incline localize --bag`; empty:
+  /// a LaserScan or PointCloud2 topic named after the source, /NAME)
+  std::string topic;
   Type type{Type::kLaser};
   /// m, range std of the Gaussian (not widened for the map's voxels: measured); upstream
   double distance_perception_error{0.05};
@@ -40,6 +43,11 @@ struct SourceParams {
   /// One correction counts as at most this many independent readings, its
   /// log-likelihood scaled by min(1, this / readings used) (0 = no scaling); measured
   double effective_readings{100.0};
+  /// Score readings with no return (+inf, or beyond the cast range) as
+  /// "nothing within range"; false: skip them, for drivers that report a
+  /// dropped reading as +inf (the Neato's; Nav2 AMCL's likelihood field
+  /// skips them too); choice
+  bool use_no_return{true};
 };
 
 /// Settings of the per-reading likelihood shared by all sources. A reading of

@@ -56,8 +56,13 @@ struct LocalizerParams {
   /// rad, step of the tilt search (README, "The localizer"; needs inclination; 0 = off); measured
   double tilt_search_step_rad{0.005};
   std::string backend{"terrain"};  ///< ray caster by name, for whoever builds it; measured
-  int threads{0};                  ///< caster threads, 0 = all cores
-  std::uint64_t seed{1};           ///< of every random stream
+  /// Frames of a ROS 2 bag's TF tree (`incline localize --bag`): the robot's
+  /// base (empty: the odometry's child frame) and odometry frame (empty: the
+  /// odometry's frame_id); ROS convention
+  std::string base_frame;
+  std::string odom_frame;
+  int threads{0};         ///< caster threads, 0 = all cores
+  std::uint64_t seed{1};  ///< of every random stream
   /// Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
   /// The source named `name`, or nullptr.

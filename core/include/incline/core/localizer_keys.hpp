@@ -55,6 +55,8 @@ template <class Params, class Visitor>
 void visit_localizer_keys(Params& p, Visitor& v) {
   v.seed("seed", p.seed);
   v.text("backend", p.backend);
+  v.text("base_frame", p.base_frame);
+  v.text("odom_frame", p.odom_frame);
   v.integer("threads", p.threads, 0, 4096);
   v.count("max_particles", p.reseed.max_particles, 1, 1000000);
   v.count("min_particles", p.reseed.min_particles, 1, 1000000);
@@ -122,6 +124,7 @@ void visit_source_keys(Source& s, Visitor& v) {
       "type", s.type,
       std::vector<std::pair<std::string, SourceParams::Type>>{
           {"laser", SourceParams::Type::kLaser}, {"pointcloud", SourceParams::Type::kPointCloud}});
+  v.text("topic", s.topic);
   v.number("distance_perception_error", s.distance_perception_error, kPositive);
   v.number("max_perception_distance", s.max_perception_distance,
            Rule{0.0, kInf, true, true, "must be > 0 and finite"});
@@ -131,6 +134,7 @@ void visit_source_keys(Source& s, Visitor& v) {
   v.integer("max_readings", s.max_readings, 0, 100000000);
   v.number("effective_readings", s.effective_readings,
            Rule{0.0, kInf, false, true, "must be >= 0"});
+  v.flag("use_no_return", s.use_no_return);
 }
 
 }  // namespace incline::keys

@@ -99,6 +99,9 @@ struct MapSource {
   double min_height_m{0.0};
   double max_height_m{0.0};
   bool binary_octomap{false};
+  /// A Nav2 map (no elevation_image, no octomap_file): the height of the
+  /// walls its occupied cells became (0: none were made).
+  double wall_height_m{0.0};
 };
 
 /// A map: the 2.5D layers and, when the YAML names one, the OctoMap.
@@ -113,6 +116,10 @@ struct MapLoadOptions {
   /// Load the `octomap_file` too (off: the 2.5D layers only, e.g. for maps
   /// whose OctoMap is absent, as the paper's simple_uneven_house).
   bool octomap{true};
+  /// A Nav2 map (occupancy alone: no `elevation_image`, no `octomap_file`)
+  /// loads as flat ground at z 0 with each occupied cell a wall from 0 to
+  /// this height (the YAML's `wall_height` key wins; 0: no walls, no OctoMap).
+  double wall_height_m{2.0};
 };
 
 /// Loads a map YAML exactly as extended_map_server does: the occupancy image
@@ -124,10 +131,17 @@ struct MapLoadOptions {
 /// disagree.
 Map load_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options = {});
 
+/// The walls of a Nav2 map: an OcTree at the grid's resolution whose voxels
+/// from z 0 up to `height_m` are occupied over every occupied cell (the
+/// voxel column holding the cell's centre).
+std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, double height_m);
+
 /// Writes `map` as `<yaml_path>` plus `<stem>.pgm`, `<stem>_ele.pgm` and
 /// `<stem>_octo.ot` (`.bt` when `source.binary_octomap`), in the same format:
 /// trinary occupancy (free 254, occupied 0, unknown 205) and the elevation
 /// over its finite range, 8-bit while that steps at most 1 cm, else 16-bit.
+/// A Nav2 map (`source.wall_height_m` > 0, no elevation) saves as a Nav2
+/// map: `<stem>.pgm` and the YAML with its `wall_height`.
 /// Throws MapError when a file cannot be written.
 void save_map(const Map& map, const std::filesystem::path& yaml_path);
 

@@ -20,6 +20,7 @@
 
 #include "incline/core/localizer.hpp"
 #include "incline/core/mesh.hpp"
+#include "incline/eval/bag_run.hpp"
 #include "incline/eval/replay.hpp"
 #include "incline/eval/run.hpp"
 #include "incline/eval/simulator.hpp"
@@ -173,8 +174,16 @@ nlohmann::json evaluate(const EvaluateOptions& options, const EvaluateCallbacks&
 
 /// What `incline localize` is asked.
 struct LocalizeOptions {
-  std::string map;                ///< map YAML
-  std::string run;                ///< run folder
+  std::string map;  ///< map YAML
+  std::string run;  ///< run folder (or `bag`)
+  /// A ROS 2 bag (folder or .db3/.mcap file) instead of a run folder: its
+  /// topics chosen by `bag_options`, completed from the config's
+  /// `base_frame`, `odom_frame` and the sources' `topic`s
+  std::string bag;
+  ros::BagRunOptions bag_options;
+  /// Start at the run's first odometry pose (set for a bag whose config
+  /// names no init_pose)
+  bool init_at_odometry{false};
   std::string config;             ///< localizer YAML; empty: defaults, starting at the truth if any
   std::string preset{"default"};  ///< without `config`: the preset to start from
   std::vector<std::string> overrides;  ///< `KEY=VALUE` keys set over the config (`--set`)
@@ -184,9 +193,11 @@ struct LocalizeOptions {
   bool global{false};  ///< global localization (`init: global`) whatever the config says
 };
 
-/// Replays a run folder through the localizer as `incline localize`.
-/// Returns the summary JSON ("run", "map", "backend", "replay", and
-/// "metrics" when the run has ground truth).
+/// Replays a run folder or a bag through the localizer as `incline
+/// localize`. Returns the summary JSON ("run", "map", "backend", "replay",
+/// "metrics" when the run has ground truth, "bag" (bag_run_json) for a bag).
+/// Without a config, a run with ground truth starts at the truth and a bag
+/// at its first odometry pose (the map in the odometry frame).
 nlohmann::json localize(const LocalizeOptions& options,
                         const std::function<void(double)>& progress = {}, Outcome* kept = nullptr);
 /// The same on a map and a run already in memory; `options.map` and
