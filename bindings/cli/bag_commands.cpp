@@ -56,14 +56,7 @@ eval::ros::BagRunOptions run_options(const BagOptions& o) {
   b.odom_frame = o.odom_frame;
   b.odom_topic = o.odom_topic;
   b.imu_topic = o.imu_topic;
-  if (!o.config.empty()) {
-    const LocalizerParams p = mapping::load_localizer_params(o.config);
-    if (b.base_frame.empty()) b.base_frame = p.base_frame;
-    if (b.odom_frame.empty()) b.odom_frame = p.odom_frame;
-    for (const SourceParams& s : p.sources) {
-      b.sources.emplace_back(s.name, s.topic.empty() ? "/" + s.name : s.topic);
-    }
-  }
+  if (!o.config.empty()) b = eval::ros::with_config(b, mapping::load_localizer_params(o.config));
   return b;
 }
 

@@ -365,24 +365,8 @@ void save_map(const Map& map, const fs::path& yaml_path) {
   // made again when it loads.
   const bool nav2 = map.source.wall_height_m > 0.0 && !map.source.has_elevation;
   write_pgm(dir / image_name, occ);
-  if (nav2) {
-    std::ofstream out(yaml_path);
-    if (!out) throw MapError(yaml_path, "cannot open for writing");
-    out.precision(9);
-    out << "image: " << image_name << "\n"
-        << "mode: trinary\n"
-        << "resolution: " << g.resolution_m << "\n"
-        << "origin: [" << g.origin_x_m << ", " << g.origin_y_m << ", " << g.origin_yaw_rad << "]\n"
-        << "negate: 0\n"
-        << "occupied_thresh: 0.65\n"
-        << "free_thresh: 0.196\n"
-        << "#  incline: occupied cells are walls from z 0 to this height (m)\n"
-        << "wall_height: " << map.source.wall_height_m << "\n";
-    if (!out) throw MapError(yaml_path, "write failed");
-    return;
-  }
-  write_pgm(dir / ele_name, ele);
-  if (map.octree) {
+  if (!nav2) write_pgm(dir / ele_name, ele);
+  if (map.octree && !nav2) {
     const fs::path octo = dir / octo_name;
     const bool ok = map.source.binary_octomap ? map.octree->writeBinaryConst(octo.string())
                                               : map.octree->write(octo.string());
@@ -398,8 +382,14 @@ void save_map(const Map& map, const fs::path& yaml_path) {
       << "negate: 0\n"
       << "occupied_thresh: 0.65\n"
       // 205 decodes to occupancy 0.196, just above this: unknown stays unknown.
-      << "free_thresh: 0.196\n"
-      << "#  elevation layer\n"
+      << "free_thresh: 0.196\n";
+  if (nav2) {
+    out << "#  incline: occupied cells are walls from z 0 to this height (m)\n"
+        << "wall_height: " << map.source.wall_height_m << "\n";
+    if (!out) throw MapError(yaml_path, "write failed");
+    return;
+  }
+  out << "#  elevation layer\n"
       << "elevation_image: " << ele_name << "\n"
       << "min_height: " << zmin << "\n"
       << "max_height: " << zmax << "\n";

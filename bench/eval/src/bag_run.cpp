@@ -209,6 +209,17 @@ std::string sensor_name_for(const std::string& topic) {
 
 // ---- bag -> run ------------------------------------------------------------
 
+BagRunOptions with_config(BagRunOptions o, const LocalizerParams& p) {
+  if (o.base_frame.empty()) o.base_frame = p.base_frame;
+  if (o.odom_frame.empty()) o.odom_frame = p.odom_frame;
+  if (o.sources.empty()) {
+    for (const SourceParams& s : p.sources) {
+      o.sources.emplace_back(s.name, s.topic.empty() ? "/" + s.name : s.topic);
+    }
+  }
+  return o;
+}
+
 BagRun bag_to_run(const Bag& bag, const BagRunOptions& options) {
   BagRun out;
   const std::vector<TopicInfo>& topics = bag.topics();

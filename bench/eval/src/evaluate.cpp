@@ -604,18 +604,11 @@ json localize(const LocalizeOptions& o, const std::function<void(double)>& progr
   if (o.map.empty() || o.map == "auto") throw std::invalid_argument("map: name a map YAML");
   if (!o.bag.empty()) {
     const ros::Bag bag = ros::Bag::open(o.bag);
-    ros::BagRunOptions bo = o.bag_options;
-    if (!o.config.empty()) {
-      // The config names the frames and, per source, the topic it reads.
-      const LocalizerParams p = mapping::load_localizer_params(o.config);
-      if (bo.base_frame.empty()) bo.base_frame = p.base_frame;
-      if (bo.odom_frame.empty()) bo.odom_frame = p.odom_frame;
-      if (bo.sources.empty()) {
-        for (const SourceParams& s : p.sources) {
-          bo.sources.emplace_back(s.name, s.topic.empty() ? "/" + s.name : s.topic);
-        }
-      }
-    }
+    // The config names the frames and, per source, the topic it reads.
+    const ros::BagRunOptions bo =
+        o.config.empty()
+            ? o.bag_options
+            : ros::with_config(o.bag_options, mapping::load_localizer_params(o.config));
     const ros::BagRun br = ros::bag_to_run(bag, bo);
     const mapping::Map map = mapping::load_map(o.map);
     LocalizeOptions lo = o;

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "incline/core/localizer.hpp"
 #include "incline/core/pose.hpp"
 #include "incline/eval/rosbag.hpp"
 #include "incline/eval/run.hpp"
@@ -96,6 +97,11 @@ struct BagRunOptions {
   /// topic, if one; "none": no IMU.
   std::string imu_topic;
 };
+
+/// `options` completed from a localizer config: its `base_frame` and
+/// `odom_frame` where the options name none, and, when they list no
+/// sources, one per configured source reading its `topic` (default /NAME).
+BagRunOptions with_config(BagRunOptions options, const LocalizerParams& config);
 
 /// A bag read as a run, its scans in memory.
 struct BagRun {
