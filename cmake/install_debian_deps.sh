@@ -23,6 +23,7 @@ packages=(
   python3-distributed python3-dask             # incline.sweep: runs on a Dask cluster
   clang-format         # lint target
   time                 # bench/outdoor_scale: GNU time for wall time and peak memory
+  chromium             # tests: the report page rendered headless (about 1 minute to install)
 )
 
 SUDO=""

@@ -70,6 +70,7 @@ eval::EvaluateOptions evaluate_options(const EvalOptions& o) {
   e.start = o.start;
   e.global = o.global;
   e.plots = o.plots;
+  e.report = o.report;
   return e;
 }
 
@@ -118,6 +119,7 @@ int run_localize(const EvalOptions& o) {
   l.overrides = o.overrides;
   l.backend = o.run_backend;
   l.out = o.out;
+  l.report = o.report;
   l.settle_s = o.settle_s;
   l.global = o.global;
   std::cerr << "loading the " << (o.bag.empty() ? "run" : "bag") << " and the map " << o.map
@@ -186,6 +188,7 @@ int run_evaluate(const EvalOptions& o) {
 int run_demo(EvalOptions o) {
   if (o.plots.empty()) o.plots = "out/demo";
   if (o.json_out.empty()) o.json_out = o.plots + "/demo.json";
+  if (o.report.empty()) o.report = o.plots;
   std::error_code ec;
   fs::create_directories(o.plots, ec);
   const json j = evaluate_with_progress(o);
@@ -210,8 +213,9 @@ int run_demo(EvalOptions o) {
               j["replay"]["wall_s"].get<double>());
   std::printf("  paper (sim, 2D + 3D)  mean 0.106 m, max 0.314 m, yaw mean 0.006 rad\n");
   std::printf(
-      "plots: %s/trajectory.png %s/errors.png; data: %s (trajectory.tum, steps.csv, errors.csv)\n",
-      o.plots.c_str(), o.plots.c_str(), o.json_out.c_str());
+      "plots: %s/trajectory.png %s/errors.png; page: %s/report.html; data: %s (trajectory.tum, "
+      "steps.csv, errors.csv)\n",
+      o.plots.c_str(), o.plots.c_str(), o.report.c_str(), o.json_out.c_str());
   return 0;
 }
 
@@ -318,6 +322,9 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
       ->check(CLI::IsMember(mapping::map_backends()));
   loc->add_option("--out", o.out, "folder for trajectory.tum, steps.csv, summary.json");
   loc->add_option("--json", o.json_out, "write the summary as JSON to this file");
+  loc->add_option("--report", o.report,
+                  "folder for report.html: one page (offline) with the trajectory over the map, "
+                  "the timelines, the phase timings and the config");
   loc->add_flag("--quiet", o.quiet, "no progress bar");
   loc->add_flag("--global", o.global,
                 "global localization: ignore the config's init_pose and search the map for "
@@ -332,6 +339,9 @@ void add_eval_commands(CLI::App& app, EvalOptions& o, int& exit_code) {
   CLI::App* ev = app.add_subcommand("evaluate", "simulate, localize and score");
   add_eval_options(ev, o);
   ev->add_option("--plots", o.plots, "folder for the PNG plots, CSV and TUM files");
+  ev->add_option("--report", o.report,
+                 "folder for report.html: one page (offline) with the trajectory over the map, "
+                 "the timelines, the phase timings and the config");
   ev->add_option("--kidnap", o.kidnaps,
                  "T:DX,DY,DYAW: at data time T (s) carry the simulated robot by DX, DY (m, world "
                  "frame) and turn it by DYAW (rad) while the odometry sees nothing; repeatable. "

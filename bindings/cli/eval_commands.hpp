@@ -34,7 +34,8 @@ struct EvalOptions {
   double map_resolution_m{0.1};      ///< of the map `--map auto` builds
   std::string out;                   ///< simulate / localize: output folder
   std::string json_out;
-  std::string plots;  ///< evaluate: folder for PNGs, CSV and TUM
+  std::string plots;   ///< evaluate: folder for PNGs, CSV and TUM
+  std::string report;  ///< evaluate, localize: folder for report.html
   bool quiet{false};
 };
 

@@ -138,7 +138,7 @@ set_tests_properties(cli.localize_yard_global PROPERTIES DEPENDS "cli.simulate_y
 add_test(NAME cli.evaluate_yard
   COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
           --backend embree --seed 3 --imu-noise 0.004 --json ${out}/evaluate.json
-          --plots ${out}/yard_eval --quiet)
+          --plots ${out}/yard_eval --report ${out}/yard_eval --quiet)
 if(Python3_FOUND)
   add_test(NAME cli.localize_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/localize.json
@@ -158,6 +158,12 @@ if(Python3_FOUND)
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
             realtime_factor replay.rays_per_particle.laser imu_noise_rad=0.004 seed=3)
   set_tests_properties(cli.evaluate_json_keys PROPERTIES DEPENDS cli.evaluate_yard)
+  # The report page renders in headless Chromium with no console message.
+  add_test(NAME cli.report_renders
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
+            ${out}/yard_eval/report.html ${out}/yard_eval/report.png 4)
+  set_tests_properties(cli.report_renders PROPERTIES DEPENDS cli.evaluate_yard
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
   # Carried 1 m at 8 s: noticed, searched for and found.
   add_test(NAME cli.evaluate_kidnap
     COMMAND ${cli} evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --sensors 2d
@@ -341,7 +347,7 @@ if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
   add_test(NAME cli.localize_bag_neato
     COMMAND ${cli} localize --bag ${neato} --map ${out}/neato_map.yaml --config
             ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml --set recovery=false --out ${out}/neato_loc
-            --quiet --json ${out}/neato_loc.json)
+            --report ${out}/neato_report --quiet --json ${out}/neato_loc.json)
   set_tests_properties(cli.localize_bag_neato PROPERTIES DEPENDS cli.bag_map_neato)
   # numpy: Debian's interpreter, the one the Python module is built for.
   add_test(NAME cli.localize_bag_neato_follows_odometry
@@ -354,6 +360,12 @@ if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
             bag.base_frame=base_footprint bag.odometry=/odom bag.sources.0.topic=/scan
             bag.time_origin_ns replay.corrections)
   set_tests_properties(cli.localize_bag_json_keys PROPERTIES DEPENDS cli.localize_bag_neato)
+  # A run without truth: no error chart, the other three.
+  add_test(NAME cli.report_bag_renders
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py
+            ${out}/neato_report/report.html ${out}/neato_report/report.png 3)
+  set_tests_properties(cli.report_bag_renders PROPERTIES DEPENDS cli.localize_bag_neato
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
   incline_cli_error(bag_unknown_topic "source 'front' reads topic /front_scan, which is not in the bag"
                     bag convert ${neato} --out ${out}/never --config ${out}/front.yaml)
   file(WRITE ${out}/front.yaml "correction_sources:\n  front: {type: laser, topic: /front_scan}\n")

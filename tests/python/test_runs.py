@@ -156,7 +156,8 @@ def test_evaluate_matches_the_cli_and_reports_progress(yard, tmp_path):
     cli = cli_json(tmp_path, "evaluate", "--world", yard[0], "--route", yard[1], "--sensors",
                    "2d", "--seed", 5, "--map-resolution", 0.2, "--quiet")
     seen = []
-    got = incline.evaluate(**args, progress=seen.append, plots=tmp_path / "plots")
+    got = incline.evaluate(**args, progress=seen.append, plots=tmp_path / "plots",
+                           report=tmp_path / "page")
     same_results({k: v for k, v in got.items() if k != "route"},
                  {k: v for k, v in cli.items() if k != "route"})
     for key in ("translation_mean_m", "translation_max_m", "yaw_mean_rad", "yaw_max_rad",
@@ -165,6 +166,8 @@ def test_evaluate_matches_the_cli_and_reports_progress(yard, tmp_path):
     assert got["translation_mean_m"] < 0.2
     assert seen and seen == sorted(seen) and seen[-1] == pytest.approx(1.0)
     assert (tmp_path / "plots" / "trajectory.png").exists()
+    page = (tmp_path / "page" / "report.html").read_text()
+    assert "window.INCLINE = " in page and "uPlot" in page and "</html>" in page
     # The route as an array gives the same run.
     as_array = incline.evaluate(**{**args, "route": ROUTE})
     assert as_array["translation_mean_m"] == got["translation_mean_m"]

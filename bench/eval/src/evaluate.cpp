@@ -19,6 +19,7 @@
 
 #include "incline/eval/auto_route.hpp"
 #include "incline/eval/plots.hpp"
+#include "incline/eval/report.hpp"
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/localizer_config.hpp"
 #include "incline/mapping/map_casters.hpp"
@@ -578,6 +579,10 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
     write_route_csv(route, fs::path(o.plots) / "route.csv");
     write_json(fs::path(o.plots) / "summary.json", j);
   }
+  if (!o.report.empty()) {
+    write_report(o.report, "incline evaluate: " + o.world + ", route " + o.route + ", " + o.sensors,
+                 j, r, sim.run(), map, params);
+  }
   if (kept != nullptr) *kept = std::move(r);
   return j;
 }
@@ -615,11 +620,8 @@ json localize(const LocalizeOptions& o, const std::function<void(double)>& progr
     // A bag has no truth to start at: where its odometry starts, unless
     // the config says where (init_pose) or to search (init: global).
     lo.init_at_odometry = o.config.empty() || !names_key(o.config, "init_pose");
-    json j = localize(map, br.run, *br.scans, lo, progress, kept);
-    j["run"] = o.bag;
-    j["bag"] = ros::bag_run_json(br);
-    if (!o.out.empty()) write_json(fs::path(o.out) / "summary.json", j);
-    return j;
+    lo.extra = {{"bag", ros::bag_run_json(br)}};
+    return localize(map, br.run, *br.scans, lo, progress, kept);
   }
   const Run run = read_run(o.run);
   const DiskScans scans(run, o.run);
@@ -639,16 +641,21 @@ json localize(const mapping::Map& map, const Run& run, const ScanSource& scans,
   if (o.global) params.init = LocalizerParams::Init::kGlobal;
   const std::string backend = o.backend.empty() ? params.backend : o.backend;
   Outcome r = localize_and_score(run, scans, map, params, backend, o.settle_s, progress);
-  json j{{"run", o.run},
+  json j{{"run", o.bag.empty() ? o.run : o.bag},
          {"map", o.map},
          {"backend", backend},
          {"replay", replay_json(r.replay)},
          {"caster", caster_json(r)},
          {"peak_rss_mb", peak_rss_mb()}};
   if (r.scored) j["metrics"] = metrics_json(r.metrics);
+  if (o.extra.is_object()) j.update(o.extra);
   if (!o.out.empty()) {
     write_outputs(r, run, map, o.out, true);
     write_json(fs::path(o.out) / "summary.json", j);
+  }
+  if (!o.report.empty()) {
+    write_report(o.report, "incline localize: " + (o.bag.empty() ? o.run : o.bag), j, r, run, map,
+                 params);
   }
   if (kept != nullptr) *kept = std::move(r);
   return j;

@@ -205,7 +205,7 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
              sensors="2d,3d", backend=None, init_offset=(0.3 * 0.7071067811865476,
                                                              0.3 * 0.7071067811865476, 0.1),
              config=None, preset="default", overrides=None, seed=1, speed=1.0, settle=5.0, kidnaps=(),
-             start="route", global_localization=False, plots=None, progress=None):
+             start="route", global_localization=False, plots=None, report=None, progress=None):
     """Simulates, localizes and scores, as ``incline evaluate``.
 
     ``world`` is "builtin" or a mesh file; ``route`` "builtin", "auto:LENGTH_M"
@@ -227,7 +227,8 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
 
     Returns the CLI's JSON as a dict: translation_mean_m, translation_max_m,
     yaw_mean_rad, yaw_max_rad, correct_ms_mean, realtime_factor, ... With
-    ``plots``, writes the PNGs, CSVs, TUM files and summary.json there.
+    ``plots``, writes the PNGs, CSVs, TUM files and summary.json there; with
+    ``report``, the report page (report.html, offline) there.
     """
     o = _incline._EvaluateOptions()
     o.world = _os.fspath(world)
@@ -253,4 +254,5 @@ def evaluate(*, world="builtin", route="builtin", map="auto", map_resolution=0.1
     o.start = start
     o.global_localization = bool(global_localization)
     o.plots = _fspath_or_empty(plots)
+    o.report = _fspath_or_empty(report)
     return _incline._evaluate(o, route, progress)

@@ -534,6 +534,7 @@ BagError (a ValueError) naming the file.
       .def_readwrite("odometry_error", &eval::EvaluateOptions::odometry_error)
       .def_readwrite("settle_s", &eval::EvaluateOptions::settle_s)
       .def_readwrite("plots", &eval::EvaluateOptions::plots)
+      .def_readwrite("report", &eval::EvaluateOptions::report)
       .def_readwrite("start", &eval::EvaluateOptions::start)
       .def_readwrite("global_localization", &eval::EvaluateOptions::global)
       .def("add_kidnap", [](eval::EvaluateOptions& o, const std::string& text) {

@@ -150,7 +150,8 @@ struct EvaluateOptions {
   /// Global localization whatever the configuration says (`init: global`):
   /// the filter is not told where the robot starts.
   bool global{false};
-  std::string plots;  ///< folder for the outputs and summary.json; empty: none
+  std::string plots;   ///< folder for the outputs and summary.json; empty: none
+  std::string report;  ///< folder for report.html (the page, report.hpp); empty: none
 };
 
 /// A kidnap from `--kidnap T:DX,DY,DYAW` (s, m, m, rad). Throws
@@ -184,6 +185,8 @@ struct LocalizeOptions {
   /// Start at the run's first odometry pose (set for a bag whose config
   /// names no init_pose)
   bool init_at_odometry{false};
+  std::string report;             ///< folder for report.html (the page); empty: none
+  nlohmann::json extra;           ///< keys merged into the summary before it is written (a bag's)
   std::string config;             ///< localizer YAML; empty: defaults, starting at the truth if any
   std::string preset{"default"};  ///< without `config`: the preset to start from
   std::vector<std::string> overrides;  ///< `KEY=VALUE` keys set over the config (`--set`)
