@@ -48,6 +48,7 @@ if(INCLINE_WITH_EMBREE)  # the simulator casts with Embree
 endif()
 
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 # find_package(incline) from an installed tree, in a separate CMake project.
 add_test(NAME consumer.find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}

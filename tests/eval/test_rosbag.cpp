@@ -194,6 +194,28 @@ TEST(Cdr, ACloudWhoseDataIsShorterThanItsPointsIsRefused) {
   }
 }
 
+// Found by libFuzzer (bench/fuzz/run.sh): a cloud of width 0 whose height
+// claimed 1.4 billion rows of 3.2 MB in 660 bytes of data was accepted, and
+// took 10 s to walk row by empty row. Refused now, and no points are no
+// points at once.
+TEST(Cdr, RowsClaimedPastTheDataAreRefusedWhateverTheWidth) {
+  CdrWriter w;
+  w.header(7, 0, "lidar").put<std::uint32_t>(1'439'239'571U).put<std::uint32_t>(0);
+  w.put<std::uint32_t>(1).str("x").put<std::uint32_t>(0).put<std::uint8_t>(7).put<std::uint32_t>(1);
+  w.put<std::uint8_t>(0).put<std::uint32_t>(20).put<std::uint32_t>(3'211'924U);
+  w.put<std::uint32_t>(4).raw(Bytes(4)).put<std::uint8_t>(1);
+  try {
+    (void)decode_point_cloud2(w.bytes());
+    FAIL() << "accepted";
+  } catch (const CdrError& e) {
+    EXPECT_NE(std::string(e.what()).find("shorter than height 1439239571"), std::string::npos)
+        << e.what();
+  }
+  PointCloud2Msg c = decode_point_cloud2(point_cloud(3, 96));
+  c.width = 0;
+  EXPECT_TRUE(cloud_points(c).empty());
+}
+
 TEST(Cdr, ALyingSequenceCountAllocatesNothing) {
   CdrWriter w;
   w.header(0, 0, "laser");

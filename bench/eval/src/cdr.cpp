@@ -94,6 +94,7 @@ std::vector<float> CdrReader::f32s(std::uint32_t n, std::string_view field) {
   align(4);
   const std::byte* p = take(static_cast<std::size_t>(n) * 4, field);
   std::vector<float> out(n);
+  if (n == 0) return out;  // memcpy into an empty vector's null data is undefined
   if (big_endian_ == (std::endian::native == std::endian::big)) {
     std::memcpy(out.data(), p, out.size() * 4);
   } else {
@@ -197,12 +198,13 @@ PointCloud2Msg decode_point_cloud2(std::span<const std::byte> bytes) {
   const std::span<const std::byte> data = r.bytes(nd, "data");
   m.data.assign(data.begin(), data.end());
   m.is_dense = r.boolean("is_dense");
-  const std::uint64_t points = static_cast<std::uint64_t>(m.width) * m.height;
   if (m.row_step < static_cast<std::uint64_t>(m.width) * m.point_step) {
     throw CdrError("PointCloud2: row_step " + std::to_string(m.row_step) + " is under width " +
                    std::to_string(m.width) + " x point_step " + std::to_string(m.point_step));
   }
-  if (points > 0 && static_cast<std::uint64_t>(m.row_step) * m.height > m.data.size()) {
+  // Checked whatever the width: rows of width 0 claimed past the data are a
+  // lie too (libFuzzer: 1.4 billion of them took 10 s to walk).
+  if (static_cast<std::uint64_t>(m.row_step) * m.height > m.data.size()) {
     throw CdrError("PointCloud2: data has " + std::to_string(m.data.size()) +
                    " bytes, shorter than height " + std::to_string(m.height) + " x row_step " +
                    std::to_string(m.row_step) + " (width " + std::to_string(m.width) +
@@ -285,6 +287,10 @@ std::vector<Eigen::Vector3f> cloud_points(const PointCloud2Msg& cloud) {
     if (!axes[a]) throw CdrError("PointCloud2: no field '" + std::string(kNames[a]) + "'");
   }
   std::vector<Eigen::Vector3f> out;
+  // No points: nothing to walk (a height of 10^9 rows of width 0 would take
+  // seconds). Else the decoder checked the data holds height x row_step
+  // bytes, and point_step >= 4, so the points are at most a quarter of them.
+  if (cloud.width == 0 || cloud.height == 0) return out;
   out.reserve(static_cast<std::size_t>(cloud.width) * cloud.height);
   for (std::uint32_t row = 0; row < cloud.height; ++row) {
     const std::byte* base = cloud.data.data() + static_cast<std::size_t>(row) * cloud.row_step;

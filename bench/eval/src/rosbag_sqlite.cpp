@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <map>
+#include <memory>
 
 #include "incline/eval/rosbag.hpp"
 #include "rosbag_storage.hpp"
@@ -71,16 +72,17 @@ class SqliteStorage final : public BagStorage {
  public:
   explicit SqliteStorage(fs::path file) : file_(std::move(file)) {
     const std::string uri = file_uri(file_);
+    sqlite3* db = nullptr;
     const int rc =
-        sqlite3_open_v2(uri.c_str(), &db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+        sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+    db_.reset(db);  // even a failed open gives a handle to close
     if (rc != SQLITE_OK) {
-      const std::string why = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw BagError(file_, "cannot open as SQLite (" + why + ")");
+      throw BagError(file_, std::string("cannot open as SQLite (") +
+                                (db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc)) + ")");
     }
     // The topics, checked before any message is read.
-    Statement s(db_, "SELECT id, name, type, serialization_format FROM topics ORDER BY id", file_);
+    Statement s(db_.get(), "SELECT id, name, type, serialization_format FROM topics ORDER BY id",
+                file_);
     while (s.step()) {
       TopicInfo t;
       t.name = s.text(1);
@@ -89,7 +91,7 @@ class SqliteStorage final : public BagStorage {
       ids_[s.integer(0)] = topics_.size();
       topics_.push_back(std::move(t));
     }
-    Statement c(db_, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", file_);
+    Statement c(db_.get(), "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", file_);
     while (c.step()) {
       const auto it = ids_.find(c.integer(0));
       if (it == ids_.end()) {
@@ -101,14 +103,14 @@ class SqliteStorage final : public BagStorage {
   }
   SqliteStorage(const SqliteStorage&) = delete;
   SqliteStorage& operator=(const SqliteStorage&) = delete;
-  ~SqliteStorage() override { sqlite3_close(db_); }
+  ~SqliteStorage() override = default;
 
   [[nodiscard]] std::vector<TopicInfo> topics() const override { return topics_; }
   [[nodiscard]] const fs::path& file() const override { return file_; }
 
   void read(const std::function<void(const std::string&, std::int64_t, std::span<const std::byte>)>&
                 fn) const override {
-    Statement s(db_, "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id",
+    Statement s(db_.get(), "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id",
                 file_);
     while (s.step()) {
       const auto it = ids_.find(s.integer(0));
@@ -119,7 +121,12 @@ class SqliteStorage final : public BagStorage {
 
  private:
   fs::path file_;
-  sqlite3* db_{nullptr};
+  /// Closed when the storage goes, or when its constructor throws (a
+  /// member's destructor runs then; the class's own would not).
+  struct Close {
+    void operator()(sqlite3* db) const { sqlite3_close(db); }
+  };
+  std::unique_ptr<sqlite3, Close> db_;
   std::vector<TopicInfo> topics_;
   std::map<std::int64_t, std::size_t> ids_;  ///< topics.id -> index in topics_
 };

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# A libFuzzer campaign on the bag readers: builds each target of tests/fuzz
+# with clang-15, libFuzzer, ASan and UBSan (from the sources it needs, not
+# the whole project), seeds it from the shared bags (through the GCC build's
+# drivers: --write-seeds), runs it for SECONDS, and writes a summary with the
+# executions, coverage and any crash (its input kept under OUT/<target>/).
+#
+#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]
+#
+# Needs: apt-get install clang-15 libfuzzer-15-dev, and build/ (tests/run.sh).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+seconds=${1:-300}
+out=${2:-out/fuzz}
+build=${INCLINE_BUILD_DIR:-build}
+bags=${INCLINE_BAGS:-../shared/data/bags}
+clang=${CLANGXX:-clang++-15}
+command -v "$clang" > /dev/null || { echo "no $clang: apt-get install clang-15 libfuzzer-15-dev" >&2; exit 1; }
+mkdir -p "$out"
+sources=(bench/eval/src/cdr.cpp bench/eval/src/rosbag.cpp bench/eval/src/rosbag_sqlite.cpp
+         bench/eval/src/rosbag_mcap.cpp core/src/pose.cpp)
+flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
+       -fno-sanitize-recover=undefined -Ibench/eval/include -Icore/include -isystem /usr/include/eigen3)
+libs=(-lsqlite3 -lz -lzstd -llz4 -lyaml-cpp)
+summary="$out/summary.md"
+{
+  echo "# libFuzzer campaign, $(date -u +%Y-%m-%d), ${seconds} s per target"
+  echo
+  echo "| target | seeds | executions | exec/s | coverage (edges) | features | corpus | crashes |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+} > "$summary"
+for target in cdr bag_file; do
+  echo "== fuzz_$target: building with $clang" >&2
+  upper=$(echo "$target" | tr a-z A-Z)
+  "$clang" "${flags[@]}" -DINCLINE_FUZZ_"$upper" "tests/fuzz/fuzz_$target.cpp" "${sources[@]}" \
+    "${libs[@]}" -o "$out/fuzz_$target"
+  corpus="$out/$target/corpus"
+  rm -rf "$corpus" "$out/$target/crashes"
+  mkdir -p "$corpus" "$out/$target/crashes"
+  "$build/tests/fuzz/fuzz_$target" --seeds-from "$bags" --write-seeds "$corpus" >&2 || true
+  seeds=$(ls "$corpus" | wc -l)
+  echo "== fuzz_$target: $seeds seeds, $seconds s" >&2
+  max_len=$([ "$target" = cdr ] && echo 65536 || echo 4000000)
+  set +e
+  "$out/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=20 \
+    -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$out/$target/crashes/" \
+    > "$out/$target/log.txt" 2>&1
+  rc=$?
+  set -e
+  stats=$(grep -E "^#[0-9]+.*(DONE|pulse|NEW|REDUCE)" "$out/$target/log.txt" | tail -1)
+  execs=$(grep -oE "stat::number_of_executed_units: *[0-9]+" "$out/$target/log.txt" | grep -oE "[0-9]+$" || echo "?")
+  speed=$(grep -oE "stat::average_exec_per_sec: *[0-9]+" "$out/$target/log.txt" | grep -oE "[0-9]+$" || echo "?")
+  cov=$(echo "$stats" | grep -oE "cov: [0-9]+" | grep -oE "[0-9]+" || echo "?")
+  ft=$(echo "$stats" | grep -oE "ft: [0-9]+" | grep -oE "[0-9]+" || echo "?")
+  corp=$(echo "$stats" | grep -oE "corp: [0-9]+" | grep -oE "[0-9]+" || echo "?")
+  crashes=$(ls "$out/$target/crashes" | wc -l)
+  echo "| fuzz_$target | $seeds | $execs | $speed | $cov | $ft | $corp | $crashes (exit $rc) |" >> "$summary"
+done
+cat "$summary"

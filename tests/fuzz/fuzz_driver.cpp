@@ -1,0 +1,176 @@
+// A main for the fuzz targets where libFuzzer is not (GCC builds, CI): runs
+// the target on every file named (or in the folders named), then on seeds
+// drawn from the real bags of a folder (`--seeds-from DIR`: their messages
+// for the CDR target, the bag files and cuts of them for the bag target)
+// and `--mutations N` deterministic mutants of each seed (bytes flipped,
+// cut, inserted, sizes set to extremes). `--write-seeds DIR` writes the
+// seeds as files instead, as the corpus of a libFuzzer campaign
+// (bench/fuzz/run.sh). Prints the inputs run; a crash is the failure.
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "incline/eval/rosbag.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+
+namespace {
+
+namespace fs = std::filesystem;
+using Bytes = std::vector<std::uint8_t>;
+
+Bytes read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The seeds this target starts from, drawn from the bags under `dir`.
+std::vector<Bytes> seeds_from(const fs::path& dir) {
+  std::vector<Bytes> seeds;
+  if (!fs::is_directory(dir)) return seeds;
+  std::vector<fs::path> bags;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_directory()) bags.push_back(e.path());
+  }
+  std::sort(bags.begin(), bags.end());
+#if defined(INCLINE_FUZZ_CDR)
+  // Up to 8 messages of each decoded type, behind their selector byte.
+  const std::vector<std::string> types{"sensor_msgs/msg/LaserScan", "sensor_msgs/msg/PointCloud2",
+                                       "nav_msgs/msg/Odometry", "tf2_msgs/msg/TFMessage",
+                                       "sensor_msgs/msg/Imu"};
+  for (const fs::path& b : bags) {
+    const incline::eval::ros::Bag bag = incline::eval::ros::Bag::open(b);
+    std::vector<int> taken(types.size(), 0);
+    bag.read([&](const incline::eval::ros::BagMessage& m) {
+      const auto it = std::find(types.begin(), types.end(), bag.topics()[m.topic].type);
+      if (it == types.end()) return;
+      const auto k = static_cast<std::size_t>(it - types.begin());
+      if (taken[k]++ >= 8) return;
+      Bytes s{static_cast<std::uint8_t>(k)};
+      const auto* p = reinterpret_cast<const std::uint8_t*>(m.data.data());
+      s.insert(s.end(), p, p + m.data.size());
+      seeds.push_back(std::move(s));
+    });
+  }
+#else
+  // Each bag's storage files whole, and cut to a few lengths.
+  for (const fs::path& b : bags) {
+    for (const auto& e : fs::directory_iterator(b)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".db3" && ext != ".mcap") continue;
+      const Bytes whole = read_file(e.path());
+      seeds.push_back(whole);
+      for (const std::size_t n : {std::size_t{64}, whole.size() / 3, whole.size() - 9}) {
+        if (n < whole.size())
+          seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
+      }
+    }
+  }
+#endif
+  return seeds;
+}
+
+/// A deterministic mutant of `seed`.
+Bytes mutate(const Bytes& seed, std::mt19937_64& rng) {
+  Bytes b = seed;
+  if (b.empty()) return b;
+  const auto pos = [&] { return static_cast<std::size_t>(rng() % b.size()); };
+  switch (rng() % 4) {
+    case 0:  // bytes flipped
+      for (int k = 1 + static_cast<int>(rng() % 8); k > 0; --k)
+        b[pos()] = static_cast<std::uint8_t>(rng());
+      break;
+    case 1:  // cut
+      b.resize(pos());
+      break;
+    case 2: {  // bytes inserted
+      const std::size_t at = pos();
+      Bytes extra(1 + rng() % 16);
+      for (auto& x : extra) x = static_cast<std::uint8_t>(rng());
+      b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), extra.begin(), extra.end());
+      break;
+    }
+    default: {  // a 4- or 8-byte field set to an extreme (a length, a count)
+      static constexpr std::uint64_t kExtremes[] = {0, 0xFFFFFFFFULL, 0x7FFFFFFFULL,
+                                                    0xFFFFFFFFFFFFFFFFULL, 1ULL << 40};
+      const std::uint64_t v = kExtremes[rng() % 5];
+      const std::size_t width = rng() % 2 != 0U ? 4 : 8;
+      const std::size_t at = pos();
+      std::memcpy(b.data() + at, &v, std::min(width, b.size() - at));
+      break;
+    }
+  }
+  return b;
+}
+
+void run(const Bytes& b) { LLVMFuzzerTestOneInput(b.data(), b.size()); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path seeds_dir;
+  fs::path write_dir;
+  int mutations = 0;
+  std::vector<fs::path> inputs;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seeds-from" && i + 1 < argc) {
+      seeds_dir = argv[++i];
+    } else if (a == "--write-seeds" && i + 1 < argc) {
+      write_dir = argv[++i];
+    } else if (a == "--mutations" && i + 1 < argc) {
+      mutations = std::max(0, std::atoi(argv[++i]));
+    } else {
+      inputs.emplace_back(a);
+    }
+  }
+  std::size_t runs = 0;
+  for (const fs::path& p : inputs) {
+    if (fs::is_directory(p)) {
+      for (const auto& e : fs::directory_iterator(p)) {
+        if (e.is_regular_file()) {
+          run(read_file(e.path()));
+          ++runs;
+        }
+      }
+    } else {
+      run(read_file(p));
+      ++runs;
+    }
+  }
+  if (!seeds_dir.empty()) {
+    const std::vector<Bytes> seeds = seeds_from(seeds_dir);
+    if (seeds.empty()) {
+      std::printf("no seeds under %s (shared data absent): skipped\n", seeds_dir.c_str());
+      return 77;
+    }
+    if (!write_dir.empty()) {
+      fs::create_directories(write_dir);
+      for (std::size_t i = 0; i < seeds.size(); ++i) {
+        std::ofstream out(write_dir / ("seed_" + std::to_string(i)), std::ios::binary);
+        out.write(reinterpret_cast<const char*>(seeds[i].data()),
+                  static_cast<std::streamsize>(seeds[i].size()));
+      }
+      std::printf("wrote %zu seeds to %s\n", seeds.size(), write_dir.c_str());
+      return 0;
+    }
+    std::mt19937_64 rng(20261218);
+    for (const Bytes& s : seeds) {
+      run(s);
+      ++runs;
+      for (int k = 0; k < mutations; ++k) {
+        run(mutate(s, rng));
+        ++runs;
+      }
+    }
+  }
+  std::printf("%zu inputs run, no crash\n", runs);
+  return 0;
+}
