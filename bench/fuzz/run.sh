@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# A libFuzzer campaign on the bag readers: builds each target of tests/fuzz
+# A libFuzzer campaign on the file readers: builds each target of tests/fuzz
 # with clang-15, libFuzzer, ASan and UBSan (from the sources it needs, not
 # the whole project), seeds it from the shared bags (through the GCC build's
 # drivers: --write-seeds), runs it for SECONDS, and writes a summary with the
 # executions, coverage and any crash (its input kept under OUT/<target>/).
 #
-#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]
+#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]   (TARGETS="cdr bag_file map_file")
 #
 # Needs: apt-get install clang-15 libfuzzer-15-dev, and build/ (tests/run.sh).
 set -euo pipefail
@@ -17,11 +17,20 @@ bags=${INCLINE_BAGS:-../shared/data/bags}
 clang=${CLANGXX:-clang++-15}
 command -v "$clang" > /dev/null || { echo "no $clang: apt-get install clang-15 libfuzzer-15-dev" >&2; exit 1; }
 mkdir -p "$out"
-sources=(bench/eval/src/cdr.cpp bench/eval/src/rosbag.cpp bench/eval/src/rosbag_sqlite.cpp
-         bench/eval/src/rosbag_mcap.cpp core/src/pose.cpp)
+data=${INCLINE_DATA:-../shared/data}
+# Each target: the sources it needs (not the whole project) and the seeds' folder.
+bag_sources=(bench/eval/src/cdr.cpp bench/eval/src/rosbag.cpp bench/eval/src/rosbag_sqlite.cpp
+             bench/eval/src/rosbag_mcap.cpp core/src/pose.cpp)
+declare -A target_sources=(
+  [cdr]="${bag_sources[*]}"
+  [bag_file]="${bag_sources[*]}"
+  [map_file]="mapping/src/pgm.cpp mapping/src/octree_io.cpp"
+)
+declare -A target_seeds=([cdr]="$bags" [bag_file]="$bags" [map_file]="$data")
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
-       -fno-sanitize-recover=undefined -Ibench/eval/include -Icore/include -isystem /usr/include/eigen3)
-libs=(-lsqlite3 -lz -lzstd -llz4 -lyaml-cpp)
+       -fno-sanitize-recover=undefined -Ibench/eval/include -Icore/include -Imapping/include
+       -Iraycast/include -isystem /usr/include/eigen3)
+libs=(-lsqlite3 -lz -lzstd -llz4 -lyaml-cpp -loctomap -loctomath)
 summary="$out/summary.md"
 {
   echo "# libFuzzer campaign, $(date -u +%Y-%m-%d), ${seconds} s per target"
@@ -29,18 +38,19 @@ summary="$out/summary.md"
   echo "| target | seeds | executions | exec/s | coverage (edges) | features | corpus | crashes |"
   echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
 } > "$summary"
-for target in cdr bag_file; do
+for target in ${TARGETS:-cdr bag_file map_file}; do
   echo "== fuzz_$target: building with $clang" >&2
   upper=$(echo "$target" | tr a-z A-Z)
-  "$clang" "${flags[@]}" -DINCLINE_FUZZ_"$upper" "tests/fuzz/fuzz_$target.cpp" "${sources[@]}" \
-    "${libs[@]}" -o "$out/fuzz_$target"
+  # shellcheck disable=SC2086  # the sources are a word list
+  "$clang" "${flags[@]}" -DINCLINE_FUZZ_"$upper" "tests/fuzz/fuzz_$target.cpp" \
+    ${target_sources[$target]} "${libs[@]}" -o "$out/fuzz_$target"
   corpus="$out/$target/corpus"
   rm -rf "$corpus" "$out/$target/crashes"
   mkdir -p "$corpus" "$out/$target/crashes"
-  "$build/tests/fuzz/fuzz_$target" --seeds-from "$bags" --write-seeds "$corpus" >&2 || true
+  "$build/tests/fuzz/fuzz_$target" --seeds-from "${target_seeds[$target]}" --write-seeds "$corpus" >&2 || true
   seeds=$(ls "$corpus" | wc -l)
   echo "== fuzz_$target: $seeds seeds, $seconds s" >&2
-  max_len=$([ "$target" = cdr ] && echo 65536 || echo 4000000)
+  max_len=$([ "$target" = cdr ] && echo 65536 || echo 4000000)  # the real files are up to 3 MB
   set +e
   "$out/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=20 \
     -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$out/$target/crashes/" \

@@ -172,7 +172,8 @@ std::unique_ptr<octomap::OcTree> load_octomap_file(const fs::path& path) {
   const Header h = parse_header(path, bytes);
   NodeWalker walker(path, bytes, h.data_offset);
   const long long nodes = h.binary ? walker.walk_binary(0) : walker.walk_full(0);
-  if (!h.binary && nodes != h.size) {
+  // Both formats: OctoMap's binary reader would say so only on stderr.
+  if (nodes != h.size) {
     throw MapError(path, "corrupt: the header says " + std::to_string(h.size) +
                              " nodes, the data holds " + std::to_string(nodes));
   }

@@ -1,7 +1,9 @@
 // A main for the fuzz targets where libFuzzer is not (GCC builds, CI): runs
 // the target on every file named (or in the folders named), then on seeds
-// drawn from the real bags of a folder (`--seeds-from DIR`: their messages
-// for the CDR target, the bag files and cuts of them for the bag target)
+// drawn from the shared data (`--seeds-from DIR`: for the CDR target the
+// messages of the bags in DIR, for the bag target the bag files and cuts of
+// them; for the map target DIR is the data folder: its maps' PGMs and
+// OctoMaps, whole and cut)
 // and `--mutations N` deterministic mutants of each seed (bytes flipped,
 // cut, inserted, sizes set to extremes). `--write-seeds DIR` writes the
 // seeds as files instead, as the corpus of a libFuzzer campaign
@@ -17,7 +19,9 @@
 #include <string>
 #include <vector>
 
+#if defined(INCLINE_FUZZ_CDR)
 #include "incline/eval/rosbag.hpp"
+#endif
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
@@ -35,11 +39,13 @@ Bytes read_file(const fs::path& p) {
 std::vector<Bytes> seeds_from(const fs::path& dir) {
   std::vector<Bytes> seeds;
   if (!fs::is_directory(dir)) return seeds;
+#if defined(INCLINE_FUZZ_CDR) || defined(INCLINE_FUZZ_BAG_FILE)
   std::vector<fs::path> bags;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.is_directory()) bags.push_back(e.path());
   }
   std::sort(bags.begin(), bags.end());
+#endif
 #if defined(INCLINE_FUZZ_CDR)
   // Up to 8 messages of each decoded type, behind their selector byte.
   const std::vector<std::string> types{"sensor_msgs/msg/LaserScan", "sensor_msgs/msg/PointCloud2",
@@ -58,6 +64,25 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
       s.insert(s.end(), p, p + m.data.size());
       seeds.push_back(std::move(s));
     });
+  }
+#elif defined(INCLINE_FUZZ_MAP_FILE)
+  // The shared maps' images and OctoMaps (dir is the shared data folder),
+  // whole and cut to a few lengths.
+  for (const char* sub : {"maps", "real"}) {
+    if (!fs::is_directory(dir / sub)) continue;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir / sub)) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      const std::string ext = f.extension().string();
+      if (ext != ".pgm" && ext != ".ot" && ext != ".bt") continue;
+      const Bytes whole = read_file(f);
+      seeds.push_back(whole);
+      for (const std::size_t n : {std::size_t{40}, whole.size() / 2, whole.size() - 3}) {
+        if (n < whole.size())
+          seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
+      }
+    }
   }
 #else
   // Each bag's storage files whole, and cut to a few lengths.

@@ -143,6 +143,12 @@ TEST_F(OctreeIo, CorruptHeader) {
   const std::string bad_res =
       bytes.substr(0, r) + "res -0.1\n" + bytes.substr(bytes.find('\n', r) + 1);
   expect_error(write_text("res.ot", bad_res), "bad 'res'");
+  // The binary format too (found by fuzz_map_file: OctoMap printed "Tree size
+  // mismatch" on stderr before the load failed without a word of ours).
+  std::string bin = slurp(write_binary("good.bt"));
+  const std::size_t b = bin.find("size ");
+  const std::string bad_bin = bin.substr(0, b) + "size 7\n" + bin.substr(bin.find('\n', b) + 1);
+  expect_error(write_text("size.bt", bad_bin), "the header says 7 nodes");
 }
 
 TEST_F(OctreeIo, NotAnOcTree) {
