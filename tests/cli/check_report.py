@@ -18,8 +18,10 @@ if browser is None:
     sys.exit(77)
 if not page.exists():
     sys.exit(f"{page}: no such report")
-common = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--enable-logging=stderr",
-          "--v=0", "--virtual-time-budget=10000", "--window-size=1200,2400"]
+# As root in a container: no sandbox, and /tmp instead of a small /dev/shm.
+common = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+          "--enable-logging=stderr", "--v=0", "--virtual-time-budget=10000",
+          "--window-size=1200,2400"]
 dom = subprocess.run(common + ["--dump-dom", page.as_uri()], capture_output=True, text=True,
                      timeout=120)
 shot = subprocess.run(common + [f"--screenshot={screenshot}", page.as_uri()],
