@@ -409,6 +409,22 @@ TEST(Mcap, ReadsChunksUncompressedZstdAndLz4) {
   }
 }
 
+TEST(Mcap, ReadsOnlyTheTopicsAskedFor) {
+  const Bag bag = Bag::open(write_file("only.mcap", small_mcap("lz4")));
+  std::vector<bool> wanted(bag.topics().size(), false);
+  wanted[*bag.topic("/odom")] = true;
+  std::size_t n = 0;
+  bag.read(
+      [&](const BagMessage& m) {
+        EXPECT_EQ(bag.topics()[m.topic].name, "/odom");
+        ++n;
+      },
+      wanted);
+  EXPECT_EQ(n, 3U);
+  wanted.assign(wanted.size(), false);
+  bag.read([&](const BagMessage&) { ADD_FAILURE() << "nothing was asked for"; }, wanted);
+}
+
 TEST(Mcap, TruncatedCorruptAndForeignFilesAreErrorsNamingTheFile) {
   const Bytes good = small_mcap("zstd");
   for (const std::size_t n :
@@ -541,6 +557,17 @@ TEST(RealBags, TheNeatosScansCloudsTfAndOdometryAreWhatItRecorded) {
   });
   EXPECT_EQ(scans, 153U);
   EXPECT_EQ(clouds, 153U);
+  // Only /odom, from SQLite (a WHERE on its topic id).
+  std::vector<bool> wanted(bag.topics().size(), false);
+  wanted[*bag.topic("/odom")] = true;
+  std::size_t only = 0;
+  bag.read(
+      [&](const BagMessage& m) {
+        EXPECT_EQ(bag.topics()[m.topic].name, "/odom");
+        ++only;
+      },
+      wanted);
+  EXPECT_EQ(only, 166U);
   ASSERT_EQ(odom.size(), 166U);
   for (std::size_t i = 1; i < odom.size(); ++i) {
     EXPECT_LT((odom[i].translation() - odom[i - 1].translation()).norm(), 0.5)

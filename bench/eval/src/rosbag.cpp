@@ -157,19 +157,26 @@ std::optional<std::size_t> Bag::topic(const std::string& name) const {
 void Bag::read(const std::function<void(const BagMessage&)>& fn,
                const std::vector<bool>& wanted) const {
   // Storage files name topics; the bag numbers them.
+  std::vector<std::string> only;
+  for (std::size_t i = 0; i < wanted.size() && i < topics_.size(); ++i) {
+    if (wanted[i]) only.push_back(topics_[i].name);
+  }
+  if (!wanted.empty() && only.empty()) return;  // nothing wanted
   for (const auto& s : storages_) {
     std::string last_name;
     std::size_t last_index = 0;
-    s->read([&](const std::string& name, std::int64_t t, std::span<const std::byte> data) {
-      if (name != last_name) {
-        const std::optional<std::size_t> i = topic(name);
-        if (!i) return;
-        last_name = name;
-        last_index = *i;
-      }
-      if (!wanted.empty() && (last_index >= wanted.size() || !wanted[last_index])) return;
-      fn(BagMessage{last_index, t, data});
-    });
+    s->read(
+        [&](const std::string& name, std::int64_t t, std::span<const std::byte> data) {
+          if (name != last_name) {
+            const std::optional<std::size_t> i = topic(name);
+            if (!i) return;
+            last_name = name;
+            last_index = *i;
+          }
+          if (!wanted.empty() && (last_index >= wanted.size() || !wanted[last_index])) return;
+          fn(BagMessage{last_index, t, data});
+        },
+        only);
   }
 }
 

@@ -13,6 +13,7 @@
 #include <zlib.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -246,8 +247,11 @@ class McapStorage final : public BagStorage {
   [[nodiscard]] std::vector<TopicInfo> topics() const override { return topics_; }
   [[nodiscard]] const fs::path& file() const override { return file_; }
 
-  void read(const std::function<void(const std::string&, std::int64_t, std::span<const std::byte>)>&
-                fn) const override {
+  void read(
+      const std::function<void(const std::string&, std::int64_t, std::span<const std::byte>)>& fn,
+      const std::vector<std::string>& only) const override {
+    // Every chunk is still decompressed (the message indexes could skip
+    // those without a wanted channel; not done).
     Tables tables;
     scan(tables, [&](std::uint16_t channel, std::uint64_t log_time, std::span<const std::byte> d,
                      const Tables& t) {
@@ -255,6 +259,9 @@ class McapStorage final : public BagStorage {
       if (it == t.channels.end()) {
         throw BagError(file_, "a message on channel " + std::to_string(channel) +
                                   ", which no Channel record before it defines");
+      }
+      if (!only.empty() && std::find(only.begin(), only.end(), it->second.topic) == only.end()) {
+        return;
       }
       fn(it->second.topic, static_cast<std::int64_t>(log_time), d);
     });

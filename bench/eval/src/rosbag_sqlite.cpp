@@ -3,6 +3,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -108,10 +109,22 @@ class SqliteStorage final : public BagStorage {
   [[nodiscard]] std::vector<TopicInfo> topics() const override { return topics_; }
   [[nodiscard]] const fs::path& file() const override { return file_; }
 
-  void read(const std::function<void(const std::string&, std::int64_t, std::span<const std::byte>)>&
-                fn) const override {
-    Statement s(db_.get(), "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id",
-                file_);
+  void read(
+      const std::function<void(const std::string&, std::int64_t, std::span<const std::byte>)>& fn,
+      const std::vector<std::string>& only) const override {
+    // The wanted topics' ids in the query (numbers of our own: no quoting).
+    std::string wanted;
+    for (const auto& [id, index] : ids_) {
+      if (!only.empty() && std::find(only.begin(), only.end(), topics_[index].name) == only.end()) {
+        continue;
+      }
+      if (!wanted.empty()) wanted += ',';
+      wanted += std::to_string(id);
+    }
+    if (wanted.empty()) return;
+    const std::string sql = "SELECT topic_id, timestamp, data FROM messages WHERE topic_id IN (" +
+                            wanted + ") ORDER BY timestamp, id";
+    Statement s(db_.get(), sql.c_str(), file_);
     while (s.step()) {
       const auto it = ids_.find(s.integer(0));
       if (it == ids_.end()) continue;  // refused when counting: cannot happen

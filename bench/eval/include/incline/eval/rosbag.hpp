@@ -55,11 +55,13 @@ class BagStorage {
   virtual ~BagStorage() = default;
   /// Topics in the file, with their message counts.
   [[nodiscard]] virtual std::vector<TopicInfo> topics() const = 0;
-  /// Calls `fn(topic name, log time, bytes)` for every message, in the
-  /// file's order (time order for SQLite; MCAP: record order, which
-  /// rosbag2 writes in time order).
+  /// Calls `fn(topic name, log time, bytes)` for every message (of the
+  /// topics named in `only`, when not empty: SQLite then reads no other
+  /// row), in the file's order (time order for SQLite; MCAP: record order,
+  /// which rosbag2 writes in time order).
   virtual void read(const std::function<void(const std::string& topic, std::int64_t log_time_ns,
-                                             std::span<const std::byte> data)>& fn) const = 0;
+                                             std::span<const std::byte> data)>& fn,
+                    const std::vector<std::string>& only = {}) const = 0;
   [[nodiscard]] virtual const std::filesystem::path& file() const = 0;
 };
 
