@@ -2,8 +2,8 @@
 // the target on every file named (or in the folders named), then on seeds
 // drawn from the shared data (`--seeds-from DIR`: for the CDR target the
 // messages of the bags in DIR, for the bag target the bag files and cuts of
-// them; for the map target DIR is the data folder: its maps' PGMs and
-// OctoMaps, whole and cut)
+// them; for the map and cloud targets DIR is the data folder: its maps'
+// PGMs and OctoMaps, or its PCD clouds, whole and cut)
 // and `--mutations N` deterministic mutants of each seed (bytes flipped,
 // cut, inserted, sizes set to extremes). `--write-seeds DIR` writes the
 // seeds as files instead, as the corpus of a libFuzzer campaign
@@ -65,9 +65,14 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
       seeds.push_back(std::move(s));
     });
   }
-#elif defined(INCLINE_FUZZ_MAP_FILE)
-  // The shared maps' images and OctoMaps (dir is the shared data folder),
-  // whole and cut to a few lengths.
+#elif defined(INCLINE_FUZZ_MAP_FILE) || defined(INCLINE_FUZZ_CLOUD_FILE)
+    // The shared maps' images and OctoMaps, or its point clouds (dir is the
+    // shared data folder), whole and cut to a few lengths.
+#if defined(INCLINE_FUZZ_CLOUD_FILE)
+  const std::vector<std::string> kinds{".pcd"};
+#else
+  const std::vector<std::string> kinds{".pgm", ".ot", ".bt"};
+#endif
   for (const char* sub : {"maps", "real"}) {
     if (!fs::is_directory(dir / sub)) continue;
     std::vector<fs::path> files;
@@ -75,7 +80,7 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) {
       const std::string ext = f.extension().string();
-      if (ext != ".pgm" && ext != ".ot" && ext != ".bt") continue;
+      if (std::find(kinds.begin(), kinds.end(), ext) == kinds.end()) continue;
       const Bytes whole = read_file(f);
       seeds.push_back(whole);
       for (const std::size_t n : {std::size_t{40}, whole.size() / 2, whole.size() - 3}) {
