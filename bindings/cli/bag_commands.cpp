@@ -60,24 +60,13 @@ eval::ros::BagRunOptions run_options(const BagOptions& o) {
   return b;
 }
 
-void print_conversion(const json& b) {
-  for (const json& s : b["sources"]) {
-    std::printf("sensor %s <- %s\n", s["sensor"].get<std::string>().c_str(),
-                s["topic"].get<std::string>().c_str());
-  }
-  for (const json& s : b["skipped"]) {
-    std::printf("skipped %s: %s\n", s["topic"].get<std::string>().c_str(),
-                s["why"].get<std::string>().c_str());
-  }
-}
-
 int run_convert(const BagOptions& o) {
   const eval::ros::Bag bag = eval::ros::Bag::open(o.bag);
   eval::ros::BagRun br = eval::ros::bag_to_run(bag, run_options(o));
   eval::write_run(br.run, *br.scans, o.out);
   const json b = eval::ros::bag_run_json(br);
   write_json(o.json_out, b);
-  print_conversion(b);
+  print_bag_conversion(b);
   std::printf("wrote run %s: %.1f s, %zu odometry, %zu IMU, %zu scans (time 0 = %lld ns)\n",
               o.out.c_str(), br.run.duration_s(), br.run.odometry.size(), br.run.imu.size(),
               br.run.scans.size(), static_cast<long long>(br.time_origin_ns));
@@ -87,7 +76,7 @@ int run_convert(const BagOptions& o) {
 int run_map(const BagOptions& o) {
   const eval::ros::Bag bag = eval::ros::Bag::open(o.bag);
   eval::ros::BagRun br = eval::ros::bag_to_run(bag, run_options(o));
-  print_conversion(eval::ros::bag_run_json(br));
+  print_bag_conversion(eval::ros::bag_run_json(br));
   std::vector<eval::StampedPose> odometry;
   for (const Odometry& od : br.run.odometry) odometry.push_back({od.stamp_s, od.odom_to_base});
   std::vector<mapping::PlanarBeam> beams;
@@ -141,6 +130,21 @@ void add_selection_options(CLI::App* cmd, BagOptions& o) {
 }
 
 }  // namespace
+
+void print_bag_conversion(const nlohmann::json& b) {
+  for (const json& s : b["sources"]) {
+    std::printf("sensor %s <- %s\n", s["sensor"].get<std::string>().c_str(),
+                s["topic"].get<std::string>().c_str());
+  }
+  for (const json& s : b["skipped"]) {
+    std::printf("skipped %s: %s\n", s["topic"].get<std::string>().c_str(),
+                s["why"].get<std::string>().c_str());
+  }
+  std::printf(
+      "odometry from %s (%s -> %s)%s\n", b["odometry"].get<std::string>().c_str(),
+      b["odom_frame"].get<std::string>().c_str(), b["base_frame"].get<std::string>().c_str(),
+      b["imu"].is_null() ? "" : (", inclination from " + b["imu"].get<std::string>()).c_str());
+}
 
 void add_bag_commands(CLI::App& app, BagOptions& o, int& exit_code) {
   CLI::App* bag = app.add_subcommand("bag", "ROS 2 bags (SQLite3 .db3 or MCAP), read without ROS");

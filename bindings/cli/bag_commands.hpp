@@ -5,6 +5,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 namespace incline::cli {
 
@@ -17,6 +18,9 @@ struct BagOptions {
   double resolution_m{0.05};
   double wall_height_m{2.0};
 };
+
+/// Prints what a bag conversion used and skipped (`bag_run_json`).
+void print_bag_conversion(const nlohmann::json& conversion);
 
 /// Adds the `bag` command group to `app`; the chosen command sets `exit_code`.
 void add_bag_commands(CLI::App& app, BagOptions& options, int& exit_code);

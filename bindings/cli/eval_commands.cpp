@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 #include <nlohmann/json.hpp>
 
+#include "bag_commands.hpp"
 #include "checks.hpp"
 #include "incline/core/presets.hpp"
 #include "incline/eval/evaluate.hpp"
@@ -127,21 +128,7 @@ int run_localize(const EvalOptions& o) {
   Progress bar("localizing", o.quiet);
   const json j = eval::localize(l, std::ref(bar));
   write_json(o.json_out, j);
-  if (j.contains("bag")) {
-    const json& b = j["bag"];
-    for (const json& s : b["sources"]) {
-      std::printf("source %s: %s\n", s["sensor"].get<std::string>().c_str(),
-                  s["topic"].get<std::string>().c_str());
-    }
-    for (const json& s : b["skipped"]) {
-      std::printf("skipped %s: %s\n", s["topic"].get<std::string>().c_str(),
-                  s["why"].get<std::string>().c_str());
-    }
-    std::printf(
-        "odometry from %s (%s -> %s)%s\n", b["odometry"].get<std::string>().c_str(),
-        b["odom_frame"].get<std::string>().c_str(), b["base_frame"].get<std::string>().c_str(),
-        b["imu"].is_null() ? "" : (", inclination from " + b["imu"].get<std::string>()).c_str());
-  }
+  if (j.contains("bag")) print_bag_conversion(j["bag"]);
   const json& r = j["replay"];
   std::printf(
       "%zu corrections over %.1f s of data in %.1f s (real-time factor %.1f), %.2f ms per "

@@ -3,26 +3,18 @@
 // types a replay uses, decoded. Every input must read or throw BagError /
 // CdrError: no crash, no hang, no allocation beyond what the bytes justify.
 
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "incline/eval/cdr.hpp"
 #include "incline/eval/rosbag.hpp"
+#include "scratch_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace ros = incline::eval::ros;
-  // The readers take a path: one scratch file per process.
-  static const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / ("incline_fuzz_bag_" + std::to_string(::getpid()));
-  {
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  const std::filesystem::path file = incline::fuzz::scratch_file(data, size, "bag");
   try {
     const ros::Bag bag = ros::Bag::open(file);
     bag.read([&](const ros::BagMessage& m) {

@@ -3,30 +3,22 @@
 // Every input must load or throw MapError: no crash, no hang, no allocation
 // beyond what the bytes justify (a PGM's declared size, an octree's nodes).
 
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <octomap/OcTree.h>
 
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/pgm.hpp"
+#include "scratch_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace mapping = incline::mapping;
   const bool pgm = size > 0 && data[0] == 'P';
-  // The readers take a path: one scratch file per process and kind.
   const std::filesystem::path file =
-      std::filesystem::temp_directory_path() /
-      ("incline_fuzz_map_" + std::to_string(::getpid()) + (pgm ? ".pgm" : ".ot"));
-  {
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+      incline::fuzz::scratch_file(data, size, pgm ? "map.pgm" : "map.ot");
   try {
     if (pgm) {
       (void)mapping::read_pgm(file);
