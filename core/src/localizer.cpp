@@ -185,6 +185,7 @@ void Localizer::reset(const Pose3& pose) {
   searches_ = 0;
   global_pending_ = false;
   pending_since_.reset();
+  incumbent_.reset();
   // Odometry stays: the next step is measured from where it was.
   if (!odometry_.empty()) {
     predicted_odom_ = odometry_.back().odom_to_base;
@@ -257,6 +258,33 @@ InputResult Localizer::add_odometry(const Odometry& odometry) {
     return rejected("odometry out of order: stamp " + format_s(odometry.stamp_s) +
                     " is not after the previous " + format_s(odometry_.back().stamp_s));
   }
+  if (!odometry_.empty()) {
+    // A step faster than any robot: a glitch, or the odometry frame reset.
+    const auto too_fast = [&](const Odometry& from) {
+      const double d =
+          (odometry.odom_to_base.translation() - from.odom_to_base.translation()).norm();
+      return d > params_.max_odometry_speed_mps * (odometry.stamp_s - from.stamp_s);
+    };
+    if (too_fast(odometry_.back())) {
+      if (!jumped_ || too_fast(*jumped_)) {
+        const double d =
+            (odometry.odom_to_base.translation() - odometry_.back().odom_to_base.translation())
+                .norm();
+        jumped_ = odometry;
+        return rejected("odometry jumps " + std::to_string(d) + " m in " +
+                        format_s(odometry.stamp_s - odometry_.back().stamp_s) +
+                        " s, faster than max_odometry_speed (" +
+                        std::to_string(params_.max_odometry_speed_mps) + " m/s)");
+      }
+      // Two samples agree on the new place: the odometry frame was reset.
+      // The particles stay where they are; steps count from here.
+      odometry_.clear();
+      odometry_.push_back(*jumped_);
+      predicted_odom_ = jumped_->odom_to_base;
+      predicted_stamp_s_ = jumped_->stamp_s;
+    }
+  }
+  jumped_.reset();
   odometry_.push_back(odometry);
   while (odometry_.size() > 2 &&
          odometry_.front().stamp_s < odometry.stamp_s - kOdometryHistory_s) {
@@ -471,11 +499,43 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
       ++searches_;
       result.recovered = true;
     }
+    hold_estimate();
     return result;
   }
   // After the reseed: the candidates meet the next scan before any reseed.
-  result.recovered = maybe_recover(source_index, stamp_s);
+  result.recovered = maybe_recover(source_index, stamp_s, batch.readings.ranges_m.size());
+  hold_estimate();
   return result;
+}
+
+std::optional<std::size_t> Localizer::incumbent_mode(const std::vector<Mode>& all) const {
+  if (!incumbent_ || all.empty()) return std::nullopt;
+  // Where the incumbent is now: moved as the odometry since.
+  const Pose3 now = predicted_odom_
+                        ? incumbent_->first * incumbent_->second.inverse() * *predicted_odom_
+                        : incumbent_->first;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Pose3& p = all[k].estimate.pose;
+    if ((p.translation() - now.translation()).head<2>().norm() < kModeRadius_m &&
+        std::abs(wrap_angle(p.yaw() - now.yaw())) < kModeYaw_rad) {
+      return all[k].weight * kSwitchOdds >= all.front().weight ? std::optional(k) : std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+void Localizer::hold_estimate() {
+  // Held from a recovery's injection until the competition is decided:
+  // the incumbent has lost (under a tenth of the heaviest) or won (nearly
+  // all the weight).
+  if (!incumbent_) return;
+  const std::vector<Mode> all = modes();
+  const std::optional<std::size_t> k = incumbent_mode(all);
+  if (!k || all[*k].weight >= kConfidentWeight) {
+    incumbent_.reset();
+  } else {
+    incumbent_.emplace(all[*k].estimate.pose, predicted_odom_.value_or(Pose3{}));
+  }
 }
 
 void Localizer::renew_by_mode(std::size_t count, std::uint64_t event) {
@@ -523,14 +583,14 @@ void Localizer::renew_by_mode(std::size_t count, std::uint64_t event) {
   particles_ = std::move(next);
 }
 
-bool Localizer::maybe_recover(std::size_t source_index, double stamp_s) {
+bool Localizer::maybe_recover(std::size_t source_index, double stamp_s, std::size_t readings) {
   // Two averages of each source's quality: a fast one (about 0.3 s) that
   // smooths one scan's luck, and a reference that rises to a better quality
   // within about 0.5 s and falls over about 5 s, so that a lasting change of
   // the surroundings becomes the new normal while a kidnap does not.
   constexpr double kFast_s = 0.3, kRise_s = 0.5, kFall_s = 5.0;
   const RecoveryParams& rp = params_.recovery;
-  if (!rp.enabled) return false;
+  if (!rp.enabled || readings < rp.min_readings) return false;
   const auto alpha = [&](double tau_s) {
     return std::min(1.0, 1.0 / (params_.correct_rate_hz * tau_s));
   };
@@ -638,65 +698,99 @@ void Localizer::adopt_best(const ParticleSet& pool, std::size_t count) {
 }
 
 bool Localizer::recover(double stamp_s, bool hard) {
-  // A soft search's best must be far from the current best particle and
-  // outscore every candidate near it by this much (log-likelihood on the
-  // thinned scans): a clearly better explanation, not a wobble.
-  constexpr double kNear_m = 0.5, kNear_rad = 0.25, kMargin = 10.0;
   const RecoveryParams& rp = params_.recovery;
   double radius = rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30));
-  if (radius > rp.max_radius_m * (1.0 + 1e-9)) {
-    if (hard && ground_.extent()) {
-      search_globally(stamp_s);  // the discs found nothing: the whole map
-      return true;
-    }
-    radius = rp.max_radius_m;
-  }
+  const bool global = radius > rp.max_radius_m * (1.0 + 1e-9) && hard && ground_.extent();
+  radius = std::min(radius, rp.max_radius_m);
   const std::vector<SourceBatch> scans =
       held_scans(stamp_s, hard ? rp.readings : std::max<std::size_t>(1, rp.readings / 4));
   const std::vector<std::size_t> order = heaviest_first(particles_);
   const Pose3 centre = particles_.poses[order.front()];
-  // The odometry's scale error is the robot's, not the place's: candidates
-  // take the best particle's guess of it.
-  const double scale = particles_.odom_scales[order.front()];
-  Rng rng(params_.seed, (0x7ULL << 60U) ^ (recovery_events_++ << 24U));
-  // A soft search only has to show whether anything away from the current
-  // best is clearly better: a quarter of the poses and of the readings.
-  RecoveryParams lattice_params = rp;
-  if (!hard) lattice_params.max_candidates = std::max<std::size_t>(1, rp.max_candidates / 4);
-  const Lattice lattice = disc_candidates(centre, radius, lattice_params, rng);
-  // The current particles compete with the lattice.
-  ParticleSet pool;
-  pool.poses = particles_.poses;
-  pool.odom_scales = particles_.odom_scales;
-  for (Pose3 p : lattice.poses) {
-    if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
-    settle(p);
-    pool.poses.push_back(p);
-    pool.odom_scales.push_back(scale);
-  }
-  const std::array<SearchRound, 1> rounds{{{hard ? 64U : 16U, 16}}};
-  const ParticleSet found = search(std::move(pool), scans, scans, lattice, rounds, rng);
-  if (!hard) {
-    const auto near = [&](const Pose3& p) {
-      return (p.translation() - centre.translation()).head<2>().norm() < kNear_m &&
-             std::abs(wrap_angle(p.yaw() - centre.yaw())) < kNear_rad;
-    };
-    std::size_t best = 0;
-    double best_near = 0.0;
-    for (std::size_t i = 0; i < found.size(); ++i) {
-      if (found.weights[i] > found.weights[best]) best = i;
-      if (near(found.poses[i])) best_near = std::max(best_near, found.weights[i]);
+  ParticleSet found;
+  std::size_t candidates = 0;
+  if (global) {
+    found = global_search(stamp_s, candidates);  // the discs found nothing: the whole map
+  } else {
+    // The odometry's scale error is the robot's, not the place's:
+    // candidates take the best particle's guess of it.
+    const double scale = particles_.odom_scales[order.front()];
+    Rng rng(params_.seed, (0x7ULL << 60U) ^ (recovery_events_++ << 24U));
+    // A soft search only has to show whether anything away from the
+    // current best is clearly better: a quarter of the poses and readings.
+    RecoveryParams lattice_params = rp;
+    if (!hard) lattice_params.max_candidates = std::max<std::size_t>(1, rp.max_candidates / 4);
+    const Lattice lattice = disc_candidates(centre, radius, lattice_params, rng);
+    ParticleSet pool;
+    for (Pose3 p : lattice.poses) {
+      if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+      settle(p);
+      pool.poses.push_back(p);
+      pool.odom_scales.push_back(scale);
     }
-    if (near(found.poses[best]) ||
-        (best_near > 0.0 && std::log(found.weights[best] / best_near) < kMargin)) {
-      return false;  // the current hypothesis stands
-    }
+    candidates = pool.size();
+    const std::array<SearchRound, 1> rounds{{{hard ? 64U : 16U, 16}}};
+    found = search(std::move(pool), scans, scans, lattice, rounds, rng);
   }
-  adopt_best(found, particles_.size());
+  // The verdict: the found poses and the current particles scored together
+  // on the same scans, so that their weights compare. A soft search's
+  // reason (a drop against the reference) a change of the surroundings
+  // gives too: it needs a larger margin.
+  constexpr double kNear_m = 0.5, kNear_rad = 0.25, kSoftMargin = 10.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    found.poses.push_back(particles_.poses[i]);
+    found.odom_scales.push_back(particles_.odom_scales[i]);
+  }
+  found.resize(found.poses.size());
+  found.set_uniform_weights();
+  corrector_.correct(found, scans, caster_);
+  const auto near = [&](const Pose3& p) {
+    return (p.translation() - centre.translation()).head<2>().norm() < kNear_m &&
+           std::abs(wrap_angle(p.yaw() - centre.yaw())) < kNear_rad;
+  };
+  std::size_t best = 0;
+  double best_near = 0.0;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (found.weights[i] > found.weights[best]) best = i;
+    if (near(found.poses[i])) best_near = std::max(best_near, found.weights[i]);
+  }
+  // Bayes: the odds of a kidnap to one of the candidates against staying
+  // put are 1/candidates of those of a kidnap at all, e^-margin: the more
+  // places a search tries, the more one of them fits a short scan by chance.
+  const double margin = (hard ? rp.margin : std::max(kSoftMargin, rp.margin)) +
+                        std::log(static_cast<double>(std::max<std::size_t>(1, candidates)));
+  if (near(found.poses[best]) ||
+      (best_near > 0.0 && std::log(found.weights[best] / best_near) < margin)) {
+    return false;  // the current hypothesis stands
+  }
+  // The found place joins as a second hypothesis rather than replacing the
+  // first: on a scan of a few readings a wrong place can win one search by
+  // chance, and only the next scans tell. It starts at a third of the
+  // weight (the current one keeps the estimate until a scan prefers the
+  // other); the reseed keeps both modes until one falls under 1e-4. After
+  // a kidnap the next correction alone decides.
+  std::vector<std::size_t> newcomers;
+  for (const std::size_t i : heaviest_first(found)) {
+    if (newcomers.size() == (global ? params_.reseed.max_particles : particles_.size())) break;
+    if (!near(found.poses[i])) newcomers.push_back(i);
+  }
+  constexpr double kNewcomerShare = 1.0 / 3.0;
+  incumbent_.emplace(estimate().pose, predicted_odom_.value_or(Pose3{}));
+  ParticleSet next = particles_;
+  double kept = 0.0, added = 0.0;
+  for (const double w : next.weights) kept += w;
+  for (const std::size_t i : newcomers) added += found.weights[i];
+  for (double& w : next.weights) w *= (1.0 - kNewcomerShare) / kept;
+  for (const std::size_t i : newcomers) {
+    next.poses.push_back(found.poses[i]);
+    next.odom_scales.push_back(found.odom_scales[i]);
+    next.weights.push_back(kNewcomerShare * found.weights[i] / added);
+  }
+  next.resize(next.poses.size());
+  particles_ = std::move(next);
   return true;
 }
 
-void Localizer::search_globally(double stamp_s) {
+ParticleSet Localizer::global_search(double stamp_s, std::size_t& candidates) {
   const RecoveryParams& rp = params_.recovery;
   // The coarse round on the point clouds when there are any: a 3D scan
   // tells places apart at a lattice step where a 2D one, much of it "no
@@ -725,17 +819,23 @@ void Localizer::search_globally(double stamp_s) {
     pool.poses.push_back(p);
   }
   pool.odom_scales.assign(pool.poses.size(), scale);
+  candidates = pool.size();
   // Coarse to fine: the best 1 % (at least 256) each spread into 4, then the
   // best 128 into 16, each round with the finer scan.
   const std::size_t keep = std::max<std::size_t>(256, pool.size() / 100);
   const std::array<SearchRound, 2> rounds{{{keep, 4}, {128, 16}}};
-  adopt_best(search(std::move(pool), coarse, fine, lattice, rounds, rng),
-             params_.reseed.max_particles);
+  return search(std::move(pool), coarse, fine, lattice, rounds, rng);
 }
 
-PoseEstimate Localizer::estimate() const {
-  const std::vector<Mode> all = modes();
-  PoseEstimate e = all.empty() ? PoseEstimate{} : all.front().estimate;
+void Localizer::search_globally(double stamp_s) {
+  std::size_t candidates = 0;
+  adopt_best(global_search(stamp_s, candidates), params_.reseed.max_particles);
+}
+
+PoseEstimate Localizer::estimate() const { return estimate(modes()); }
+
+PoseEstimate Localizer::estimate(const std::vector<Mode>& all) const {
+  PoseEstimate e = all.empty() ? PoseEstimate{} : all[incumbent_mode(all).value_or(0)].estimate;
   e.quality = quality_;
   return e;
 }

@@ -335,9 +335,9 @@ if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
   set_tests_properties(cli.bag_info_mcap PROPERTIES
     PASS_REGULAR_EXPRESSION "/imu/data +sensor_msgs/msg/Imu +4712")
   # The Neato end to end: a flat map from its own scans at its odometry's
-  # poses, then localized on it. The recovery is off: on this bag (about 20
-  # returns per scan, quality around the low threshold) its searches jump
-  # (issue 20), and this test is about reading the bag.
+  # poses, then localized on it with the defaults, recovery on: on this bag
+  # (2-40 returns per scan, quality around the low threshold) its searches
+  # once carried the estimate 3 m away (27 of 29 adopted).
   add_test(NAME cli.bag_map_neato
     COMMAND ${cli} bag map ${neato} --out ${out}/neato_map.yaml --config
             ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml)
@@ -346,7 +346,7 @@ if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
             ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml)
   add_test(NAME cli.localize_bag_neato
     COMMAND ${cli} localize --bag ${neato} --map ${out}/neato_map.yaml --config
-            ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml --set recovery=false --out ${out}/neato_loc
+            ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml --out ${out}/neato_loc
             --report ${out}/neato_report --quiet --json ${out}/neato_loc.json)
   set_tests_properties(cli.localize_bag_neato PROPERTIES DEPENDS cli.bag_map_neato)
   # numpy: Debian's interpreter, the one the Python module is built for.

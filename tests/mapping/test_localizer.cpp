@@ -308,6 +308,40 @@ TEST(Localizer, RecoversFromAKidnap) {
   EXPECT_GT(error_at(off, 10.0), 0.5);
 }
 
+// A laser that keeps only 10 readings (a driver dropping the rest, as the
+// Neato bag's does next to a wall), all of them wrong (someone stands in
+// front of it): such scans are no evidence either way, and with the
+// default `recovery_min_readings` no search starts; counted as evidence,
+// the same scans start searches.
+TEST(Localizer, ScansOfAFewReadingsStartNoSearch) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const auto searches = [&](std::size_t min_readings) {
+    LocalizerParams p = base_params();
+    p.sources.pop_back();  // the laser alone
+    p.recovery.min_readings = min_readings;
+    const Pose3 at =
+        settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), world().grid, {}, {});
+    p.init_pose = at;
+    Localizer loc(p, *caster, world().grid);
+    Rng noise(3);
+    for (int k = 0; k <= 600; ++k) {
+      const double t = k * 0.01;
+      EXPECT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+      if (k % 10 != 5) continue;
+      Scan2D scan = laser_scan(*caster, at, t, noise);
+      if (t > 2.0) {
+        for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+          scan.ranges_m[i] = i % 100 == 0 ? 0.4F : std::numeric_limits<float>::quiet_NaN();
+        }
+      }
+      EXPECT_TRUE(loc.add_scan(scan, kLaserMount).accepted);
+    }
+    return loc.recovery_searches();
+  };
+  EXPECT_EQ(searches(16), 0U);
+  EXPECT_GE(searches(0), 1U);
+}
+
 // Told nothing (init: global: drive()'s initial pose is ignored), the filter
 // finds the robot on the ramp world from its first scans, with the laser and lidar and with either
 // alone: the estimate is under 0.1 m a second later and stays there.
@@ -393,6 +427,7 @@ TEST(Localizer, TwinRoomsKeepTwoModesUntilTheScansDiffer) {
     }
     if (k == 80) early = loc.modes();
   }
+
   ASSERT_GE(early.size(), 2U);
   const auto in_room = [](const Mode& m, double cx) {
     return std::abs(m.estimate.pose.x() - cx) < 0.3 && std::abs(m.estimate.pose.y()) < 0.3;
@@ -456,6 +491,32 @@ TEST(Localizer, RatesFollowTheTimestamps) {
   EXPECT_EQ(reseeded, 5);           // every 2 s of 10 s, the first at 2 s
   EXPECT_EQ(loc.timings().correct.count, static_cast<std::size_t>(corrected));
   EXPECT_EQ(loc.timings().reseed.count, 5U);
+}
+
+// Odometry that leaps 10^6 m (issue "hostile input"): one such sample is a
+// glitch, rejected, and the particles stay; two that agree are a reset of
+// the odometry frame: accepted, and the particles move only by the steps
+// after it.
+TEST(Localizer, OdometryJumpIsAGlitchOrAFrameReset) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  Localizer loc(base_params(), *caster, world().grid);
+  const Eigen::Vector3d start = loc.estimate().pose.translation();
+  const auto at = [](double x) {
+    return Pose3(Eigen::Vector3d(x, 0, 0), Eigen::Quaterniond::Identity());
+  };
+  EXPECT_TRUE(loc.add_odometry({0.0, at(0.0)}).accepted);
+  EXPECT_TRUE(loc.add_odometry({0.1, at(0.1)}).accepted);
+  InputResult r = loc.add_odometry({0.2, at(1e6)});
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("max_odometry_speed"), std::string::npos) << r.reason;
+  EXPECT_TRUE(loc.add_odometry({0.3, at(0.3)}).accepted);  // the glitch is over
+  EXPECT_NEAR(loc.estimate().pose.x() - start.x(), 0.3, 0.1);
+  // A reset: 1e6 and then 1e6 + 0.1.
+  EXPECT_FALSE(loc.add_odometry({0.4, at(1e6)}).accepted);
+  EXPECT_TRUE(loc.add_odometry({0.5, at(1e6 + 0.1)}).accepted);
+  EXPECT_TRUE(loc.add_odometry({0.6, at(1e6 + 0.2)}).accepted);
+  EXPECT_NEAR(loc.estimate().pose.x() - start.x(), 0.5, 0.15);
+  for (const Pose3& p : loc.particles().poses) ASSERT_TRUE(p.all_finite());
 }
 
 TEST(Localizer, RejectsBadAndLateInputsWithAReason) {

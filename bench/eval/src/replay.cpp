@@ -60,10 +60,9 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         r = loc.add_cloud(cloud, spec.base_to_sensor);
       }
       if (r.corrected) {
-        // estimate() is the heaviest mode: cluster once for both.
+        // Cluster once for both.
         const std::vector<Mode> modes = loc.modes();
-        PoseEstimate e = modes.empty() ? PoseEstimate{} : modes.front().estimate;
-        e.quality = loc.quality();
+        const PoseEstimate e = loc.estimate(modes);
         out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
                              loc.particles().size(), loc.last_correction_rays(),
                              1e3 * loc.timings().correct.last_s, spec.name, modes.size()});

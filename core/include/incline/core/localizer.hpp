@@ -9,6 +9,7 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "incline/core/beam_model.hpp"
@@ -51,6 +52,11 @@ struct LocalizerParams {
   double correct_rate_hz{10.0};  ///< Hz, corrections per source at most (scans between skip); paper
   double reseed_rate_hz{0.3};    ///< Hz, reseeds at least (earlier on low ESS); paper
   double max_input_age_s{0.5};   ///< s, inputs older than the odometry by more are rejected; choice
+  /// m/s, `max_odometry_speed`: an odometry step faster than this is a
+  /// glitch (rejected) or, when the next sample agrees with it, a reset of
+  /// the odometry frame (the particles do not follow the jump); choice:
+  /// above any ground robot
+  double max_odometry_speed_mps{50.0};
   /// s, roll/pitch = mean of the inclination samples this recent (0 = the latest); measured
   double inclination_window_s{0.0};
   /// rad, step of the tilt search (README, "The localizer"; needs inclination; 0 = off); measured
@@ -124,10 +130,19 @@ class Localizer {
   /// A point set of a `pointcloud` source.
   InputResult add_cloud(const PointCloud& cloud, const Pose3& base_to_sensor);
 
-  /// The heaviest mode's weighted mean pose and covariance (its particles
+  /// The reported mode's weighted mean pose and covariance (its particles
   /// alone: a second hypothesis does not pull the answer between the two),
-  /// with the last correction's quality (Eq. 9 over every particle).
+  /// with the last correction's quality (Eq. 9 over every particle). The
+  /// reported mode is the heaviest, except while a recovery search's
+  /// newcomer competes with the mode reported when it came: that mode stays
+  /// reported (found again where the odometry has moved it) while it weighs
+  /// at least a tenth of the heaviest and until it holds 90 % again. A
+  /// newcomer found on scans of a few readings does not make the answer hop
+  /// to it and back; after a kidnap the old mode's weight falls by far more
+  /// than ten at the first correction.
   [[nodiscard]] PoseEstimate estimate() const;
+  /// The same from `all` = modes(), for a caller that wants both.
+  [[nodiscard]] PoseEstimate estimate(const std::vector<Mode>& all) const;
   /// Every mode (cluster of particles within 0.5 m and 0.35 rad of its
   /// heaviest), heaviest first, each with its weight, pose, covariance and
   /// quality: the hypotheses the filter keeps.
@@ -159,22 +174,26 @@ class Localizer {
   /// Recovery (recovery.hpp): after a correction of source `source_index`,
   /// counts how long the quality has been low and searches when it is long
   /// enough.
-  bool maybe_recover(std::size_t source_index, double stamp_s);
+  /// A scan of fewer than `recovery_min_readings` `readings` is skipped.
+  bool maybe_recover(std::size_t source_index, double stamp_s, std::size_t readings);
   /// One attempt: lattice candidates around the best particle within the
-  /// attempt's radius and the current particles, scored on the sources'
-  /// latest scans, thinned; the best 64 are refined by 16 jittered copies
-  /// each, scored again, and the best of those (as many as there were
-  /// particles) become the set, weighted by that score. A `hard` attempt
-  /// (the quality under its threshold) past `recovery_max_radius` searches
-  /// the whole map instead; a soft one (a quarter of the poses and
-  /// readings, the best 16 refined) keeps the particles unless its best
-  /// lies away from the current best and clearly outscores it. Returns
-  /// whether the particles were replaced.
+  /// attempt's radius, scored on the sources' latest scans, thinned; the
+  /// best 64 are refined by 16 jittered copies each. A `hard` attempt (the
+  /// quality under its threshold) past `recovery_max_radius` searches the
+  /// whole map instead; a soft one (a drop against the reference) uses a
+  /// quarter of the poses and readings and refines the best 16. The found
+  /// poses and the current particles are then scored together: the
+  /// particles are replaced by the best of both (as many as there were, or
+  /// max_particles after a global search) only when the best lies away from
+  /// the current best and outscores every pose near it by
+  /// `recovery_margin` (soft: 10 nats at least). Returns whether they were.
   bool recover(double stamp_s, bool hard);
   /// The global search (recovery.hpp, `global_*`): the lattice over the
   /// map's ground on a coarse scan, then two rounds of refinement; the best
   /// `max_particles` become the set.
   void search_globally(double stamp_s);
+  /// That search's last pool, weighted; `candidates`: its lattice's size.
+  ParticleSet global_search(double stamp_s, std::size_t& candidates);
   /// The sources' held scans no older than max_input_age, thinned to about
   /// `readings` each, seen from where the particles are now.
   [[nodiscard]] std::vector<SourceBatch> held_scans(double stamp_s, std::size_t readings) const;
@@ -197,6 +216,11 @@ class Localizer {
   /// to the first's few best particles.
   void renew_by_mode(std::size_t count, std::uint64_t event);
   void settle(Pose3& pose) const;
+  /// The index in `all` (heaviest first) of the mode estimate() reports,
+  /// when that is not the heaviest (see estimate()).
+  [[nodiscard]] std::optional<std::size_t> incumbent_mode(const std::vector<Mode>& all) const;
+  /// After a correction: follows the incumbent, or ends its hold.
+  void hold_estimate();
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
 
@@ -210,6 +234,7 @@ class Localizer {
   std::size_t last_rays_{0};
 
   std::deque<Odometry> odometry_;        // recent odometry, oldest first
+  std::optional<Odometry> jumped_;       // the latest sample rejected as a jump
   std::optional<Pose3> predicted_odom_;  // odometry pose the particles are at
   double predicted_stamp_s_{0.0};
   double stamp_s_{0.0};
@@ -238,6 +263,11 @@ class Localizer {
   std::uint64_t recovery_events_{0};
   std::size_t recoveries_{0};
   std::size_t searches_{0};
+  // While a recovery's newcomer competes: the mode reported when it came,
+  // its pose after the last correction and the odometry pose then.
+  std::optional<std::pair<Pose3, Pose3>> incumbent_;
+  static constexpr double kModeRadius_m = 0.5, kModeYaw_rad = 0.35, kSwitchOdds = 10.0,
+                          kConfidentWeight = 0.9;
   bool global_pending_{false};           // reset_global: the search waits for scans
   std::optional<double> pending_since_;  // stamp of the first scan it waited with
 };

@@ -102,6 +102,8 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.integer("recovery_yaw_bins", p.recovery.yaw_bins, 1, 3600);
   v.count("recovery_candidates", p.recovery.max_candidates, 1, 1000000);
   v.count("recovery_readings", p.recovery.readings, 1, 100000);
+  v.count("recovery_min_readings", p.recovery.min_readings, 0, 100000);
+  v.number("recovery_margin", p.recovery.margin, kNonNegative);
   v.number("global_step", p.recovery.global_step_m, kPositive);
   v.integer("global_yaw_bins", p.recovery.global_yaw_bins, 1, 3600);
   v.count("global_candidates", p.recovery.global_candidates, 1, 10000000);
@@ -110,6 +112,7 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("correct_rate", p.correct_rate_hz, kPositiveRate);
   v.number("reseed_rate", p.reseed_rate_hz, kPositiveRate);
   v.number("max_input_age", p.max_input_age_s, kPositiveRate);
+  v.number("max_odometry_speed", p.max_odometry_speed_mps, kPositiveRate);
   v.number("inclination_window", p.inclination_window_s, kNonNegative);
   v.number("tilt_search_step", p.tilt_search_step_rad,
            Rule{0.0, 0.1, false, false, "must be in [0, 0.1] rad"});

@@ -37,6 +37,17 @@ struct RecoveryParams {
   /// `recovery_readings`: readings of each source's latest scan that each
   /// candidate is scored on
   std::size_t readings{100};
+  /// `recovery_min_readings`: a scan with fewer usable readings is no
+  /// evidence either way (the Neato bag's laser, next to a wall, keeps 2-10
+  /// of 361): it neither starts nor feeds a run of low quality
+  std::size_t min_readings{16};
+  /// nats, `recovery_margin`: a search (one near the last good pose or over
+  /// the whole map) adopts a pose away from the current best only when it
+  /// outscores every candidate near the current best by this much on the
+  /// thinned scans; a search started by a mere drop of quality needs ten
+  /// times as much. A few readings that fit elsewhere by chance do not move
+  /// the robot; a kidnap outscores by hundreds
+  double margin{3.0};
   /// Global search (`init: global`, `Localizer::reset_global`, and a
   /// recovery whose radius has passed `recovery_max_radius`): a lattice
   /// over the map's traversable ground.
