@@ -1,8 +1,16 @@
 // The incline command-line tool.
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <new>
+#include <sstream>
+#include <string>
 
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
@@ -35,6 +43,29 @@ int main(int argc, char** argv) {
          "incline --threads 1 evaluate ...); 0 = all cores")
       ->check(incline::cli::integer_in(0, 4096))
       ->trigger_on_parse();
+  // The address space the process may take (setrlimit RLIMIT_AS): an
+  // input that asks for more fails with "out of memory" rather than
+  // swapping the machine to a halt. Default: three quarters of the RAM.
+  const double ram_gb = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                        static_cast<double>(sysconf(_SC_PAGE_SIZE)) / 1e9;
+  double max_memory_gb = std::max(2.0, std::floor(0.75 * ram_gb));
+  app.add_option("--max-memory", max_memory_gb,
+                 "GB of memory the command may take at most (before the command); 0 = no "
+                 "limit; default three quarters of this machine's RAM")
+      ->check(incline::cli::finite_in(0.0, 1e6))
+      ->capture_default_str();
+  app.parse_complete_callback([&max_memory_gb] {
+    if (max_memory_gb <= 0.0) return;
+    rlimit limit{};
+    limit.rlim_cur = limit.rlim_max = static_cast<rlim_t>(max_memory_gb * 1e9);
+    rlimit now{};
+    if (getrlimit(RLIMIT_AS, &now) == 0 && now.rlim_max != RLIM_INFINITY) {
+      limit.rlim_cur = limit.rlim_max = std::min(limit.rlim_max, now.rlim_max);
+    }
+    if (setrlimit(RLIMIT_AS, &limit) != 0) {
+      std::cerr << "incline: warning: could not limit memory to " << max_memory_gb << " GB\n";
+    }
+  });
   int exit_code = 0;
   incline::cli::RaycastOptions raycast;
   incline::cli::add_raycast_commands(app, raycast, exit_code);
@@ -52,6 +83,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const std::bad_alloc&) {
+    // Where it happened is gone; what it worked on is in the arguments.
+    std::ostringstream args;
+    for (int i = 1; i < argc; ++i) args << (i > 1 ? " " : "") << argv[i];
+    std::cerr << "incline: error: out of memory (the limit: " << max_memory_gb
+              << " GB, --max-memory) running: incline " << args.str() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "incline: error: " << e.what() << "\n";
     return 1;

@@ -283,6 +283,15 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
         throw MapError(yaml_path, "its octomap_file '" + octo.string() + "' does not exist");
       }
       map.octree = load_octree(octo);
+      // One resolution for both: the grid's cells and the voxels are the
+      // same columns (the ground under a wall, the terrain caster's surface).
+      const double res = map.octree->getResolution();
+      if (std::abs(res - g.resolution_m) > 1e-6 * g.resolution_m) {
+        throw MapError(yaml_path, "key 'resolution' is " + std::to_string(g.resolution_m) +
+                                      " m but its octomap_file '" + octo.filename().string() +
+                                      "' is at " + std::to_string(res) +
+                                      " m: the grid and the OctoMap must share one resolution");
+      }
     }
     if (keys.has("wall_height")) {
       throw MapError(yaml_path, "'wall_height' is for maps without an octomap_file");

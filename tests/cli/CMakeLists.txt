@@ -64,6 +64,12 @@ function(incline_cli_error name regex)
   add_test(NAME cli.exit.${name}
     COMMAND ${CMAKE_COMMAND} -DCMD=${cli} "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 endfunction()
+# An input that needs more memory than --max-memory: a message, not a
+# swapping machine or the bare std::bad_alloc.
+incline_cli_error(max_memory "out of memory \\(the limit: 0.1 GB, --max-memory\\) running: incline"
+                  --max-memory 0.1 evaluate --route auto:5)
+incline_cli_error(max_memory_negative "--max-memory: must be a finite number in \\[0"
+                  --max-memory -1 evaluate)
 file(WRITE ${out}/no_octomap.yaml "image: x.pgm\nresolution: 0.1\n")
 file(WRITE ${out}/garbage.ot "not an octomap at all\n")
 incline_cli_error(missing_map "missing\\.ot: file not found" raycast verify --map ${out}/missing.ot)

@@ -229,6 +229,25 @@ TEST_F(MapFiles, RoundTripKeepsLayersWithinOneStep) {
   EXPECT_EQ(back.octree->size(), m.octree->size());
 }
 
+// A YAML whose resolution is not its OctoMap's (issue "hostile input": once
+// taken silently, the grid's columns then missing the voxels'): an error
+// naming both.
+TEST_F(MapFiles, GridAndOctomapResolutionsMustAgree) {
+  Map m;
+  m.grid.geometry = GridGeometry{0.1, 0.0, 0.0, 0.0, 20, 20};
+  m.grid.elevation_m.assign(m.grid.geometry.cells(), 0.0F);
+  m.grid.occupancy.assign(m.grid.geometry.cells(), kFree);
+  m.octree = incline::testing::tree_with(
+      [](octomap::OcTree& t) {
+        add_box(t, {0.5, 0.5, 0.0}, {1.0, 1.0, 1.0});
+      },
+      0.05);
+  save_map(m, dir_ / "mixed.yaml");
+  expect_error(dir_ / "mixed.yaml",
+               "mixed.yaml: key 'resolution' is 0.100000 m but its "
+               "octomap_file 'mixed_octo.ot' is at 0.050000 m");
+}
+
 TEST_F(MapFiles, BadYamlKeys) {
   pgm("occ.pgm", std::vector<std::uint16_t>(8, 254));
   expect_error(write("unknown.yaml", yaml("colour: red\n")), "unknown key 'colour'");

@@ -46,10 +46,37 @@ def test_layers_are_views_of_the_map(room):
     col = int((0.3 - ox) / m.resolution)
     row = int((-0.4 - oy) / m.resolution)
     assert ele[row, col] == pytest.approx(m.height_at((0.3, -0.4)))
-    ele[row, col] = 0.25  # writes go to the map
-    assert m.height_at((0.3, -0.4)) == pytest.approx(0.25)
+    # Read-only: a Localizer built on the map reads these layers.
+    with pytest.raises(ValueError, match="read-only"):
+        ele[row, col] = 0.25
+    with pytest.raises(ValueError, match="read-only"):
+        m.occupancy[0, 0] = 100
+    before = float(ele[row, col])
     del m  # the view keeps the map alive
-    assert ele[row, col] == pytest.approx(0.25)
+    assert ele[row, col] == before
+
+
+def test_with_layers_makes_a_changed_copy(room):
+    ox, oy, _ = room.origin
+    col = int((0.3 - ox) / room.resolution)
+    row = int((-0.4 - oy) / room.resolution)
+    ele = room.elevation.copy()
+    ele[row, col] = 0.25
+    occ = room.occupancy.copy()
+    occ[row, col] = 100
+    changed = room.with_layers(elevation=ele, occupancy=occ)
+    assert changed.height_at((0.3, -0.4)) == pytest.approx(0.25)
+    assert changed.occupancy[row, col] == 100
+    assert room.height_at((0.3, -0.4)) != pytest.approx(0.25)  # the original is as it was
+    assert changed.has_octomap == room.has_octomap
+    same = room.with_layers()
+    assert np.array_equal(same.occupancy, room.occupancy)
+    with pytest.raises(ValueError, match="occupancy: values must be 0"):
+        room.with_layers(occupancy=np.full(room.shape, 7))
+    with pytest.raises(ValueError, match="elevation: expected shape"):
+        room.with_layers(elevation=np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="elevation: holds an infinite"):
+        room.with_layers(elevation=np.full(room.shape, np.inf))
 
 
 def test_save_and_load_round_trip(room, tmp_path):

@@ -66,10 +66,52 @@ MapPtr build(const py::object& source, double resolution, const py::object& seed
 template <class T>
 py::array layer_view(const py::object& self, std::vector<T>& layer,
                      const mapping::GridGeometry& g) {
-  return py::array_t<T>(
+  py::array view = py::array_t<T>(
       {static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)},
       {static_cast<py::ssize_t>(g.width * sizeof(T)), static_cast<py::ssize_t>(sizeof(T))},
       layer.data(), self);
+  // Read-only: a Localizer or caster built on the map reads these layers
+  // (the terrain caster and the ground lookups) and would not see a write
+  // consistently; change a copy and build a map from it.
+  view.attr("flags").attr("writeable") = false;
+  return view;
+}
+
+/// A new map: `h`'s with the layers given ((height, width), copied) in
+/// place of its own; the OctoMap is shared (it is never written).
+MapPtr with_layers(const MapHandle& h, const py::object& elevation, const py::object& occupancy) {
+  const mapping::GridGeometry& g = h.map.grid.geometry;
+  const auto checked = [&](const py::object& layer, const char* name) {
+    auto a = real_array(layer, name);
+    if (a.ndim() != 2 || a.shape(0) != g.height || a.shape(1) != g.width) {
+      bad_argument(name, "expected shape (" + std::to_string(g.height) + ", " +
+                             std::to_string(g.width) + "), the map's");
+    }
+    return a;
+  };
+  auto out = std::make_shared<MapHandle>();
+  out->map = h.map;
+  if (!elevation.is_none()) {
+    const auto a = checked(elevation, "elevation");
+    const double* d = a.data();
+    for (std::size_t i = 0; i < g.cells(); ++i) {
+      // NaN is unknown ground; inf is no height at all.
+      if (std::isinf(d[i])) bad_argument("elevation", "holds an infinite height");
+      out->map.grid.elevation_m[i] = static_cast<float>(d[i]);
+    }
+  }
+  if (!occupancy.is_none()) {
+    const auto a = checked(occupancy, "occupancy");
+    const double* d = a.data();
+    for (std::size_t i = 0; i < g.cells(); ++i) {
+      if (d[i] != mapping::kFree && d[i] != mapping::kOccupied && d[i] != mapping::kUnknown) {
+        bad_argument("occupancy", "values must be 0 (free), 100 (occupied) or -1 (unknown), got " +
+                                      std::to_string(d[i]));
+      }
+      out->map.grid.occupancy[i] = static_cast<std::int8_t>(d[i]);
+    }
+  }
+  return out;
 }
 
 /// Ground heights and statuses at the rows of `xy` ((2,) or (N, 2)).
@@ -101,7 +143,8 @@ void bind_maps(py::module_& m) {
 A localization map: an OctoMap (what is occupied in 3D) and an elevation grid
 (where the ground is), in the extended_map_server format of the paper.
 
-Grid layers are (height, width) numpy views, row 0 at the lowest y (the
+Grid layers are (height, width) read-only numpy views (`with_layers` makes a
+changed copy), row 0 at the lowest y (the
 bottom row of the map's images); cell (row, col) spans
 [origin_x + col * resolution, ...) when the map's yaw is 0.
 )doc")
@@ -117,6 +160,11 @@ bottom row of the map's images); cell (row, col) spans
                   "(PCD, PLY, DAE, OBJ, STL), or 'builtin' (the procedural world), as "
                   "`incline map build`: voxelised at `resolution`, the elevation "
                   "flood-filled from `seed` (x, y[, z]).")
+      .def("with_layers", &with_layers, py::arg("elevation") = py::none(),
+           py::arg("occupancy") = py::none(),
+           "A new Map with these layers in place of this one's ((height, width) arrays, "
+           "copied; None keeps the layer) and the same OctoMap. The layers of a Map are "
+           "read-only: a Localizer or caster built on it reads them.")
       .def(
           "save",
           [](const MapHandle& h, const py::object& path) {
@@ -151,14 +199,14 @@ bottom row of the map's images); cell (row, col) spans
             auto& h = self.cast<MapHandle&>();
             return layer_view(self, h.map.grid.elevation_m, h.map.grid.geometry);
           },
-          "Ground height (m), float32 (height, width) view; NaN where unknown.")
+          "Ground height (m), float32 (height, width) read-only view; NaN where unknown.")
       .def_property_readonly(
           "occupancy",
           [](py::object self) {
             auto& h = self.cast<MapHandle&>();
             return layer_view(self, h.map.grid.occupancy, h.map.grid.geometry);
           },
-          "Nav2 occupancy, int8 (height, width) view: 0 free, 100 occupied, -1 unknown.")
+          "Nav2 occupancy, int8 (height, width) read-only view: 0 free, 100 occupied, -1 unknown.")
       .def_property_readonly(
           "traversable",
           [](const MapHandle& h) {
