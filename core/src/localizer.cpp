@@ -47,10 +47,10 @@ double effective_fraction(const ParticleSet& particles) {
 }
 
 /// Every `stride`-th reading of `batch`.
-SourceBatch thinned(const SourceBatch& batch, std::size_t stride) {
+SourceBatch thinned(const SourceBatch& batch, std::size_t stride, std::size_t first = 0) {
   SourceBatch sparse = batch;
   sparse.readings = {};
-  for (std::size_t i = 0; i < batch.readings.ranges_m.size(); i += stride) {
+  for (std::size_t i = first; i < batch.readings.ranges_m.size(); i += stride) {
     sparse.readings.directions.push_back(batch.readings.directions[i]);
     sparse.readings.ranges_m.push_back(batch.readings.ranges_m[i]);
   }
@@ -480,7 +480,9 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   if (params_.recovery.enabled || global_pending_) {
     const std::size_t n = batch.readings.ranges_m.size();
     HeldScan& held = held_[source_index];
-    held.batch = thinned(batch, std::max<std::size_t>(1, n / params_.recovery.readings));
+    // Twice what a search scores: it searches on one half and judges on
+    // the other (recover()).
+    held.batch = thinned(batch, std::max<std::size_t>(1, n / (2 * params_.recovery.readings)));
     held.odom = predicted_odom_.value_or(Pose3{});
     held.stamp_s = stamp_s;
   }
@@ -631,12 +633,14 @@ bool Localizer::maybe_recover(std::size_t source_index, double stamp_s, std::siz
   return adopted;
 }
 
-std::vector<SourceBatch> Localizer::held_scans(double stamp_s, std::size_t readings) const {
+std::vector<SourceBatch> Localizer::held_scans(double stamp_s, std::size_t readings,
+                                               bool other_half) const {
   std::vector<SourceBatch> batches;
   for (const HeldScan& held : held_) {
     const std::size_t n = held.batch.readings.ranges_m.size();
     if (n == 0 || stamp_s - held.stamp_s > params_.max_input_age_s) continue;
-    SourceBatch b = thinned(held.batch, std::max<std::size_t>(1, n / readings));
+    const std::size_t stride = std::max<std::size_t>(1, n / readings);
+    SourceBatch b = thinned(held.batch, stride, other_half ? stride / 2 : 0);
     // Seen from where the particles are now.
     if (predicted_odom_)
       b.base_to_sensor = predicted_odom_->inverse() * held.odom * b.base_to_sensor;
@@ -702,8 +706,8 @@ bool Localizer::recover(double stamp_s, bool hard) {
   double radius = rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30));
   const bool global = radius > rp.max_radius_m * (1.0 + 1e-9) && hard && ground_.extent();
   radius = std::min(radius, rp.max_radius_m);
-  const std::vector<SourceBatch> scans =
-      held_scans(stamp_s, hard ? rp.readings : std::max<std::size_t>(1, rp.readings / 4));
+  const std::size_t readings = hard ? rp.readings : std::max<std::size_t>(1, rp.readings / 4);
+  const std::vector<SourceBatch> scans = held_scans(stamp_s, readings);
   const std::vector<std::size_t> order = heaviest_first(particles_);
   const Pose3 centre = particles_.poses[order.front()];
   ParticleSet found;
@@ -732,7 +736,9 @@ bool Localizer::recover(double stamp_s, bool hard) {
     found = search(std::move(pool), scans, scans, lattice, rounds, rng);
   }
   // The verdict: the found poses and the current particles scored together
-  // on the same scans, so that their weights compare. A soft search's
+  // on the same scans, so that their weights compare, and on the held
+  // readings the search did not see: the best of thousands of poses on the
+  // readings that chose it fits them better than it fits the place. A soft search's
   // reason (a drop against the reference) a change of the surroundings
   // gives too: it needs a larger margin.
   constexpr double kNear_m = 0.5, kNear_rad = 0.25, kSoftMargin = 10.0;
@@ -742,7 +748,7 @@ bool Localizer::recover(double stamp_s, bool hard) {
   }
   found.resize(found.poses.size());
   found.set_uniform_weights();
-  corrector_.correct(found, scans, caster_);
+  corrector_.correct(found, held_scans(stamp_s, readings, true), caster_);
   const auto near = [&](const Pose3& p) {
     return (p.translation() - centre.translation()).head<2>().norm() < kNear_m &&
            std::abs(wrap_angle(p.yaw() - centre.yaw())) < kNear_rad;
@@ -758,7 +764,37 @@ bool Localizer::recover(double stamp_s, bool hard) {
   // places a search tries, the more one of them fits a short scan by chance.
   const double margin = (hard ? rp.margin : std::max(kSoftMargin, rp.margin)) +
                         std::log(static_cast<double>(std::max<std::size_t>(1, candidates)));
-  if (near(found.poses[best]) ||
+  // And a place found must explain the scans nearly as well as the filter
+  // usually does (0.7 times the sources' reference quality, and the low
+  // threshold at least), not only better than a poor
+  // current fit: where the map tells places apart badly (a coarse voxel map
+  // seen by a 2D laser, the paper world at 0.2 m) a stretch of poor fits at
+  // the true place would otherwise send the robot to another poor fit 7 to
+  // 60 m away.
+  // The reference as it was at the episode's first search: it falls while
+  // the quality stays low, and a long stretch of poor fits would lower the
+  // bar to them.
+  if (recovery_attempts_ == 0) {
+    double sum = 0.0;
+    int sources = 0;
+    for (const double q : quality_ref_) {
+      if (!std::isnan(q)) {
+        sum += q;
+        ++sources;
+      }
+    }
+    episode_reference_ = sources > 0 ? sum / sources : 0.0;
+  }
+  // A single pose a little off the lattice fits fewer readings than the
+  // converged filter (a kidnap on the paper world: 0.56 against 0.74).
+  constexpr double kFoundFraction = 0.7;
+  const double needed =
+      std::max(params_.reseed.low_quality_threshold, kFoundFraction * episode_reference_);
+  const double found_quality =
+      found.possible_hits[best] > 0.0F
+          ? static_cast<double>(found.hits[best] / found.possible_hits[best])
+          : 0.0;
+  if (near(found.poses[best]) || found_quality < needed ||
       (best_near > 0.0 && std::log(found.weights[best] / best_near) < margin)) {
     return false;  // the current hypothesis stands
   }

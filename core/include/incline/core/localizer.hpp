@@ -182,11 +182,14 @@ class Localizer {
   /// quality under its threshold) past `recovery_max_radius` searches the
   /// whole map instead; a soft one (a drop against the reference) uses a
   /// quarter of the poses and readings and refines the best 16. The found
-  /// poses and the current particles are then scored together: the
-  /// particles are replaced by the best of both (as many as there were, or
-  /// max_particles after a global search) only when the best lies away from
-  /// the current best and outscores every pose near it by
-  /// `recovery_margin` (soft: 10 nats at least). Returns whether they were.
+  /// poses and the current particles are then scored together on the held
+  /// readings the search did not use; the best of them (as many as there
+  /// were particles, or max_particles after a global search) join the set
+  /// as a second hypothesis at a third of the weight only when the best
+  /// lies away from the current best, fits 0.7 times the episode's
+  /// reference quality and outscores every pose near the current best by
+  /// `recovery_margin` + ln(poses tried) (soft: 10 nats at least). Returns
+  /// whether they joined.
   bool recover(double stamp_s, bool hard);
   /// The global search (recovery.hpp, `global_*`): the lattice over the
   /// map's ground on a coarse scan, then two rounds of refinement; the best
@@ -195,8 +198,10 @@ class Localizer {
   /// That search's last pool, weighted; `candidates`: its lattice's size.
   ParticleSet global_search(double stamp_s, std::size_t& candidates);
   /// The sources' held scans no older than max_input_age, thinned to about
-  /// `readings` each, seen from where the particles are now.
-  [[nodiscard]] std::vector<SourceBatch> held_scans(double stamp_s, std::size_t readings) const;
+  /// `readings` each, seen from where the particles are now; `other_half`:
+  /// readings between those (the held scans keep twice as many).
+  [[nodiscard]] std::vector<SourceBatch> held_scans(double stamp_s, std::size_t readings,
+                                                    bool other_half = false) const;
   /// One round of a search: the best `keep` and `copies` jittered copies of each.
   struct SearchRound {
     std::size_t keep;
@@ -260,6 +265,7 @@ class Localizer {
   std::vector<double> low_since_;     // per source, first of its run of low corrections; NaN = none
   std::optional<double> last_recovery_s_;  // of the latest attempt
   int recovery_attempts_{0};               // since quality was last good: the radius doubles
+  double episode_reference_{0.0};          // mean reference quality at the episode's first search
   std::uint64_t recovery_events_{0};
   std::size_t recoveries_{0};
   std::size_t searches_{0};

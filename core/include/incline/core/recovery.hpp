@@ -2,9 +2,10 @@
 /// \file
 /// Finding the robot again (kidnap recovery): when the quality stays low,
 /// poses on a lattice around the best particle, widening on each attempt
-/// that fails, are scored on each source's latest scan, thinned, together
-/// with the current particles; the best of both make the new set. The
-/// current hypothesis is kept unless candidates explain the scans better.
+/// that fails, are scored on each source's latest scan, thinned; the best,
+/// judged against the current particles on other readings of those scans,
+/// join the set as a second hypothesis when they explain the scans clearly
+/// better (Localizer::recover). The current one is kept otherwise.
 
 #include <cstddef>
 #include <cstdint>
@@ -42,11 +43,13 @@ struct RecoveryParams {
   /// of 361): it neither starts nor feeds a run of low quality
   std::size_t min_readings{16};
   /// nats, `recovery_margin`: a search (one near the last good pose or over
-  /// the whole map) adopts a pose away from the current best only when it
-  /// outscores every candidate near the current best by this much on the
-  /// thinned scans; a search started by a mere drop of quality needs ten
-  /// times as much. A few readings that fit elsewhere by chance do not move
-  /// the robot; a kidnap outscores by hundreds
+  /// the whole map) takes a pose away from the current best only when it
+  /// outscores every pose near the current best by this much plus ln(poses
+  /// tried), on held readings the search did not score (the prior odds
+  /// against a kidnap, and the look-elsewhere cost); a search started by a
+  /// mere drop of quality needs 10 at least plus that log. A few readings
+  /// that fit elsewhere by chance do not move the robot; a kidnap
+  /// outscores by hundreds
   double margin{3.0};
   /// Global search (`init: global`, `Localizer::reset_global`, and a
   /// recovery whose radius has passed `recovery_max_radius`): a lattice
