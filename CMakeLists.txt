@@ -20,6 +20,14 @@ option(INCLINE_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(INCLINE_BUILD_CLI "Build the incline command-line tool" ON)
 option(INCLINE_WITH_EMBREE "Build the Embree ray-casting backend" ON)
 option(INCLINE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# GCC/Clang sanitizers for everything built here, e.g. address,undefined
+# (tests/sanitize.sh, which CI runs); empty = none.
+set(INCLINE_SANITIZE "" CACHE STRING "-fsanitize= list for every target (address,undefined, thread)")
+if(INCLINE_SANITIZE)
+  add_compile_options(-fsanitize=${INCLINE_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${INCLINE_SANITIZE})
+endif()
 
 # The Python module is built for Debian's interpreter (the python3 first on
 # PATH may be another one, without numpy), by default when pybind11 is there.

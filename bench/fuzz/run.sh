@@ -5,7 +5,7 @@
 # drivers: --write-seeds), runs it for SECONDS, and writes a summary with the
 # executions, coverage and any crash (its input kept under OUT/<target>/).
 #
-#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]   (TARGETS="cdr bag_file map_file cloud_file")
+#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]   (TARGETS="cdr bag_file map_file cloud_file mesh_file")
 #
 # Needs: apt-get install clang-15 libfuzzer-15-dev, and build/ (tests/run.sh).
 set -euo pipefail
@@ -27,11 +27,15 @@ declare -A target_sources=(
   [map_file]="mapping/src/pgm.cpp mapping/src/octree_io.cpp"
   [cloud_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
                 mapping/src/octree_io.cpp core/src/mesh.cpp"
+  [mesh_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
+               mapping/src/octree_io.cpp core/src/mesh.cpp"
 )
-declare -A target_seeds=([cdr]="$bags" [bag_file]="$bags" [map_file]="$data" [cloud_file]="$data")
+declare -A target_seeds=([cdr]="$bags" [bag_file]="$bags" [map_file]="$data" [cloud_file]="$data"
+                         [mesh_file]="$data")
 # PCL (not instrumented: its own code is exercised, our checks before it are covered).
 declare -A target_extra=(
   [cloud_file]="-Imapping/src $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb"
+  [mesh_file]="-Imapping/src $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb"
 )
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
        -fno-sanitize-recover=undefined -Ibench/eval/include -Icore/include -Imapping/include
@@ -44,7 +48,7 @@ summary="$out/summary.md"
   echo "| target | seeds | executions | exec/s | coverage (edges) | features | corpus | crashes |"
   echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
 } > "$summary"
-for target in ${TARGETS:-cdr bag_file map_file cloud_file}; do
+for target in ${TARGETS:-cdr bag_file map_file cloud_file mesh_file}; do
   echo "== fuzz_$target: building with $clang" >&2
   upper=$(echo "$target" | tr a-z A-Z)
   # shellcheck disable=SC2086  # the sources are a word list

@@ -738,10 +738,8 @@ bool Localizer::recover(double stamp_s, bool hard) {
   // The verdict: the found poses and the current particles scored together
   // on the same scans, so that their weights compare, and on the held
   // readings the search did not see: the best of thousands of poses on the
-  // readings that chose it fits them better than it fits the place. A soft search's
-  // reason (a drop against the reference) a change of the surroundings
-  // gives too: it needs a larger margin.
-  constexpr double kNear_m = 0.5, kNear_rad = 0.25, kSoftMargin = 10.0;
+  // readings that chose it fits them better than it fits the place.
+  constexpr double kNear_m = 0.5, kNear_rad = 0.25;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     found.poses.push_back(particles_.poses[i]);
     found.odom_scales.push_back(particles_.odom_scales[i]);
@@ -762,18 +760,18 @@ bool Localizer::recover(double stamp_s, bool hard) {
   // Bayes: the odds of a kidnap to one of the candidates against staying
   // put are 1/candidates of those of a kidnap at all, e^-margin: the more
   // places a search tries, the more one of them fits a short scan by chance.
+  // A soft search's reason (a drop against the reference) a change of the
+  // surroundings gives too: it needs a larger margin.
+  constexpr double kSoftMargin = 10.0;
   const double margin = (hard ? rp.margin : std::max(kSoftMargin, rp.margin)) +
                         std::log(static_cast<double>(std::max<std::size_t>(1, candidates)));
   // And a place found must explain the scans nearly as well as the filter
-  // usually does (0.7 times the sources' reference quality, and the low
-  // threshold at least), not only better than a poor
-  // current fit: where the map tells places apart badly (a coarse voxel map
-  // seen by a 2D laser, the paper world at 0.2 m) a stretch of poor fits at
-  // the true place would otherwise send the robot to another poor fit 7 to
-  // 60 m away.
-  // The reference as it was at the episode's first search: it falls while
-  // the quality stays low, and a long stretch of poor fits would lower the
-  // bar to them.
+  // did before (0.7 times the sources' mean reference quality, and the low
+  // threshold at least), not only better than a poor current fit: where the
+  // map tells places apart badly (a coarse voxel map seen by a 2D laser) a
+  // stretch of poor fits at the true place would otherwise send the robot
+  // to another poor fit 7 to 60 m away. The reference is taken at the
+  // episode's first search: it falls while the quality stays low.
   if (recovery_attempts_ == 0) {
     double sum = 0.0;
     int sources = 0;

@@ -31,12 +31,38 @@ Eigen::Vector3f to_eigen(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
 /// Reads `path` with node transforms applied and faces triangulated; throws
 /// MapError naming the file when Assimp cannot.
+/// A PLY's header must be whole before Assimp reads it: Debian's Assimp
+/// (5.2) loops for ever on one cut before `end_header` (the mesh fuzz
+/// target found it). Throws MapError naming `path` when it is not.
+void check_ply_header(const fs::path& path) {
+  constexpr std::size_t kMaxHeader = 1 << 20;  // bytes; real headers are a few hundred
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t read = 0;
+  bool first = true;
+  while (read < kMaxHeader && std::getline(in, line)) {
+    read += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (first && line != "ply") throw MapError(path, "not a PLY file (no 'ply' on its first line)");
+    first = false;
+    if (line == "end_header") return;
+  }
+  throw MapError(path, read >= kMaxHeader ? "PLY header longer than 1 MB (no end_header)"
+                                          : "truncated PLY header (no end_header)");
+}
+
 const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".ply") check_ply_header(path);
   // Keep COLLADA's Z-up coordinates instead of Assimp's Y-up convention.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // No aiProcess_Triangulate: on a malformed face it fails an assertion and
+  // aborts the process (the mesh fuzz target found it); polygons are split
+  // here (fan_triangles).
   const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                           aiProcess_SortByPType);
+      importer.ReadFile(path.string(), aiProcess_PreTransformVertices | aiProcess_SortByPType);
   if (scene == nullptr)
     throw MapError(path, std::string("cannot read the mesh: ") + importer.GetErrorString());
   return scene;
@@ -53,6 +79,24 @@ void check_face(const fs::path& path, unsigned m, unsigned f, const aiFace& face
                                " of a mesh with " + std::to_string(vertices) + " vertices");
     }
   }
+}
+
+/// The triangles of `face` (indices into the mesh's vertices), checked: a
+/// triangle as it is, a polygon as a fan from its first corner (right for
+/// the convex quads and polygons exporters write; a concave one is covered
+/// past its edges), a line (a, b, b) and a point (a, a, a) when `degenerate`.
+template <class Emit>
+void fan_triangles(const fs::path& path, unsigned m, unsigned f, const aiFace& face,
+                   unsigned vertices, bool degenerate, Emit emit) {
+  const unsigned n = face.mNumIndices;
+  if (n == 0 || (n < 3 && !degenerate)) return;
+  check_face(path, m, f, face, vertices);
+  const unsigned* i = face.mIndices;
+  if (n < 3) {
+    emit(i[0], i[n - 1], i[n - 1]);
+    return;
+  }
+  for (unsigned k = 1; k + 1 < n; ++k) emit(i[0], i[k], i[k + 1]);
 }
 
 }  // namespace
@@ -75,12 +119,10 @@ void collect_geometry(const fs::path& path, const aiScene* scene, TriangleMesh& 
     for (unsigned v = 0; v < in->mNumVertices; ++v)
       mesh.vertices.push_back(to_eigen(in->mVertices[v]));
     for (unsigned f = 0; f < in->mNumFaces; ++f) {
-      const aiFace& face = in->mFaces[f];
-      if (face.mNumIndices == 0 || face.mNumIndices > 3) continue;
-      check_face(path, m, f, face, in->mNumVertices);
-      const unsigned last = face.mNumIndices - 1;
-      mesh.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[std::min(1U, last)],
-                                  base + face.mIndices[last]);
+      fan_triangles(path, m, f, in->mFaces[f], in->mNumVertices, true,
+                    [&](unsigned a, unsigned b, unsigned c) {
+                      mesh.triangles.emplace_back(base + a, base + b, base + c);
+                    });
     }
     if (in->mNumFaces == 0) {  // a bare cloud beside meshes: its points as points
       for (unsigned v = 0; v < in->mNumVertices; ++v)
@@ -101,11 +143,10 @@ TriangleMesh load_mesh(const fs::path& path) {
     for (unsigned v = 0; v < mesh->mNumVertices; ++v)
       out.vertices.push_back(to_eigen(mesh->mVertices[v]));
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      check_face(path, m, f, face, mesh->mNumVertices);
-      out.triangles.emplace_back(base + face.mIndices[0], base + face.mIndices[1],
-                                 base + face.mIndices[2]);
+      fan_triangles(path, m, f, mesh->mFaces[f], mesh->mNumVertices, false,
+                    [&](unsigned a, unsigned b, unsigned c) {
+                      out.triangles.emplace_back(base + a, base + b, base + c);
+                    });
     }
   }
   if (out.triangles.empty()) throw MapError(path, "the file holds no triangles");

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <Eigen/Geometry>
 
 #include "occupied_leaves.hpp"
 
@@ -149,7 +151,8 @@ OccupiedVoxels from_entries(std::vector<Entry>&& entries, double resolution_m) {
 
 }  // namespace
 
-OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m) {
+OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m,
+                                  std::size_t max_voxels) {
   check_resolution(resolution_m, "voxelise_triangles");
   const double inv = 1.0 / resolution_m;
   // The usable triangles in voxel units, and the rows each spans.
@@ -186,6 +189,25 @@ OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m)
   }
   if (usable.empty()) {
     throw std::invalid_argument("voxelise_triangles: no triangle with finite vertices in range");
+  }
+  // What the triangles will cover, before any of it is allocated: a
+  // triangle touches about its area plus its perimeter plus one voxel (in
+  // voxel units). One huge triangle in a small file would otherwise ask
+  // for gigabytes.
+  double expected = 0.0;
+  for (const std::uint32_t t : usable) {
+    const auto& tri = mesh.triangles[t];
+    const Eigen::Vector3d a = units(tri[0]), b = units(tri[1]), c = units(tri[2]);
+    expected +=
+        0.5 * (b - a).cross(c - a).norm() + (b - a).norm() + (c - b).norm() + (a - c).norm() + 1.0;
+  }
+  if (expected > static_cast<double>(max_voxels)) {
+    throw std::invalid_argument(
+        "voxelise_triangles: the triangles cover about " + std::to_string(std::llround(expected)) +
+        " voxels at " + std::to_string(resolution_m) + " m, more than the limit of " +
+        std::to_string(max_voxels) + " (about " +
+        std::to_string(max_voxels * sizeof(Entry) >> 20U) +
+        " MB; a coarser resolution, or a mesh in other units than metres?)");
   }
   // Triangles by band of rows (counted, then filled: one array).
   const std::size_t bands = (row_max - row_min) / kBandRows + 1;

@@ -218,6 +218,16 @@ incline_cli_error(negative_threads "--threads: must be a whole number in \\[0, 4
 # A PLY face indexing past its vertices (Assimp passes it through): named, no crash.
 file(WRITE ${out}/bad_face.ply "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
 file(WRITE ${out}/bad_face_route.csv "0,0\n0.5,0\n")
+# A PLY cut inside its header: Debian's Assimp loops for ever on it (found
+# by fuzz_mesh_file); refused before Assimp sees it.
+file(WRITE ${out}/cut_header.ply "ply\nformat ascii 1.0\nelement vertex 3\n")
+incline_cli_error(map_build_cut_ply_header "cut_header\\.ply: truncated PLY header \\(no end_header\\)"
+                  map build --input ${out}/cut_header.ply --seed 0,0 --out ${out}/cut/m.yaml)
+set_tests_properties(cli.error.map_build_cut_ply_header PROPERTIES TIMEOUT 30)
+file(WRITE ${out}/huge_triangle.obj "v -1500 -1500 0\nv 1500 -1500 0\nv 0 1500 0\nf 1 2 3\n")
+incline_cli_error(map_build_huge_triangle
+                  "huge_triangle\\.obj: cannot voxelise: voxelise_triangles: the triangles cover about [0-9]+ voxels at 0.100000 m, more than the limit"
+                  map build --input ${out}/huge_triangle.obj --seed 0,0 --out ${out}/huge/m.yaml)
 incline_cli_error(map_build_ply_face_past_vertices
                   "bad_face\\.ply: mesh 0 face 0 indexes vertex 7 of a mesh with 3 vertices"
                   map build --input ${out}/bad_face.ply --seed 0,0 --out ${out}/bad_face/m.yaml)

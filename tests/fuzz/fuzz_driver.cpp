@@ -2,14 +2,16 @@
 // the target on every file named (or in the folders named), then on seeds
 // drawn from the shared data (`--seeds-from DIR`: for the CDR target the
 // messages of the bags in DIR, for the bag target the bag files and cuts of
-// them; for the map and cloud targets DIR is the data folder: its maps'
-// PGMs and OctoMaps, or its PCD clouds, whole and cut)
+// them; for the map, cloud and mesh targets DIR is the data folder: its
+// maps' PGMs and OctoMaps, its PCD clouds, or its worlds' meshes and small
+// OBJ/PLY/STL ones, whole and cut)
 // and `--mutations N` deterministic mutants of each seed (bytes flipped,
 // cut, inserted, sizes set to extremes). `--write-seeds DIR` writes the
 // seeds as files instead, as the corpus of a libFuzzer campaign
 // (bench/fuzz/run.sh). Prints the inputs run; a crash is the failure.
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -89,6 +91,40 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
       }
     }
   }
+#elif defined(INCLINE_FUZZ_MESH_FILE)
+  // The shared worlds' COLLADA meshes, and one small mesh of each other
+  // format written here, behind the format byte; whole and cut.
+  const auto with_format = [](std::uint8_t format, const std::string& text) {
+    Bytes b{format};
+    b.insert(b.end(), text.begin(), text.end());
+    return b;
+  };
+  std::vector<Bytes> wholes{
+      with_format(0, "v 0 0 0\nv 4 0 0\nv 0 4 1\nv 4 4 1\nf 1 2 3\nf 2 4 3\n"),
+      with_format(1,
+                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty "
+                  "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+                  "vertex_indices\nend_header\n0 0 0\n3 0 0\n0 3 2\n3 0 1 2\n"),
+      with_format(2,
+                  "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 2 0 0\n"
+                  "vertex 0 2 0\nendloop\nendfacet\nendsolid t\n")};
+  if (fs::is_directory(dir / "worlds")) {
+    for (const auto& e : fs::directory_iterator(dir / "worlds")) {
+      if (e.path().extension() != ".dae") continue;
+      const Bytes dae = read_file(e.path());
+      Bytes b{3};
+      b.insert(b.end(), dae.begin(), dae.end());
+      wholes.push_back(std::move(b));
+    }
+  }
+  if (!fs::is_directory(dir / "worlds")) return seeds;  // shared data absent: skipped
+  for (const Bytes& whole : wholes) {
+    seeds.push_back(whole);
+    for (const std::size_t n : {std::size_t{24}, whole.size() / 2, whole.size() - 5}) {
+      if (n > 1 && n < whole.size())
+        seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
+    }
+  }
 #else
   // Each bag's storage files whole, and cut to a few lengths.
   for (const fs::path& b : bags) {
@@ -140,7 +176,30 @@ Bytes mutate(const Bytes& seed, std::mt19937_64& rng) {
   return b;
 }
 
-void run(const Bytes& b) { LLVMFuzzerTestOneInput(b.data(), b.size()); }
+/// `--slow S DIR`: inputs that take over S seconds are written to DIR (a
+/// hang libFuzzer would report as a timeout), and DIR/running holds the
+/// input under way (the one that never returned, after a kill).
+double g_slow_s = 0.0;
+fs::path g_slow_dir;
+std::size_t g_slow = 0;
+
+void run(const Bytes& b) {
+  if (g_slow_s > 0.0) {  // the input under way, should it never return
+    fs::create_directories(g_slow_dir);
+    std::ofstream(g_slow_dir / "running", std::ios::binary | std::ios::trunc)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  LLVMFuzzerTestOneInput(b.data(), b.size());
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (g_slow_s > 0.0 && s > g_slow_s) {
+    fs::create_directories(g_slow_dir);
+    const fs::path f = g_slow_dir / ("slow_" + std::to_string(g_slow++));
+    std::ofstream(f, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    std::printf("slow input (%.1f s): %s\n", s, f.c_str());
+  }
+}
 
 }  // namespace
 
@@ -155,6 +214,9 @@ int main(int argc, char** argv) {
       seeds_dir = argv[++i];
     } else if (a == "--write-seeds" && i + 1 < argc) {
       write_dir = argv[++i];
+    } else if (a == "--slow" && i + 2 < argc) {
+      g_slow_s = std::atof(argv[++i]);
+      g_slow_dir = argv[++i];
     } else if (a == "--mutations" && i + 1 < argc) {
       mutations = std::max(0, std::atoi(argv[++i]));
     } else {

@@ -163,6 +163,29 @@ TEST(Voxelise, BadTrianglesAreSkippedOrRefused) {
   EXPECT_THROW((void)voxelise_triangles(mesh, nan), std::invalid_argument);
 }
 
+// One triangle 30 km across (an OBJ of 60 bytes, issue "hostile input":
+// 1.2 GB before it failed): refused from its area before any voxel is
+// allocated, with the count and the limit in the message.
+TEST(Voxelise, AHugeTriangleIsRefusedBeforeAllocating) {
+  TriangleMesh huge;
+  huge.add_triangle({-15000.0F, -15000.0F, 0.0F}, {15000.0F, -15000.0F, 0.0F},
+                    {0.0F, 15000.0F, 0.0F});
+  try {
+    (void)voxelise_triangles(huge, 1.0);
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("voxels at 1.000000 m, more than the limit of 134217728"),
+              std::string::npos)
+        << e.what();
+  }
+  // The same triangle at 1 km is fine; and a small limit refuses a small mesh.
+  EXPECT_GT(voxelise_triangles(huge, 1000.0).size(), 0U);
+  TriangleMesh small;
+  small.add_triangle({0.0F, 0.0F, 0.0F}, {3.0F, 0.0F, 0.0F}, {0.0F, 3.0F, 0.0F});
+  EXPECT_THROW((void)voxelise_triangles(small, 0.1, 100), std::invalid_argument);
+  EXPECT_GT(voxelise_triangles(small, 0.1, 1000).size(), 0U);
+}
+
 TEST(Voxelise, SameVoxelsOnOneThreadOrMany) {
   TriangleMesh hills;  // a rolling 60 x 60 m sheet, 1 m triangles
   const int n = 60;

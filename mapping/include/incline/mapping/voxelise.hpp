@@ -8,6 +8,7 @@
 /// Memory is 12 bytes per occupied voxel, whatever the number of points or
 /// the size of the triangles.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -61,9 +62,14 @@ struct OccupiedVoxels {
 /// what they touch too. Triangles with a non-finite vertex or outside the
 /// addressable range (+-32768 voxels) are skipped. Runs in parallel over
 /// bands of rows; the result does not depend on the number of threads.
-/// Throws std::invalid_argument when the resolution is not > 0 or no
-/// triangle is usable.
-[[nodiscard]] OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m);
+/// Throws std::invalid_argument when the resolution is not > 0, no
+/// triangle is usable, or the triangles would cover more than `max_voxels`
+/// (estimated from their areas and perimeters before anything is
+/// allocated; the default, 2^27, is about 2 GB of voxels: a square
+/// kilometre at 0.1 m).
+inline constexpr std::size_t kDefaultMaxVoxels = std::size_t{1} << 27U;
+[[nodiscard]] OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m,
+                                                std::size_t max_voxels = kDefaultMaxVoxels);
 
 /// Every voxel at `resolution_m` holding a finite point of `points` (others
 /// skipped), with the highest point in it. Throws std::invalid_argument when
