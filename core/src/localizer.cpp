@@ -260,16 +260,15 @@ InputResult Localizer::add_odometry(const Odometry& odometry) {
   }
   if (!odometry_.empty()) {
     // A step faster than any robot: a glitch, or the odometry frame reset.
+    const auto step_m = [&](const Odometry& from) {
+      return (odometry.odom_to_base.translation() - from.odom_to_base.translation()).norm();
+    };
     const auto too_fast = [&](const Odometry& from) {
-      const double d =
-          (odometry.odom_to_base.translation() - from.odom_to_base.translation()).norm();
-      return d > params_.max_odometry_speed_mps * (odometry.stamp_s - from.stamp_s);
+      return step_m(from) > params_.max_odometry_speed_mps * (odometry.stamp_s - from.stamp_s);
     };
     if (too_fast(odometry_.back())) {
       if (!jumped_ || too_fast(*jumped_)) {
-        const double d =
-            (odometry.odom_to_base.translation() - odometry_.back().odom_to_base.translation())
-                .norm();
+        const double d = step_m(odometry_.back());
         jumped_ = odometry;
         return rejected("odometry jumps " + std::to_string(d) + " m in " +
                         format_s(odometry.stamp_s - odometry_.back().stamp_s) +
