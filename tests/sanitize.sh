@@ -12,7 +12,7 @@ build=${1:-build-sanitize}
 sanitizers=${2:-address,undefined}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINCLINE_WARNINGS_AS_ERRORS=ON \
   -DINCLINE_SANITIZE="$sanitizers" -DINCLINE_BUILD_PYTHON=OFF -DINCLINE_BUILD_BENCHMARKS=OFF
-targets=(test_core test_localizer fuzz_cdr fuzz_bag_file fuzz_map_file fuzz_cloud_file)
+targets=(test_core test_localizer fuzz_cdr fuzz_bag_file fuzz_map_file fuzz_cloud_file fuzz_mesh_file)
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -24,6 +24,7 @@ if [[ -d $data/bags ]]; then
   "$build/tests/fuzz/fuzz_bag_file" --seeds-from "$data/bags" --mutations 20 > /dev/null
   "$build/tests/fuzz/fuzz_map_file" --seeds-from "$data" --mutations 10 > /dev/null
   "$build/tests/fuzz/fuzz_cloud_file" --seeds-from "$data" --mutations 10 > /dev/null
+  "$build/tests/fuzz/fuzz_mesh_file" --seeds-from "$data" --mutations 20 > /dev/null
 else
   echo "sanitize.sh: $data/bags absent: the fuzz drivers are skipped" >&2
 fi

@@ -4,6 +4,8 @@
 #include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <span>
@@ -51,11 +53,59 @@ void check_ply_header(const fs::path& path) {
                                           : "truncated PLY header (no end_header)");
 }
 
+/// The number lists of a COLLADA file (`<p>`, `<vcount>`, `<h>`,
+/// `<int_array>`, `<float_array>`) must hold numbers alone: Debian's Assimp
+/// (5.2) reads a list until its end and stops at nothing else, so one byte
+/// it cannot parse as a number (0xFF, found by the mesh fuzz target) makes
+/// it append zeros without moving on until memory runs out (7 GB and 45 s on
+/// the paper world's file). Throws MapError naming `path`, the element and
+/// the byte.
+void check_collada_number_lists(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto is_integer_char = [](unsigned char c) {
+    return std::isdigit(c) != 0 || std::isspace(c) != 0 || c == '-' || c == '+';
+  };
+  const auto is_float_char = [&](unsigned char c) {
+    // Digits, signs, the decimal point and exponent, and the letters of
+    // NaN, INF and infinity (which Assimp reads).
+    return is_integer_char(c) || std::strchr(".eEnNaAiIfFtTyY", c) != nullptr;
+  };
+  struct List {
+    const char* open;  // the tag's start, up to its name's end
+    bool floats;
+  };
+  for (const List list : {List{"<p", false}, List{"<vcount", false}, List{"<h", false},
+                          List{"<int_array", false}, List{"<float_array", true}}) {
+    const std::size_t name = std::strlen(list.open);
+    for (std::size_t at = text.find(list.open); at != std::string::npos;
+         at = text.find(list.open, at + 1)) {
+      // The tag itself: `<p>` or `<p attr=...>`, not `<polylist`.
+      const char after = at + name < text.size() ? text[at + name] : '\0';
+      if (after != '>' && std::isspace(static_cast<unsigned char>(after)) == 0) continue;
+      const std::size_t start = text.find('>', at);
+      if (start == std::string::npos) break;
+      if (text[start - 1] == '/') continue;  // an empty element, `<p/>`
+      const std::size_t end = text.find('<', start);
+      for (std::size_t k = start + 1; k < std::min(end, text.size()); ++k) {
+        const auto c = static_cast<unsigned char>(text[k]);
+        if (list.floats ? is_float_char(c) : is_integer_char(c)) continue;
+        char byte[8];
+        std::snprintf(byte, sizeof byte, "0x%02X", c);
+        throw MapError(path, std::string("the COLLADA <") + (list.open + 1) + "> list at byte " +
+                                 std::to_string(at) + " holds byte " + byte + " at byte " +
+                                 std::to_string(k) + ", not a number");
+      }
+    }
+  }
+}
+
 const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".ply") check_ply_header(path);
+  if (ext == ".dae") check_collada_number_lists(path);
   // Keep COLLADA's Z-up coordinates instead of Assimp's Y-up convention.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // No aiProcess_Triangulate: on a malformed face it fails an assertion and

@@ -164,6 +164,12 @@ if(Python3_FOUND)
             translation_mean_m translation_max_m yaw_mean_rad yaw_max_rad correct_ms_mean
             realtime_factor replay.rays_per_particle.laser imu_noise_rad=0.004 seed=3)
   set_tests_properties(cli.evaluate_json_keys PROPERTIES DEPENDS cli.evaluate_yard)
+  # One 80 MB cloud in a run (5 million points in a scan): replayed within
+  # 1 GB resident (it took 4.1 GB once) and scored.
+  add_test(NAME cli.localize_80mb_cloud_in_a_run
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_big_cloud.py ${cli}
+            ${out}/big_cloud)
+  set_tests_properties(cli.localize_80mb_cloud_in_a_run PROPERTIES TIMEOUT 300)
   # The report page renders in headless Chromium with no console message.
   add_test(NAME cli.report_renders
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py

@@ -16,9 +16,7 @@ add_test(NAME fuzz.cdr_smoke COMMAND fuzz_cdr --seeds-from ${fuzz_bags} --mutati
 add_test(NAME fuzz.bag_file_smoke COMMAND fuzz_bag_file --seeds-from ${fuzz_bags} --mutations 60)
 add_test(NAME fuzz.map_file_smoke COMMAND fuzz_map_file --seeds-from ${fuzz_data} --mutations 30)
 add_test(NAME fuzz.cloud_file_smoke COMMAND fuzz_cloud_file --seeds-from ${fuzz_data} --mutations 40)
-# Few mutants: a COLLADA file with bytes flipped in an index list can hang
-# inside Assimp (5.2); see bench/reports/2026-12-18-fuzz.
-add_test(NAME fuzz.mesh_file_smoke COMMAND fuzz_mesh_file --seeds-from ${fuzz_data} --mutations 10)
+add_test(NAME fuzz.mesh_file_smoke COMMAND fuzz_mesh_file --seeds-from ${fuzz_data} --mutations 200)
 set_tests_properties(fuzz.cdr_smoke fuzz.bag_file_smoke fuzz.map_file_smoke fuzz.cloud_file_smoke
                      fuzz.mesh_file_smoke PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 600)

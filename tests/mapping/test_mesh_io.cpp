@@ -2,6 +2,7 @@
 // meshes are errors naming the file.
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -43,6 +44,54 @@ TEST(MeshIo, ErrorsNameTheFile) {
   }
   EXPECT_THROW(save_mesh_ply(TriangleMesh{}, std::filesystem::temp_directory_path() / "e.ply"),
                MapError);
+}
+
+/// A COLLADA file of one triangle whose index list is `indices`.
+std::filesystem::path write_collada(const std::string& name, const std::string& indices) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream out(path, std::ios::binary);
+  out << R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="g"><mesh>
+      <source id="g-pos"><float_array id="g-pos-array" count="9">0 0 0 2 0 0 0 2 1</float_array>
+        <technique_common><accessor source="#g-pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common></source>
+      <vertices id="g-vtx"><input semantic="POSITION" source="#g-pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#g-vtx" offset="0"/><p>)"
+      << indices << R"(</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n">
+    <instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+  return path;
+}
+
+// Debian's Assimp (5.2) reads a COLLADA index list until its end and appends
+// a zero for every byte it cannot parse without moving past it: one 0xFF in
+// a <p> list took 7 GB and 45 s before std::bad_alloc (the mesh fuzz target
+// found it). The lists are checked before Assimp sees them.
+TEST(MeshIo, ColladaIndexListOfGarbageIsRefusedBeforeAssimp) {
+  const auto good = write_collada("incline_good.dae", "0 1 2");
+  EXPECT_EQ(load_mesh(good).triangles.size(), 1U);
+  const auto bad = write_collada("incline_garbage_index.dae", "0 1 \xff\xff\xff\xff 2");
+  try {
+    (void)load_mesh(bad);
+    FAIL() << "a garbage index list was read";
+  } catch (const MapError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("incline_garbage_index.dae"), std::string::npos) << what;
+    EXPECT_NE(what.find("<p> list"), std::string::npos) << what;
+    EXPECT_NE(what.find("0xFF"), std::string::npos) << what;
+  }
+  EXPECT_THROW((void)voxelise_file(bad, 0.5), MapError);
+  std::filesystem::remove(good);
+  std::filesystem::remove(bad);
 }
 
 }  // namespace
