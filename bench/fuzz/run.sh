@@ -5,7 +5,7 @@
 # drivers: --write-seeds), runs it for SECONDS, and writes a summary with the
 # executions, coverage and any crash (its input kept under OUT/<target>/).
 #
-#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]   (TARGETS="cdr bag_file map_file cloud_file mesh_file")
+#   bash bench/fuzz/run.sh [SECONDS=300] [OUT=out/fuzz]   (TARGETS="cdr bag_file map_file cloud_file mesh_file run_folder config_file")
 #
 # Needs: apt-get install clang-15 libfuzzer-15-dev, and build/ (tests/run.sh).
 set -euo pipefail
@@ -21,6 +21,11 @@ data=${INCLINE_DATA:-../shared/data}
 # Each target: the sources it needs (not the whole project) and the seeds' folder.
 bag_sources=(bench/eval/src/cdr.cpp bench/eval/src/rosbag.cpp bench/eval/src/rosbag_sqlite.cpp
              bench/eval/src/rosbag_mcap.cpp core/src/pose.cpp)
+# The run-folder and config targets replay through the whole library (Embree
+# and TBB not instrumented).
+library_sources="$(ls core/src/*.cpp raycast/src/*.cpp mapping/src/*.cpp | tr '\n' ' ')
+  bench/eval/src/run.cpp bench/eval/src/replay.cpp bench/eval/src/simulator.cpp
+  bench/eval/src/world.cpp bench/eval/src/outdoor_world.cpp"
 declare -A target_sources=(
   [cdr]="${bag_sources[*]}"
   [bag_file]="${bag_sources[*]}"
@@ -29,13 +34,19 @@ declare -A target_sources=(
                 mapping/src/octree_io.cpp core/src/mesh.cpp"
   [mesh_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
                mapping/src/octree_io.cpp core/src/mesh.cpp"
+  [run_folder]="$library_sources"
+  [config_file]="$library_sources"
 )
 declare -A target_seeds=([cdr]="$bags" [bag_file]="$bags" [map_file]="$data" [cloud_file]="$data"
-                         [mesh_file]="$data")
+                         [mesh_file]="$data" [run_folder]=. [config_file]=.)
 # PCL (not instrumented: its own code is exercised, our checks before it are covered).
 declare -A target_extra=(
   [cloud_file]="-Imapping/src $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb"
   [mesh_file]="-Imapping/src $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb"
+  [run_folder]="-DINCLINE_HAVE_EMBREE -Iraycast/src -Imapping/src -Icore/src
+                $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb -lembree3"
+  [config_file]="-DINCLINE_HAVE_EMBREE -Iraycast/src -Imapping/src -Icore/src
+                 $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb -lembree3"
 )
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
        -fno-sanitize-recover=undefined -Ibench/eval/include -Icore/include -Imapping/include
@@ -48,7 +59,7 @@ summary="$out/summary.md"
   echo "| target | seeds | executions | exec/s | coverage (edges) | features | corpus | crashes |"
   echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
 } > "$summary"
-for target in ${TARGETS:-cdr bag_file map_file cloud_file mesh_file}; do
+for target in ${TARGETS:-cdr bag_file map_file cloud_file mesh_file run_folder config_file}; do
   echo "== fuzz_$target: building with $clang" >&2
   upper=$(echo "$target" | tr a-z A-Z)
   # shellcheck disable=SC2086  # the sources are a word list

@@ -18,6 +18,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPeriodSlack_s = 1e-6;
 // Odometry kept for motion-compensating scans.
 constexpr double kOdometryHistory_s = 5.0;
+// ... and at most this many samples of it, and of the inclination window
+// (1 kHz over the 5 s): odometry or an IMU stamped microseconds apart must
+// not grow the history with every input.
+constexpr std::size_t kMaxHistorySamples = 5000;
 
 using Clock = std::chrono::steady_clock;
 
@@ -286,7 +290,8 @@ InputResult Localizer::add_odometry(const Odometry& odometry) {
   jumped_.reset();
   odometry_.push_back(odometry);
   while (odometry_.size() > 2 &&
-         odometry_.front().stamp_s < odometry.stamp_s - kOdometryHistory_s) {
+         (odometry_.front().stamp_s < odometry.stamp_s - kOdometryHistory_s ||
+          odometry_.size() > kMaxHistorySamples)) {
     odometry_.pop_front();
   }
   InputResult result;
@@ -340,7 +345,8 @@ InputResult Localizer::add_inclination(const Inclination& inclination) {
                     " is not after the previous " + format_s(inclination_->stamp_s));
   }
   inclinations_.push_back(inclination);
-  while (inclinations_.front().stamp_s < inclination.stamp_s - params_.inclination_window_s) {
+  while (inclinations_.front().stamp_s < inclination.stamp_s - params_.inclination_window_s ||
+         inclinations_.size() > kMaxHistorySamples) {
     inclinations_.pop_front();
   }
   Inclination mean{inclination.stamp_s, 0.0, 0.0};

@@ -4,7 +4,8 @@
 // messages of the bags in DIR, for the bag target the bag files and cuts of
 // them; for the map, cloud and mesh targets DIR is the data folder: its
 // maps' PGMs and OctoMaps, its PCD clouds, or its worlds' meshes and small
-// OBJ/PLY/STL ones, whole and cut)
+// OBJ/PLY/STL ones, whole and cut; the run-folder and config targets make
+// theirs in code and ignore DIR)
 // and `--mutations N` deterministic mutants of each seed (bytes flipped,
 // cut, inserted, sizes set to extremes). `--write-seeds DIR` writes the
 // seeds as files instead, as the corpus of a libFuzzer campaign
@@ -23,6 +24,10 @@
 
 #if defined(INCLINE_FUZZ_CDR)
 #include "incline/eval/rosbag.hpp"
+#elif defined(INCLINE_FUZZ_RUN_FOLDER)
+#include "fuzz_run_folder.hpp"
+#elif defined(INCLINE_FUZZ_CONFIG_FILE)
+#include "fuzz_config_file.hpp"
 #endif
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -40,6 +45,31 @@ Bytes read_file(const fs::path& p) {
 /// The seeds this target starts from, drawn from the bags under `dir`.
 std::vector<Bytes> seeds_from(const fs::path& dir) {
   std::vector<Bytes> seeds;
+#if defined(INCLINE_FUZZ_RUN_FOLDER) || defined(INCLINE_FUZZ_CONFIG_FILE)
+  // Made in code (dir unused): a simulated run's files, or every preset's
+  // configuration and a map's YAMLs; whole and cut.
+  (void)dir;
+  const fs::path scratch = fs::temp_directory_path() / "incline_fuzz_seeds";
+#if defined(INCLINE_FUZZ_RUN_FOLDER)
+  std::vector<Bytes> wholes;
+  const incline::fuzz::RunFiles files = incline::fuzz::base_run_files(scratch);
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    Bytes b{static_cast<std::uint8_t>(k)};
+    b.insert(b.end(), files[k].second.begin(), files[k].second.end());
+    wholes.push_back(std::move(b));
+  }
+#else
+  const std::vector<Bytes> wholes = incline::fuzz::config_seeds(scratch);
+#endif
+  for (const Bytes& whole : wholes) {
+    seeds.push_back(whole);
+    for (const std::size_t n : {std::size_t{2}, whole.size() / 2, whole.size() - 1}) {
+      if (n > 1 && n < whole.size())
+        seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
+    }
+  }
+  return seeds;
+#else
   if (!fs::is_directory(dir)) return seeds;
 #if defined(INCLINE_FUZZ_CDR) || defined(INCLINE_FUZZ_BAG_FILE)
   std::vector<fs::path> bags;
@@ -125,7 +155,7 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
         seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
     }
   }
-#else
+#elif defined(INCLINE_FUZZ_BAG_FILE)
   // Each bag's storage files whole, and cut to a few lengths.
   for (const fs::path& b : bags) {
     for (const auto& e : fs::directory_iterator(b)) {
@@ -140,6 +170,7 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
     }
   }
 #endif
+#endif  // seeds from DIR
   return seeds;
 }
 

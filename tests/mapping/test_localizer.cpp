@@ -3,6 +3,8 @@
 
 #include "incline/core/localizer.hpp"
 
+#include <malloc.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -517,6 +519,56 @@ TEST(Localizer, OdometryJumpIsAGlitchOrAFrameReset) {
   EXPECT_TRUE(loc.add_odometry({0.6, at(1e6 + 0.2)}).accepted);
   EXPECT_NEAR(loc.estimate().pose.x() - start.x(), 0.5, 0.15);
   for (const Pose3& p : loc.particles().poses) ASSERT_TRUE(p.all_finite());
+}
+
+// A million inputs, odometry 10 us apart (the 5 s history would hold all of
+// them), an IMU averaged over 1 s at the same rate, one in twenty-five
+// rejected (NaN, out of order) and a scan every 20,000: the heap in use
+// grows no more over the last 800,000 inputs than 1 MB (the samples are
+// capped: 21 MB -> 47 MB without the cap).
+TEST(Localizer, AMillionInputsWithRejectionsKeepMemoryBounded) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  LocalizerParams params = base_params(8);
+  params.inclination_window_s = 1.0;
+  Localizer loc(params, *caster, world().grid);
+  const Pose3 start = loc.estimate().pose;
+  Rng rng(7);
+  std::size_t rejected = 0, corrected = 0;
+  std::size_t heap_at_200k = 0;
+  double t = 0.0;
+  const auto odometry_at = [&](double s) {
+    return Pose3(Eigen::Vector3d(0.05 * s, 0, 0), Eigen::Quaterniond::Identity());
+  };
+  for (int i = 0; i < 1'000'000; ++i) {
+    if (i == 200'000) heap_at_200k = mallinfo2().uordblks;
+    const int kind = static_cast<int>(rng.uniform(0.0, 100.0));
+    InputResult r;
+    if (kind < 2) {
+      r = loc.add_odometry(
+          {t, Pose3(Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Quaterniond::Identity())});
+    } else if (kind < 4) {
+      r = loc.add_odometry({t - 1.0, odometry_at(t - 1.0)});  // out of order
+    } else if (kind < 8) {
+      r = loc.add_inclination({t, kind == 4 ? std::nan("") : 0.0, 0.0});
+    } else {
+      t += 1e-5;
+      r = loc.add_odometry({t, odometry_at(t)});
+    }
+    if (i % 20'000 == 19'999) {
+      const Pose3 truth =
+          Pose3::from_xyz_rpy(start.x() + 0.05 * t, start.y(), start.z(), 0.0, 0.0, start.yaw());
+      const InputResult s = loc.add_scan(laser_scan(*caster, truth, t, rng), kLaserMount);
+      corrected += s.corrected ? 1 : 0;
+    }
+    rejected += r.accepted ? 0 : 1;
+  }
+  const std::size_t heap_at_end = mallinfo2().uordblks;
+  EXPECT_GT(rejected, 35'000U);
+  EXPECT_GT(corrected, 40U);
+  EXPECT_TRUE(loc.estimate().pose.all_finite());
+  EXPECT_NEAR(loc.estimate().pose.x() - start.x(), 0.05 * t, 0.2);
+  EXPECT_LT(static_cast<double>(heap_at_end), static_cast<double>(heap_at_200k) + 1e6)
+      << "heap in use " << heap_at_200k << " -> " << heap_at_end << " bytes";
 }
 
 TEST(Localizer, RejectsBadAndLateInputsWithAReason) {
