@@ -4,8 +4,8 @@
 # shared data and their mutants) built with GCC's AddressSanitizer and
 # UndefinedBehaviorSanitizer (leaks included); any report fails it.
 #   bash tests/sanitize.sh [BUILD_DIR=build-sanitize] [SANITIZERS=address,undefined]
-# SANITIZERS=thread builds for ThreadSanitizer (not run by CI: TBB's own
-# synchronisation is not instrumented and reads as races).
+# ThreadSanitizer is tests/tsan.sh (not run by CI: it needs a oneTBB built
+# with TSan, and about 15 minutes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-sanitize}

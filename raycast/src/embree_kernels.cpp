@@ -19,8 +19,9 @@ namespace {
 
 // The lane-parallel functions below are built for AVX-512, AVX2 and plain
 // x86-64; the loader picks one for the CPU it runs on (GCC's ifunc). Other
-// compilers and CPUs get the plain build.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// compilers and CPUs get the plain build, and so does a ThreadSanitizer
+// build (GCC resolves the ifuncs before TSan starts, and crashes at load).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 #define INCLINE_LANE_CLONES [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 #else
 #define INCLINE_LANE_CLONES

@@ -89,7 +89,7 @@ EmbreeScene::EmbreeScene(SceneGeometry geometry, const KeySpace& keys, bool robu
                          bool high_quality,
                          const std::function<void(const std::function<void()>&)>& commit)
     : geometry_(std::move(geometry)) {
-  device_ = rtcNewDevice(nullptr);
+  device_ = rtcNewDevice(device_config());
   if (device_ == nullptr) {
     throw std::runtime_error("embree: cannot create a device: " +
                              embree_error_text(rtcGetDeviceError(nullptr)));

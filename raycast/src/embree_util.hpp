@@ -31,6 +31,20 @@ class ScopedFlushDenormals {
 #endif
 };
 
+/// The configuration every Embree device here is made with: Embree's
+/// defaults, except in a ThreadSanitizer build, where the BVH build runs on
+/// the calling thread: Embree is not instrumented, and the TBB task groups
+/// its build leaves on our stack are hand-offs TSan cannot see (it reports
+/// our next use of those stack bytes as a race). Tracing, our own
+/// parallel_for over rtcIntersect, stays parallel: that is what TSan checks.
+inline const char* device_config() {
+#if defined(__SANITIZE_THREAD__)
+  return "threads=1";
+#else
+  return nullptr;
+#endif
+}
+
 inline std::string embree_error_text(RTCError e) {
   switch (e) {
     case RTC_ERROR_NONE:

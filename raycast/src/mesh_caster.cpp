@@ -69,7 +69,7 @@ MeshCaster::MeshCaster(const TriangleMesh& mesh, int threads)
     }
   }
   Impl& impl = *impl_;
-  impl.device = rtcNewDevice(nullptr);
+  impl.device = rtcNewDevice(detail::device_config());
   if (impl.device == nullptr) {
     throw std::runtime_error("embree: cannot create a device: " +
                              detail::embree_error_text(rtcGetDeviceError(nullptr)));

@@ -210,6 +210,16 @@ if(TARGET _incline)
             ${out}/kidnap_trials/summary.json summary.trials=1 summary.recovered trials.0.kidnap)
   set_tests_properties(cli.kidnap_trials_summary PROPERTIES DEPENDS cli.kidnap_trials_smoke)
 endif()
+# Smoke of the long-run memory script (bench/longrun/memory.py): 30 s of
+# 2D data replayed, its resident size sampled.
+add_test(NAME cli.longrun_memory_smoke
+  COMMAND ${CMAKE_COMMAND} -E env INCLINE=${cli}
+          ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/longrun/memory.py ${out}/longrun
+          --minutes 0.5 --sensors 2d)
+add_test(NAME cli.longrun_memory_json
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/longrun/memory.json
+          peak_rss_mb growth_after_10pct_mb rss_mb_at_end realtime_factor)
+set_tests_properties(cli.longrun_memory_json PROPERTIES DEPENDS cli.longrun_memory_smoke)
 incline_cli_error(evaluate_random_start_csv_route "a random start needs an auto route"
                   evaluate --world ${out}/yard.obj --route ${out}/yard_route.csv --start random)
 incline_cli_error(evaluate_bad_start "--start: anywhere not in"
