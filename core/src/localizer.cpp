@@ -623,7 +623,9 @@ bool Localizer::maybe_recover(std::size_t source_index, double stamp_s, std::siz
   }
   if (std::isnan(since)) since = stamp_s;
   if (stamp_s - since < rp.after_s - kPeriodSlack_s) return false;
-  if (last_recovery_s_ && stamp_s - *last_recovery_s_ < rp.after_s - kPeriodSlack_s) return false;
+  if (last_recovery_s_ && stamp_s - *last_recovery_s_ < recovery_gap_s() - kPeriodSlack_s) {
+    return false;
+  }
   // Hard: even the smoothed quality is under the threshold; soft: only
   // fallen against the reference, which a change of the surroundings does
   // too, so the search's answer must beat the current hypothesis clearly.
@@ -636,6 +638,22 @@ bool Localizer::maybe_recover(std::size_t source_index, double stamp_s, std::siz
   ++searches_;
   if (adopted) ++recoveries_;
   return adopted;
+}
+
+double Localizer::recovery_gap_s() const {
+  // The attempts that widen the search (radius, 2 radius, ... up to
+  // max_radius) come `after_s` apart; each one past them, at the largest
+  // radius or over the whole map, having found nothing, waits twice as long
+  // as the one before, up to 16 after_s: a robot carried out of its map
+  // must not spend every correction searching for itself.
+  constexpr int kMaxDoublings = 4;
+  const RecoveryParams& rp = params_.recovery;
+  int widening = 0;
+  while (widening < 30 && rp.radius_m * std::pow(2.0, widening) <= rp.max_radius_m * (1.0 + 1e-9)) {
+    ++widening;
+  }
+  const int past = std::clamp(recovery_attempts_ - widening, 0, kMaxDoublings);
+  return rp.after_s * std::pow(2.0, past);
 }
 
 std::vector<SourceBatch> Localizer::held_scans(double stamp_s, std::size_t readings,

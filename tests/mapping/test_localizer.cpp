@@ -344,6 +344,34 @@ TEST(Localizer, ScansOfAFewReadingsStartNoSearch) {
   EXPECT_GE(searches(0), 1U);
 }
 
+// Scans that match nowhere (every range drawn at random: the robot carried
+// out of its map): the searches widen 0.5 s apart (2, 4, 8 m, then the
+// whole map), then each further one waits twice as long as the last (1, 2,
+// 4, 8, 8 s): 7 searches in the first 10 s and 9 in 30 s, not 59.
+TEST(Localizer, SearchesThatFindNothingBackOff) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  LocalizerParams p = base_params();
+  p.sources.pop_back();  // the laser alone
+  const Pose3 at =
+      settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), world().grid, {}, {});
+  p.init_pose = at;
+  Localizer loc(p, *caster, world().grid);
+  Rng noise(5);
+  std::size_t searches_at_10s = 0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k * 0.01;
+    ASSERT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+    if (k == 1000) searches_at_10s = loc.recovery_searches();
+    if (k % 10 != 5) continue;
+    Scan2D scan = laser_scan(*caster, at, t, noise);
+    for (float& r : scan.ranges_m) r = static_cast<float>(noise.uniform(0.3, 8.0));
+    ASSERT_TRUE(loc.add_scan(scan, kLaserMount).accepted);
+  }
+  EXPECT_GE(searches_at_10s, 5U);
+  EXPECT_LE(loc.recovery_searches(), 12U) << "the searches did not back off";
+  EXPECT_GE(loc.recovery_searches(), searches_at_10s + 2U) << "the searches stopped";
+}
+
 // Told nothing (init: global: drive()'s initial pose is ignored), the filter
 // finds the robot on the ramp world from its first scans, with the laser and lidar and with either
 // alone: the estimate is under 0.1 m a second later and stays there.

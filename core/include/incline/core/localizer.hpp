@@ -176,6 +176,9 @@ class Localizer {
   /// enough.
   /// A scan of fewer than `recovery_min_readings` `readings` is skipped.
   bool maybe_recover(std::size_t source_index, double stamp_s, std::size_t readings);
+  /// s, how long after the last attempt the next may start: `recovery_after`
+  /// while the attempts widen, then doubling with each further one to 16x.
+  [[nodiscard]] double recovery_gap_s() const;
   /// One attempt: lattice candidates around the best particle within the
   /// attempt's radius, scored on the sources' latest scans, thinned; the
   /// best 64 are refined by 16 jittered copies each. A `hard` attempt (the

@@ -22,7 +22,8 @@ namespace incline {
 struct RecoveryParams {
   bool enabled{true};  ///< `recovery`
   /// s, `recovery_after`: a low quality on every correction for this long
-  /// starts an attempt, and attempts are this far apart; measured
+  /// starts an attempt, and attempts are this far apart while they widen
+  /// (after that, each failed one doubles the gap, to 16x); measured
   double after_s{0.5};
   /// `recovery_quality_drop`: a correction's quality is low when under
   /// `low_quality_threshold`, or when its source's quality averaged over
