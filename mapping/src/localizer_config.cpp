@@ -59,6 +59,9 @@ class Reader {
     if (!map.IsMap()) fail(prefix.empty() ? "(root)" : prefix, "must be a map of key: value");
     std::set<std::string> seen;
     for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) {
+        fail(prefix.empty() ? "(root)" : prefix, "has a key that is not a name (a list or a map)");
+      }
       const std::string key = kv.first.as<std::string>();
       // yaml-cpp keeps both copies and `node[key]` finds the first: neither wins here.
       if (!seen.insert(key).second) fail(prefix + key, "is given twice");
@@ -156,6 +159,8 @@ class KeyReader {
       if (!n.IsMap()) r_.fail(k, "must map source names to their settings");
       field.clear();
       for (const auto& kv : n) {
+        if (!kv.first.IsScalar())
+          r_.fail(k, "has a source name that is not a name (a list or a map)");
         const std::string name = kv.first.as<std::string>();
         const std::string prefix = k + "." + name + ".";
         // The type first: the source starts from the preset's settings for it.
@@ -277,7 +282,12 @@ LocalizerParams parse_localizer_params(const std::string& yaml, const std::strin
     throw ConfigError(origin, std::string("invalid YAML: ") + e.what());
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
-  return read(Reader(origin), root);
+  try {
+    return read(Reader(origin), root);
+  } catch (
+      const YAML::Exception& e) {  // a shape the checks did not foresee: still this file's fault
+    throw ConfigError(origin, std::string("invalid YAML: ") + e.what());
+  }
 }
 
 LocalizerParams load_localizer_params(const std::filesystem::path& path) {

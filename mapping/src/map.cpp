@@ -37,6 +37,7 @@ class YamlKeys {
         "octomap_file", "binary",     "wall_height"};
     std::set<std::string> seen;
     for (const auto& kv : root_) {
+      if (!kv.first.IsScalar()) throw MapError(path, "a key that is not a name (a list or a map)");
       const auto key = kv.first.as<std::string>();
       if (kKnown.count(key) == 0) throw MapError(path, "unknown key '" + key + "'");
       // YAML readers differ on which of two copies wins: neither does here.

@@ -141,6 +141,10 @@ TEST(RunFormat, MalformedRunsNameTheFileAndLine) {
   expect("run.yaml", "format: other\n", "key 'format' must be 'incline-run/1'");
   expect("run.yaml", "format: incline-run/1\nspeed: 3\n", "unknown key 'speed'");
   expect("run.yaml", "format: [\n", "invalid YAML");
+  // A map where text belongs, or as a key: yaml-cpp's bad conversion used
+  // to escape with no file named.
+  expect("run.yaml", "format: incline-run/1\nworld: {a: 1}\n", "key 'world' must be text");
+  expect("run.yaml", "format: incline-run/1\n? {a: 1}\n: 2\n", "a key that is not a name");
   expect("ground_truth.tum", "0 0 0 0 0 0 0 1\n0.01 0 0 0 0 0 1\n",
          "ground_truth.tum:2: expected 8 columns");
   fs::remove(dir / "run.yaml");

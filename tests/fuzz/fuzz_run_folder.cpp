@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <unistd.h>
+#include <yaml-cpp/exceptions.h>
 
 #include "fuzz_run_folder.hpp"
 #include "incline/core/presets.hpp"
@@ -78,6 +79,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!s.pose.all_finite() || !std::isfinite(s.quality)) std::abort();  // silently wrong
     }
     (void)incline::eval::score(r, run.ground_truth, 0.0);
+  } catch (const YAML::Exception&) {
+    std::abort();  // yaml-cpp's own error escaped: the message names no file
   } catch (const std::runtime_error&) {
     // The expected answer to a bad file (RunError), or to one that leaves
     // nothing to score.

@@ -102,6 +102,11 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
   expect_error(kSources + "reseed_method: best\n", "'reseed_method' must be");
   expect_error(kSources + "planar: maybe\n", "'planar' must be true or false");
   expect_error("seed: 1\n", "'correction_sources' must name at least one source");
+  // A map or a list as a key (YAML's `? key`): yaml-cpp's own bad
+  // conversion escaped, naming no file (the config fuzz target found it).
+  expect_error("correction_sources:\n ? lidar:\n    type: pointcloud\n",
+               "'correction_sources' has a source name that is not a name");
+  expect_error(kSources + "? [a, b]\n: 1\n", "has a key that is not a name");
   expect_error("correction_sources:\n  l: {type: sonar}\n", "'correction_sources.l.type'");
   expect_error("correction_sources:\n  l: {distance_perception_error: 0.1}\n",
                "'correction_sources.l.type' is missing");

@@ -252,6 +252,7 @@ TEST_F(MapFiles, BadYamlKeys) {
   pgm("occ.pgm", std::vector<std::uint16_t>(8, 254));
   expect_error(write("unknown.yaml", yaml("colour: red\n")), "unknown key 'colour'");
   expect_error(write("twice.yaml", yaml("resolution: 0.25\n")), "key 'resolution' is given twice");
+  expect_error(write("complex_key.yaml", yaml("? [a, b]\n: 1\n")), "a key that is not a name");
   pgm("flat_ele.pgm", std::vector<std::uint16_t>(8, 128));
   expect_error(write("upside.yaml",
                      yaml("elevation_image: flat_ele.pgm\nmin_height: 4.0\nmax_height: -1.0\n")),

@@ -111,7 +111,9 @@ double yaml_number(const YAML::Node& n, const std::string& key, const fs::path& 
 }
 
 std::string yaml_text(const YAML::Node& n, const std::string& key, const fs::path& file) {
-  if (!n[key] || !n[key].IsScalar()) throw RunError(file, "missing key '" + key + "'");
+  if (!n[key]) throw RunError(file, "missing key '" + key + "'");
+  if (!n[key].IsScalar())
+    throw RunError(file, "key '" + key + "' must be text, not a list or a map");
   return n[key].Scalar();
 }
 
@@ -119,6 +121,8 @@ Pose3 yaml_pose(const YAML::Node& n, const std::string& key, const fs::path& fil
   if (!n[key] || !n[key].IsMap()) throw RunError(file, "missing key '" + key + "'");
   const YAML::Node p = n[key];
   for (const auto& kv : p) {
+    if (!kv.first.IsScalar())
+      throw RunError(file, "key '" + key + "' has a key that is not a name");
     const auto k = kv.first.as<std::string>();
     if (k != "x" && k != "y" && k != "z" && k != "roll" && k != "pitch" && k != "yaw") {
       throw RunError(file, "unknown key '" + key + "." + k + "'");
@@ -227,6 +231,8 @@ Run read_run(const fs::path& dir) {
   static const std::vector<std::string> kKeys{"format",   "world", "units",        "sensors",
                                               "odometry", "imu",   "ground_truth", "scans"};
   for (const auto& kv : root) {
+    if (!kv.first.IsScalar())
+      throw RunError(yaml_path, "a key that is not a name (a list or a map)");
     const auto k = kv.first.as<std::string>();
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
       throw RunError(yaml_path, "unknown key '" + k + "'");
@@ -236,7 +242,7 @@ Run read_run(const fs::path& dir) {
     throw RunError(yaml_path, "key 'format' must be 'incline-run/1'");
   }
   Run run;
-  run.world = root["world"] ? root["world"].as<std::string>() : "";
+  run.world = root["world"] ? yaml_text(root, "world", yaml_path) : "";
   if (!root["sensors"] || !root["sensors"].IsSequence() || root["sensors"].size() == 0) {
     throw RunError(yaml_path, "key 'sensors' must list at least one sensor");
   }
@@ -260,7 +266,7 @@ Run read_run(const fs::path& dir) {
     } else {
       throw RunError(yaml_path, "sensor '" + spec.name + "': type must be laser or pointcloud");
     }
-    spec.pattern = s["pattern"] ? s["pattern"].as<std::string>() : "";
+    spec.pattern = s["pattern"] ? yaml_text(s, "pattern", yaml_path) : "";
     spec.rate_hz = yaml_number(s, "rate_hz", yaml_path);
     spec.base_to_sensor = yaml_pose(s, "extrinsic", yaml_path);
     for (const SensorSpec& other : run.sensors) {
