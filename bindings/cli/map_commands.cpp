@@ -17,6 +17,7 @@
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/map.hpp"
 #include "incline/mapping/map_compare.hpp"
+#include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/point_source.hpp"
 #include "json_report.hpp"
 
@@ -58,7 +59,9 @@ int run_build(const MapOptions& o) {
   if (seed.size() != 2 && seed.size() != 3) {
     throw std::invalid_argument("--seed must be X,Y or X,Y,Z");
   }
-  if (!(o.resolution_m > 0.0)) throw std::invalid_argument("--resolution must be > 0");
+  if (!mapping::plausible_resolution(o.resolution_m)) {
+    throw std::invalid_argument("--resolution must be in [0.001, 100] m");
+  }
   if (o.out.size() < 6 || o.out.substr(o.out.size() - 5) != ".yaml") {
     throw std::invalid_argument("--out must name a .yaml file");
   }

@@ -11,6 +11,7 @@
 
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/pgm.hpp"
+#include "incline/mapping/voxelise.hpp"
 #include "incline/raycast/octree_boxes.hpp"
 
 namespace incline::mapping {
@@ -211,7 +212,9 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
   s.yaml = yaml_path;
   GridGeometry& g = map.grid.geometry;
   g.resolution_m = keys.number("resolution");
-  if (!(g.resolution_m > 0.0)) throw MapError(yaml_path, "key 'resolution' must be > 0");
+  if (!plausible_resolution(g.resolution_m)) {
+    throw MapError(yaml_path, "key 'resolution': " + implausible_resolution(g.resolution_m));
+  }
   const auto origin = keys.get<std::vector<double>>("origin");
   if (origin.size() != 3 ||
       !std::all_of(origin.begin(), origin.end(), [](double v) { return std::isfinite(v); })) {
@@ -308,14 +311,28 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
     if (!(s.wall_height_m >= 0.0 && s.wall_height_m <= 1000.0)) {
       throw MapError(yaml_path, "key 'wall_height' must be in [0, 1000] m");
     }
-    if (options.octomap && s.wall_height_m > 0.0)
-      map.octree = extruded_walls(grid, s.wall_height_m);
+    if (options.octomap && s.wall_height_m > 0.0) try {
+        map.octree = extruded_walls(grid, s.wall_height_m);
+      } catch (const std::invalid_argument& e) {
+        throw MapError(yaml_path,
+                       std::string("key 'wall_height': cannot extrude the walls: ") + e.what());
+      }
   }
   return map;
 }
 
 std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, double height_m) {
   const GridGeometry& g = grid.geometry;
+  // As many voxels as the voxeliser allows (a 1 mm grid's walls 1 km tall
+  // would be billions), checked before any is made.
+  std::size_t cells = 0;
+  for (const std::int8_t v : grid.occupancy) cells += v >= 50 ? 1 : 0;
+  const double voxels = static_cast<double>(cells) * std::ceil(height_m / g.resolution_m);
+  if (voxels > static_cast<double>(kDefaultMaxVoxels)) {
+    throw std::invalid_argument(
+        std::to_string(cells) + " occupied cells " + std::to_string(height_m) + " m tall make " +
+        std::to_string(voxels) + " voxels, over the limit of " + std::to_string(kDefaultMaxVoxels));
+  }
   auto tree = std::make_shared<octomap::OcTree>(g.resolution_m);
   // One box per occupied cell (its centre's voxel column): a rotated grid's
   // cells do not line up with the axis-aligned voxels.
@@ -324,7 +341,13 @@ std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, doubl
     for (int c = 0; c < g.width; ++c) {
       if (grid.occupancy[grid.index(c, r)] < 50) continue;
       const Eigen::Vector2d p = g.cell_centre(c, r);
-      const octomap::OcTreeKey key = tree->coordToKey(p.x(), p.y(), 0.0);
+      octomap::OcTreeKey key;
+      if (!tree->coordToKeyChecked(p.x(), p.y(), 0.0, key)) {
+        throw std::invalid_argument("an occupied cell at (" + std::to_string(p.x()) + ", " +
+                                    std::to_string(p.y()) +
+                                    ") is beyond the OctoMap's reach at this resolution (+-" +
+                                    std::to_string(32768.0 * g.resolution_m) + " m)");
+      }
       const octomap::point3d centre = tree->keyToCoord(key);
       raycast::add_box(*tree, Eigen::Vector3d(centre.x() - half, centre.y() - half, 0.0),
                        Eigen::Vector3d(centre.x() + half, centre.y() + half, height_m));

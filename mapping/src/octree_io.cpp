@@ -78,6 +78,9 @@ Header parse_header(const fs::path& path, const std::string& bytes) {
       if (!(ls >> h.resolution) || !std::isfinite(h.resolution) || h.resolution <= 0.0) {
         throw MapError(path, "corrupt header: bad 'res' line");
       }
+      if (!plausible_resolution(h.resolution)) {
+        throw MapError(path, "corrupt header: " + implausible_resolution(h.resolution));
+      }
     } else {
       throw MapError(path, "corrupt header: unexpected line '" + line.substr(0, 40) + "'");
     }

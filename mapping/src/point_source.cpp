@@ -206,8 +206,8 @@ TriangleMesh load_mesh(const fs::path& path) {
 OccupiedVoxels voxelise_file(const fs::path& path, double resolution_m) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw MapError(path, "file not found");
-  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
-    throw MapError(path, "the resolution must be > 0");
+  if (!plausible_resolution(resolution_m))
+    throw MapError(path, "the resolution must be in [0.001, 100] m");
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

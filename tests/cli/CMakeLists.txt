@@ -98,6 +98,8 @@ incline_cli_error(map_build_missing_input "missing\\.dae: file not found"
                   map build --input ${out}/missing.dae --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"
                   map build --input ${out}/floor.obj --seed 1 --out ${out}/x.yaml)
+incline_cli_error(map_build_implausible_resolution "--resolution must be in \\[0.001, 100\\] m"
+                  map build --input ${out}/floor.obj --resolution 1e-9 --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_seed_off_map "seed \\(50.*off the map"
                   map build --input ${out}/floor.obj --seed 50,0 --out ${out}/x.yaml)
 incline_cli_error(bad_max_range "--max-range: must be a finite number in \\[0.001, 10000\\], got '-3'"

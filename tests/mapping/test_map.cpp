@@ -253,6 +253,21 @@ TEST_F(MapFiles, BadYamlKeys) {
   expect_error(write("unknown.yaml", yaml("colour: red\n")), "unknown key 'colour'");
   expect_error(write("twice.yaml", yaml("resolution: 0.25\n")), "key 'resolution' is given twice");
   expect_error(write("complex_key.yaml", yaml("? [a, b]\n: 1\n")), "a key that is not a name");
+  // A resolution no map has (the config fuzz target's 2.5e39 m overflowed
+  // OctoMap's key arithmetic building a Nav2 map's walls).
+  const std::string rest =
+      "origin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n";
+  expect_error(write("huge_res.yaml", "image: occ.pgm\nresolution: 2.5e39\n" + rest),
+               "key 'resolution': resolution 2.5e+39 m is outside [0.001, 100] m");
+  expect_error(write("tiny_res.yaml", "image: occ.pgm\nresolution: 1e-9\n" + rest),
+               "is outside [0.001, 100] m");
+  // A Nav2 map whose occupied cells lie beyond the OctoMap's 16-bit keys
+  // (+-16 km at 0.5 m): its walls would wrap around to wrong places.
+  pgm("walls.pgm", std::vector<std::uint16_t>(8, 0));
+  expect_error(write("far.yaml",
+                     "image: walls.pgm\nresolution: 0.5\norigin: [1e7, 0, 0]\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+               "beyond the OctoMap's reach");
   pgm("flat_ele.pgm", std::vector<std::uint16_t>(8, 128));
   expect_error(write("upside.yaml",
                      yaml("elevation_image: flat_ele.pgm\nmin_height: 4.0\nmax_height: -1.0\n")),

@@ -143,6 +143,13 @@ TEST_F(OctreeIo, CorruptHeader) {
   const std::string bad_res =
       bytes.substr(0, r) + "res -0.1\n" + bytes.substr(bytes.find('\n', r) + 1);
   expect_error(write_text("res.ot", bad_res), "bad 'res'");
+  // Finite and positive, but no map: 1e-300 m put every voxel at the origin
+  // (accepted, rays through nothing), 1e300 m overflowed OctoMap's keys.
+  for (const char* res : {"res 1e-300\n", "res 1e300\n"}) {
+    const std::string implausible =
+        bytes.substr(0, r) + res + bytes.substr(bytes.find('\n', r) + 1);
+    expect_error(write_text("implausible.ot", implausible), "is outside [0.001, 100] m");
+  }
   // The binary format too (found by fuzz_map_file: OctoMap printed "Tree size
   // mismatch" on stderr before the load failed without a word of ours).
   std::string bin = slurp(write_binary("good.bt"));

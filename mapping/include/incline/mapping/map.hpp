@@ -133,7 +133,8 @@ Map load_map(const std::filesystem::path& yaml_path, const MapLoadOptions& optio
 
 /// The walls of a Nav2 map: an OcTree at the grid's resolution whose voxels
 /// from z 0 up to `height_m` are occupied over every occupied cell (the
-/// voxel column holding the cell's centre).
+/// voxel column holding the cell's centre). Throws std::invalid_argument
+/// when a cell is beyond the OctoMap's key range (+-32768 voxels).
 std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, double height_m);
 
 /// Writes `map` as `<yaml_path>` plus `<stem>.pgm`, `<stem>_ele.pgm` and
