@@ -220,6 +220,11 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
       !std::all_of(origin.begin(), origin.end(), [](double v) { return std::isfinite(v); })) {
     throw MapError(yaml_path, "key 'origin' must be [x, y, yaw] (three finite numbers)");
   }
+  // Plausibility: UTM coordinates reach 1e7 m; a yaw is an angle.
+  if (!(std::abs(origin[0]) <= 1e8 && std::abs(origin[1]) <= 1e8 && std::abs(origin[2]) <= 1e3)) {
+    throw MapError(yaml_path, "key 'origin': x and y must be within +-1e8 m and the yaw within "
+                              "+-1000 rad");
+  }
   g.origin_x_m = origin[0];
   g.origin_y_m = origin[1];
   g.origin_yaw_rad = origin[2];
@@ -341,8 +346,12 @@ std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, doubl
     for (int c = 0; c < g.width; ++c) {
       if (grid.occupancy[grid.index(c, r)] < 50) continue;
       const Eigen::Vector2d p = g.cell_centre(c, r);
+      // OctoMap's own check casts to int first (undefined past 2^31 voxels),
+      // so the range is checked here: 16-bit keys, +-32768 voxels.
+      const double reach = 32767.0 * g.resolution_m;
       octomap::OcTreeKey key;
-      if (!tree->coordToKeyChecked(p.x(), p.y(), 0.0, key)) {
+      if (!(std::abs(p.x()) < reach && std::abs(p.y()) < reach) ||
+          !tree->coordToKeyChecked(p.x(), p.y(), 0.0, key)) {
         throw std::invalid_argument("an occupied cell at (" + std::to_string(p.x()) + ", " +
                                     std::to_string(p.y()) +
                                     ") is beyond the OctoMap's reach at this resolution (+-" +
