@@ -222,8 +222,9 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
   }
   // Plausibility: UTM coordinates reach 1e7 m; a yaw is an angle.
   if (!(std::abs(origin[0]) <= 1e8 && std::abs(origin[1]) <= 1e8 && std::abs(origin[2]) <= 1e3)) {
-    throw MapError(yaml_path, "key 'origin': x and y must be within +-1e8 m and the yaw within "
-                              "+-1000 rad");
+    throw MapError(yaml_path,
+                   "key 'origin': x and y must be within +-1e8 m and the yaw within "
+                   "+-1000 rad");
   }
   g.origin_x_m = origin[0];
   g.origin_y_m = origin[1];
@@ -316,12 +317,14 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
     if (!(s.wall_height_m >= 0.0 && s.wall_height_m <= 1000.0)) {
       throw MapError(yaml_path, "key 'wall_height' must be in [0, 1000] m");
     }
-    if (options.octomap && s.wall_height_m > 0.0) try {
+    if (options.octomap && s.wall_height_m > 0.0) {
+      try {
         map.octree = extruded_walls(grid, s.wall_height_m);
       } catch (const std::invalid_argument& e) {
         throw MapError(yaml_path,
                        std::string("key 'wall_height': cannot extrude the walls: ") + e.what());
       }
+    }
   }
   return map;
 }

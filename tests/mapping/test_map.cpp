@@ -269,11 +269,13 @@ TEST_F(MapFiles, BadYamlKeys) {
                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
                "beyond the OctoMap's reach");
   // ... and farther than an int of voxels (OctoMap's own check overflowed).
-  expect_error(write("farther.yaml", "image: walls.pgm\nresolution: 0.5\norigin: [5e7, 0, 0]\n"
-                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+  expect_error(write("farther.yaml",
+                     "image: walls.pgm\nresolution: 0.5\norigin: [5e7, 0, 0]\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
                "beyond the OctoMap's reach");
-  expect_error(write("farthest.yaml", "image: walls.pgm\nresolution: 0.5\norigin: [-1.8e65, 0, 0]\n"
-                                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
+  expect_error(write("farthest.yaml",
+                     "image: walls.pgm\nresolution: 0.5\norigin: [-1.8e65, 0, 0]\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
                "key 'origin': x and y must be within +-1e8 m");
   pgm("flat_ele.pgm", std::vector<std::uint16_t>(8, 128));
   expect_error(write("upside.yaml",
