@@ -11,7 +11,6 @@
 
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/pgm.hpp"
-#include "incline/mapping/voxelise.hpp"
 #include "incline/raycast/octree_boxes.hpp"
 
 namespace incline::mapping {
@@ -331,15 +330,19 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
 
 std::shared_ptr<octomap::OcTree> extruded_walls(const ElevationGrid& grid, double height_m) {
   const GridGeometry& g = grid.geometry;
-  // As many voxels as the voxeliser allows (a 1 mm grid's walls 1 km tall
-  // would be billions), checked before any is made.
+  // At most 2^24 wall voxels, checked before any is made: OctoMap keeps a
+  // node per voxel until it prunes, about 45 bytes each, and a 4 MB PGM of
+  // occupied cells at 0.05 m with 1.6 m walls took over 5.7 GB before this
+  // bound (2^24: under 1 GB).
+  constexpr std::size_t kMaxWallVoxels = std::size_t{1} << 24U;
   std::size_t cells = 0;
   for (const std::int8_t v : grid.occupancy) cells += v >= 50 ? 1 : 0;
   const double voxels = static_cast<double>(cells) * std::ceil(height_m / g.resolution_m);
-  if (voxels > static_cast<double>(kDefaultMaxVoxels)) {
+  if (voxels > static_cast<double>(kMaxWallVoxels)) {
     throw std::invalid_argument(
         std::to_string(cells) + " occupied cells " + std::to_string(height_m) + " m tall make " +
-        std::to_string(voxels) + " voxels, over the limit of " + std::to_string(kDefaultMaxVoxels));
+        std::to_string(static_cast<std::size_t>(voxels)) + " wall voxels, over the limit of " +
+        std::to_string(kMaxWallVoxels) + " (a lower wall_height or a coarser map)");
   }
   auto tree = std::make_shared<octomap::OcTree>(g.resolution_m);
   // One box per occupied cell (its centre's voxel column): a rotated grid's

@@ -277,6 +277,14 @@ TEST_F(MapFiles, BadYamlKeys) {
                      "image: walls.pgm\nresolution: 0.5\norigin: [-1.8e65, 0, 0]\n"
                      "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"),
                "key 'origin': x and y must be within +-1e8 m");
+  // Walls of more voxels than memory allows, refused before any is made (a
+  // 4 MB PGM of occupied cells at 0.05 m with 1.6 m walls took over 5.7 GB).
+  pgm("tall.pgm", std::vector<std::uint16_t>(400, 0), 40, 10);
+  expect_error(write("tall.yaml",
+                     "image: tall.pgm\nresolution: 0.001\norigin: [0, 0, 0]\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"
+                     "wall_height: 100\n"),
+               "wall voxels, over the limit of 16777216");
   pgm("flat_ele.pgm", std::vector<std::uint16_t>(8, 128));
   expect_error(write("upside.yaml",
                      yaml("elevation_image: flat_ele.pgm\nmin_height: 4.0\nmax_height: -1.0\n")),
