@@ -174,6 +174,25 @@ def test_the_summary_is_an_error_without_a_successful_run():
         sweep.results.summarise(ok, [], ["translation_men_m"])
 
 
+def test_a_record_being_written_is_never_listed_as_a_record(tmp_path, monkeypatch):
+    # A resumed sweep, the tests and users list DIR/runs/*.json; pathlib's
+    # glob matches dot files, so the temporary file must not end in .json.
+    seen = []
+    real_replace = os.replace
+
+    def spy(src, dst):
+        seen.append(sorted(p.name for p in tmp_path.glob("*.json")))
+        real_replace(src, dst)
+
+    monkeypatch.setattr(tasks.os, "replace", spy)
+    tasks.write_atomically(str(tmp_path / "abc.json"), {"id": "abc"})
+    assert seen == [[]]
+    assert json.loads((tmp_path / "abc.json").read_text()) == {"id": "abc"}
+    with pytest.raises(TypeError):
+        tasks.write_atomically(str(tmp_path / "bad.json"), {"x": object()})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["abc.json"]
+
+
 def test_the_shipped_specs_load(monkeypatch):
     smoke = sweep.load(SOURCE / "bench" / "sweeps" / "smoke.yaml")
     assert len(smoke.runs) >= 6 and len(smoke.maps) == 1

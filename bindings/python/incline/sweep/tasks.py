@@ -180,7 +180,9 @@ def write_atomically(path, obj):
     """Writes JSON to ``path`` through a temporary file and a rename: a
     reader (or a resumed sweep) sees the whole file or none of it."""
     folder = os.path.dirname(path)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=folder)
+    # Not named *.json: a reader listing the records (pathlib globs match
+    # dot files) must never see a half-written one.
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".part", dir=folder)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             json.dump(obj, f, indent=1, sort_keys=True)
