@@ -179,6 +179,7 @@ void Localizer::reset(const Pose3& pose) {
   last_correct_s_.assign(params_.sources.size(), kNaN);
   last_scan_s_.assign(params_.sources.size(), kNaN);
   last_reseed_s_.reset();
+  last_slope_s_.reset();
   low_since_.assign(params_.sources.size(), kNaN);
   last_recovery_s_.reset();
   held_.assign(params_.sources.size(), HeldScan{});
@@ -232,19 +233,56 @@ void Localizer::search_tilt(const SourceBatch& batch) {
   for (Pose3& p : particles_.poses) settle(p);
 }
 
+std::optional<Rpy> Localizer::measured_attitude() const {
+  if (!inclination_) return std::nullopt;
+  if (!odometry_.empty() &&
+      std::abs(odometry_.back().stamp_s - inclination_->stamp_s) > params_.max_input_age_s) {
+    return std::nullopt;
+  }
+  return Rpy{inclination_->roll_rad + tilt_offset_.x(), inclination_->pitch_rad + tilt_offset_.y(),
+             0.0};
+}
+
 void Localizer::settle(Pose3& pose) const {
-  std::optional<Rpy> incl;
-  if (inclination_ && !odometry_.empty() &&
-      std::abs(odometry_.back().stamp_s - inclination_->stamp_s) <= params_.max_input_age_s) {
-    incl = Rpy{inclination_->roll_rad, inclination_->pitch_rad, 0.0};
-  } else if (inclination_ && odometry_.empty()) {
-    incl = Rpy{inclination_->roll_rad, inclination_->pitch_rad, 0.0};
+  pose = settle_on_terrain(pose, ground_, params_.terrain, measured_attitude());
+}
+
+void Localizer::weigh_by_slope(double stamp_s) {
+  if (params_.slope_sigma_rad <= 0.0) return;
+  if (last_slope_s_ && stamp_s - *last_slope_s_ < 1.0 / params_.correct_rate_hz - kPeriodSlack_s) {
+    return;
   }
-  if (incl) {
-    incl->roll_rad += tilt_offset_.x();
-    incl->pitch_rad += tilt_offset_.y();
+  const std::optional<Rpy> measured = measured_attitude();
+  if (!measured) return;
+  last_slope_s_ = stamp_s;
+  // chi^2 of the two angles, capped at 3 std each: a map's step or wall edge
+  // makes a slope the robot never stands on. Where the map has no slope the
+  // particle gets the mean chi^2 of two degrees of freedom, neither favoured
+  // nor ruled out.
+  constexpr double kCap = 9.0;
+  constexpr double kUnknown = 2.0;
+  const double inv_var = 1.0 / (params_.slope_sigma_rad * params_.slope_sigma_rad);
+  const std::size_t n = particles_.size();
+  std::vector<double> log_w(n);
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Pose3& p = particles_.poses[i];
+    double chi2 = kUnknown;
+    if (const std::optional<Rpy> expected =
+            attitude_from_map(ground_, p.x(), p.y(), p.rpy().yaw_rad, params_.terrain)) {
+      const double dr = measured->roll_rad - expected->roll_rad;
+      const double dp = measured->pitch_rad - expected->pitch_rad;
+      chi2 = std::min(kCap, (dr * dr + dp * dp) * inv_var);
+    }
+    log_w[i] = std::log(std::max(particles_.weights[i], 1e-300)) - 0.5 * chi2;
+    max_lw = std::max(max_lw, log_w[i]);
   }
-  pose = settle_on_terrain(pose, ground_, params_.terrain, incl);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    particles_.weights[i] = std::exp(log_w[i] - max_lw);
+    total += particles_.weights[i];
+  }
+  for (double& w : particles_.weights) w /= total;
 }
 
 InputResult Localizer::add_odometry(const Odometry& odometry) {
@@ -464,6 +502,7 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   if (params_.tilt_search_step_rad > 0.0 && inclination_) search_tilt(batch);
   const CorrectionStats stats =
       corrector_.correct(particles_, std::span<const SourceBatch>(&batch, 1), caster_);
+  weigh_by_slope(stamp_s);
   record(times_.correct, t0);
   quality_ = stats.quality;
   last_rays_ = stats.rays;

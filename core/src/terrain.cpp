@@ -12,8 +12,8 @@ GroundHeight lookup(const ElevationMap& map, double x, double y, bool interpolat
   return interpolate ? map.surface_at(x, y) : map.ground_at(x, y);
 }
 
-double slope_along(const ElevationMap& map, double x, double y, double dx, double dy, float z_here,
-                   bool interpolate) {
+std::optional<double> known_slope_along(const ElevationMap& map, double x, double y, double dx,
+                                        double dy, float z_here, bool interpolate) {
   const GroundHeight ahead = lookup(map, x + dx, y + dy, interpolate);
   const GroundHeight behind = lookup(map, x - dx, y - dy, interpolate);
   const bool a = ahead.status == GroundStatus::kTraversable;
@@ -22,7 +22,12 @@ double slope_along(const ElevationMap& map, double x, double y, double dx, doubl
   if (a && b) return static_cast<double>(ahead.z_m - behind.z_m) / (2.0 * h);
   if (a) return static_cast<double>(ahead.z_m - z_here) / h;
   if (b) return static_cast<double>(z_here - behind.z_m) / h;
-  return 0.0;
+  return std::nullopt;
+}
+
+double slope_along(const ElevationMap& map, double x, double y, double dx, double dy, float z_here,
+                   bool interpolate) {
+  return known_slope_along(map, x, y, dx, dy, z_here, interpolate).value_or(0.0);
 }
 
 }  // namespace
@@ -40,6 +45,17 @@ Rpy attitude_on_slope(double dz_dx, double dz_dy, double yaw_rad) {
   out.roll_rad = std::asin(left / norm);
   out.yaw_rad = yaw_rad;
   return out;
+}
+
+std::optional<Rpy> attitude_from_map(const ElevationMap& map, double x, double y, double yaw_rad,
+                                     const TerrainParams& params) {
+  const GroundHeight here = lookup(map, x, y, params.interpolate);
+  if (here.status != GroundStatus::kTraversable) return std::nullopt;
+  const double h = params.slope_half_baseline_m;
+  const auto gx = known_slope_along(map, x, y, h, 0.0, here.z_m, params.interpolate);
+  const auto gy = known_slope_along(map, x, y, 0.0, h, here.z_m, params.interpolate);
+  if (!gx || !gy) return std::nullopt;
+  return attitude_on_slope(*gx, *gy, yaw_rad);
 }
 
 Pose3 settle_on_terrain(const Pose3& pose, const ElevationMap& map, const TerrainParams& params,

@@ -5,7 +5,9 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -280,6 +282,64 @@ TEST(Localizer, TiltSearchCorrectsABiasedInclination) {
   // search, 0.011 m with it.
   EXPECT_LT(mean_tail(searched.errors_m, 50), 0.05);
   EXPECT_GT(mean_tail(plain.errors_m, 50), 2.0 * mean_tail(searched.errors_m, 50));
+}
+
+/// A bowl, z = 0.05 (x^2 + y^2), traversable within 6 m of its centre:
+/// every (x, y) has its own slope.
+class BowlGround final : public ElevationMap {
+ public:
+  [[nodiscard]] GroundHeight ground_at(double x, double y) const override {
+    if (std::hypot(x, y) > 6.0) return {GroundStatus::kOffMap, std::nanf("")};
+    return {GroundStatus::kTraversable, static_cast<float>(0.05 * (x * x + y * y))};
+  }
+};
+
+// The scans see nothing (one box far away): only the inclination can say
+// where on the bowl the robot stands. Started 0.4 m off, the filter stays
+// off without the slope term and finds the robot with it (slope_sigma).
+TEST(Localizer, TheSlopeUnderTheRobotPlacesItWhenTheScansSeeOnlySky) {
+  octomap::OcTree tree(0.1);
+  raycast::add_box(tree, {40.0, 40.0, 40.0}, {40.2, 40.2, 40.2});
+  raycast::finish_tree(tree);
+  const auto caster = raycast::make_caster(backends().front(), tree);
+  const BowlGround bowl;
+  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(2.0, 1.0, 0, 0, 0, 0.3), bowl, {}, {});
+  const auto final_error = [&](double sigma, std::uint64_t seed) {
+    LocalizerParams p = base_params();
+    p.seed = seed;
+    p.sources.pop_back();  // the laser alone
+    p.tilt_search_step_rad = 0.0;
+    p.recovery.enabled = false;
+    p.slope_sigma_rad = sigma;
+    p.init_pose = Pose3::from_xyz_rpy(2.3, 1.25, 0, 0, 0, 0.3);
+    p.init_error_x = p.init_error_y = 0.3;
+    p.init_error_yaw = 0.02;
+    Localizer loc(p, *caster, bowl);
+    Rng noise(seed + 7);
+    const Rpy at = truth.rpy();
+    for (int k = 0; k <= 500; ++k) {
+      const double t = k * 0.01;
+      EXPECT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+      loc.add_inclination(
+          {t, at.roll_rad + 0.01 * noise.normal(), at.pitch_rad + 0.01 * noise.normal()});
+      if (k % 10 == 5) {
+        const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+        EXPECT_TRUE(r.accepted) << r.reason;
+      }
+    }
+    return (loc.estimate().pose.translation() - truth.translation()).head<2>().norm();
+  };
+  // Seeds 1-6 read 0.13-0.56 m without it (0.42 on average: wherever the
+  // particles drift), 0.02-0.11 m with it.
+  double off = 0.0, on = 0.0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const double e_off = final_error(0.0, seed);
+    const double e_on = final_error(0.02, seed);
+    off += e_off / 6.0;
+    on = std::max(on, e_on);
+  }
+  EXPECT_GT(off, 0.3);
+  EXPECT_LT(on, 0.15);
 }
 
 // A healthy run (from the usual 0.3 m / 0.1 rad offset, laser and lidar)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -108,6 +109,28 @@ TEST(Terrain, OffTheMapKeepsThePose) {
   const Pose3 p = Pose3::from_xyz_rpy(0, 0, 1.5, 0.01, 0.02, 0.3);
   const Pose3 s = settle_on_terrain(p, g, {}, std::nullopt);
   EXPECT_TRUE(s.matrix().isApprox(p.matrix(), 1e-12));
+}
+
+// What the slope term (LocalizerParams::slope_sigma_rad) compares with the
+// inclination: the map's attitude at a heading, the same as settling gives;
+// nothing where there is no slope to read.
+TEST(Terrain, AttitudeFromTheMapIsTheSettledOneOrNothing) {
+  mapping::ElevationGrid g = plane(0.1, 0.05, 1.0);
+  for (const double yaw : {0.0, 0.7, -2.2}) {
+    const std::optional<Rpy> a = attitude_from_map(g, 106.0, -54.0, yaw, {});
+    ASSERT_TRUE(a.has_value()) << yaw;
+    const Pose3 settled =
+        settle_on_terrain(Pose3::from_xyz_rpy(106.0, -54.0, 0, 0, 0, yaw), g, {}, std::nullopt);
+    EXPECT_NEAR(a->roll_rad, settled.rpy().roll_rad, 1e-9) << yaw;
+    EXPECT_NEAR(a->pitch_rad, settled.rpy().pitch_rad, 1e-9) << yaw;
+  }
+  EXPECT_FALSE(attitude_from_map(g, 0.0, 0.0, 0.0, {}).has_value());  // off the map
+  // A cell whose x neighbours (0.25 m either way) are both walls: no x slope.
+  const auto col = static_cast<int>((106.0 - g.geometry.origin_x_m) / g.geometry.resolution_m);
+  const auto row = static_cast<int>((-54.0 - g.geometry.origin_y_m) / g.geometry.resolution_m);
+  for (const int dc : {-5, 5}) g.occupancy[g.index(col + dc, row)] = mapping::kOccupied;
+  EXPECT_FALSE(attitude_from_map(g, 106.0 + 0.025, -54.0 + 0.025, 0.0, {}).has_value());
+  EXPECT_TRUE(attitude_from_map(g, 106.0 + 0.025, -54.0 + 0.125, 0.0, {}).has_value());
 }
 
 TEST(Terrain, PlanarModeFlattens) {

@@ -61,6 +61,14 @@ struct LocalizerParams {
   double inclination_window_s{0.0};
   /// rad, step of the tilt search (README, "The localizer"; needs inclination; 0 = off); measured
   double tilt_search_step_rad{0.005};
+  /// rad, `slope_sigma`: the inclination weighs each particle by how well
+  /// the map's ground slope under it (terrain.hpp, attitude_from_map)
+  /// explains the measured roll and pitch, a Gaussian of this std capped at
+  /// 3 std (an edge or a step in the map says nothing); once per correction
+  /// cycle. Where the terrain's slope varies (hills, ramp ends) it places the
+  /// robot when the scans see only ground (README, "The localizer"; needs
+  /// inclination; 0 = off); measured
+  double slope_sigma_rad{0.0};
   std::string backend{"terrain"};  ///< ray caster by name, for whoever builds it; measured
   /// Frames of a ROS 2 bag's TF tree (`incline localize --bag`): the robot's
   /// base (empty: the odometry's child frame) and odometry frame (empty: the
@@ -224,6 +232,12 @@ class Localizer {
   /// to the first's few best particles.
   void renew_by_mode(std::size_t count, std::uint64_t event);
   void settle(Pose3& pose) const;
+  /// The roll and pitch settle() gives the particles (the inclination plus
+  /// the tilt offset), when the inclination is fresh.
+  [[nodiscard]] std::optional<Rpy> measured_attitude() const;
+  /// LocalizerParams::slope_sigma_rad: multiplies the weights by the slope
+  /// likelihood, at most once per 1 / correct_rate.
+  void weigh_by_slope(double stamp_s);
   /// The index in `all` (heaviest first) of the mode estimate() reports,
   /// when that is not the heaviest (see estimate()).
   [[nodiscard]] std::optional<std::size_t> incumbent_mode(const std::vector<Mode>& all) const;
@@ -252,6 +266,7 @@ class Localizer {
   std::vector<double> last_correct_s_;                    // per source, NaN = never
   std::vector<double> last_scan_s_;                       // per source, NaN = none yet
   std::optional<double> last_reseed_s_;
+  std::optional<double> last_slope_s_;  // when weigh_by_slope last weighed
   std::uint64_t predict_events_{0};
   std::uint64_t reseed_events_{0};
   static constexpr double kNever = -1e300;

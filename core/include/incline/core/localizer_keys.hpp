@@ -116,6 +116,7 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("inclination_window", p.inclination_window_s, kNonNegative);
   v.number("tilt_search_step", p.tilt_search_step_rad,
            Rule{0.0, 0.1, false, false, "must be in [0, 0.1] rad"});
+  v.number("slope_sigma", p.slope_sigma_rad, Rule{0.0, 1.0, false, false, "must be in [0, 1] rad"});
   v.sources("correction_sources", p.sources);
 }
 

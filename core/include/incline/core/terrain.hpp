@@ -25,6 +25,13 @@ struct TerrainParams {
 /// ground plane of slope (dz/dx, dz/dy).
 Rpy attitude_on_slope(double dz_dx, double dz_dy, double yaw_rad);
 
+/// The roll and pitch the map's ground gives a robot at (x, y) heading
+/// `yaw_rad`: the slopes of `settle_on_terrain` (central differences over
+/// `params.slope_half_baseline_m`), or nothing where (x, y) is not
+/// traversable or an axis has neither neighbour (no slope to compare with).
+std::optional<Rpy> attitude_from_map(const ElevationMap& map, double x, double y, double yaw_rad,
+                                     const TerrainParams& params);
+
 /// Puts `pose` on the ground: z = elevation at (x, y) (the nearest cell's,
 /// or interpolated with `params.interpolate`) when the cell has a finite
 /// height (B7 of reference/mh_amcl_upstream.md: any map origin
