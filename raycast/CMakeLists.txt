@@ -7,7 +7,8 @@ incline_add_module(raycast
   src/octomap_caster.cpp
   src/agreement.cpp
   src/octree_boxes.cpp
-  src/surface.cpp)
+  src/surface.cpp
+  src/voxel_centroids.cpp)
 target_link_libraries(incline_raycast PUBLIC incline::core incline::octomap PRIVATE TBB::tbb)
 if(INCLINE_WITH_EMBREE)
   target_sources(incline_raycast PRIVATE

@@ -292,7 +292,11 @@ Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double se
   ElevationBuildParams params;
   params.seed_x_m = seed_x_m;
   params.seed_y_m = seed_y_m;
-  return build_map(voxelise_triangles(mesh, resolution_m), params);
+  Map map = build_map(voxelise_triangles(mesh, resolution_m), params);
+  if (raycast::VoxelCentroids c = surface_centroids(mesh, resolution_m); !c.empty()) {
+    map.centroids = std::make_shared<const raycast::VoxelCentroids>(std::move(c));
+  }
+  return map;
 }
 
 }  // namespace incline::mapping

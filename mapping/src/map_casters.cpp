@@ -32,6 +32,8 @@ std::unique_ptr<raycast::OctreeRayCaster> make_map_caster(const std::string& bac
     // A voxel only says that a surface lies somewhere inside it: the faces
     // at mid-plane read walls half a voxel nearer (CasterParams).
     p.face_inset_voxels = 0.5;
+    // Where the map knows better (built from a mesh), at the surface.
+    p.centroids = map.centroids.get();
     p.geometry = raycast::CasterParams::Geometry::kMergedQuads;
     return std::make_unique<raycast::EmbreeCaster>(*voxels, terrain_surface(map.grid), p);
 #else

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
@@ -351,6 +352,107 @@ std::unique_ptr<octomap::OcTree> octree_from_voxels(const OccupiedVoxels& voxels
   tree->toMaxLikelihood();
   tree->prune();
   return tree;
+}
+
+raycast::VoxelCentroids surface_centroids(const TriangleMesh& mesh, double resolution_m,
+                                          std::size_t max_samples) {
+  check_resolution(resolution_m, "surface_centroids");
+  const raycast::KeySpace keys{resolution_m};
+  const double step = 0.25 * resolution_m;
+  // Each usable triangle in its own plane: A, B its longest edge, e1 along
+  // it, e2 across towards C; sampled on a grid of `step` over the c x h
+  // rectangle, so that a sliver costs what its area does.
+  struct Frame {
+    Eigen::Vector3d a, e1, e2;
+    double c, h, cx;  // |AB|, C's height over AB, C's coordinate along e1
+    std::uint32_t nu, nv;
+  };
+  std::vector<Frame> frames;
+  double samples = 0.0;
+  for (const auto& tri : mesh.triangles) {
+    if (tri[0] >= mesh.vertices.size() || tri[1] >= mesh.vertices.size() ||
+        tri[2] >= mesh.vertices.size()) {
+      continue;
+    }
+    std::array<Eigen::Vector3d, 3> v{mesh.vertices[tri[0]].cast<double>(),
+                                     mesh.vertices[tri[1]].cast<double>(),
+                                     mesh.vertices[tri[2]].cast<double>()};
+    if (!v[0].allFinite() || !v[1].allFinite() || !v[2].allFinite()) continue;
+    // Rotate the corners so that v[0] -> v[1] is the longest edge.
+    int longest = 0;
+    for (int e = 1; e < 3; ++e) {
+      if ((v[(e + 1) % 3] - v[e]).squaredNorm() >
+          (v[(longest + 1) % 3] - v[longest]).squaredNorm()) {
+        longest = e;
+      }
+    }
+    std::rotate(v.begin(), v.begin() + longest, v.end());
+    Frame f;
+    f.a = v[0];
+    f.c = (v[1] - v[0]).norm();
+    if (!(f.c > 0.0)) continue;
+    f.e1 = (v[1] - v[0]) / f.c;
+    const Eigen::Vector3d ac = v[2] - v[0];
+    f.cx = ac.dot(f.e1);
+    const Eigen::Vector3d across = ac - f.cx * f.e1;
+    f.h = across.norm();
+    if (!(f.h > 0.0)) continue;  // no area
+    f.e2 = across / f.h;
+    f.nu = static_cast<std::uint32_t>(std::max(1.0, std::ceil(f.c / step)));
+    f.nv = static_cast<std::uint32_t>(std::max(1.0, std::ceil(f.h / step)));
+    samples += static_cast<double>(f.nu) * f.nv;
+    if (samples > static_cast<double>(max_samples)) return {};
+    frames.push_back(f);
+  }
+  struct Sum {
+    Eigen::Vector3d weighted{Eigen::Vector3d::Zero()};
+    double weight{0.0};
+  };
+  std::unordered_map<std::uint64_t, Sum> sums;
+  const auto add = [&](const Eigen::Vector3d& p, double w) {
+    raycast::VoxelKey k;
+    if (!keys.key_of(p, k)) return;
+    Sum& sum = sums[raycast::VoxelCentroids::pack(k)];
+    sum.weighted += w * p;
+    sum.weight += w;
+  };
+  std::vector<Eigen::Vector3d> inside;
+  for (const Frame& f : frames) {
+    // In the plane: A = (0, 0), B = (c, 0), C = (cx, h). A point (s, t)
+    // with 0 <= t <= h is inside when it is right of AC and left of BC.
+    inside.clear();
+    const double du = f.c / f.nu;
+    const double dv = f.h / f.nv;
+    for (std::uint32_t j = 0; j < f.nv; ++j) {
+      const double t = (j + 0.5) * dv;
+      for (std::uint32_t i = 0; i < f.nu; ++i) {
+        const double s = (i + 0.5) * du;
+        if (s * f.h - t * f.cx < 0.0 || (s - f.c) * f.h - t * (f.cx - f.c) > 0.0) continue;
+        inside.push_back(f.a + s * f.e1 + t * f.e2);
+      }
+    }
+    const double area = 0.5 * f.c * f.h;
+    if (inside.empty()) {  // smaller than a sample's cell: its centroid
+      add(f.a + (f.c + f.cx) / 3.0 * f.e1 + f.h / 3.0 * f.e2, area);
+      continue;
+    }
+    const double w = area / static_cast<double>(inside.size());
+    for (const Eigen::Vector3d& p : inside) add(p, w);
+  }
+  std::vector<raycast::VoxelCentroids::Entry> entries;
+  entries.reserve(sums.size());
+  for (const auto& [packed, s] : sums) {
+    if (!(s.weight > 0.0)) continue;
+    const Eigen::Vector3d centroid = s.weighted / s.weight;
+    raycast::VoxelCentroids::Entry e{packed, {}};
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto key = static_cast<int>((packed >> (16U * static_cast<unsigned>(axis))) & 0xFFFFU);
+      e.fraction[static_cast<std::size_t>(axis)] =
+          raycast::VoxelCentroids::quantise((centroid[axis] - keys.lower(key)) / resolution_m);
+    }
+    entries.push_back(e);
+  }
+  return raycast::VoxelCentroids(std::move(entries));
 }
 
 }  // namespace incline::mapping

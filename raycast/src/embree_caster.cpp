@@ -52,7 +52,8 @@ detail::SceneGeometry voxel_geometry(const octomap::OcTree& tree, const VoxelGri
   g.face_inset_voxels = params.face_inset_voxels;
   switch (params.geometry) {
     case CasterParams::Geometry::kAuto: {
-      std::vector<detail::FaceQuad> quads = detail::exposed_faces(grid, /*merge=*/true);
+      std::vector<detail::FaceQuad> quads =
+          detail::exposed_faces(grid, /*merge=*/true, params.centroids);
       if (2 * quads.size() > 3 * grid.occupied_leaves() && params.face_inset_voxels == 0.0) {
         g.boxes = detail::leaf_boxes(tree, grid.key_space());
         representation = "leaf-boxes";
@@ -63,11 +64,11 @@ detail::SceneGeometry voxel_geometry(const octomap::OcTree& tree, const VoxelGri
       break;
     }
     case CasterParams::Geometry::kMergedQuads:
-      g.quads = detail::exposed_faces(grid, /*merge=*/true);
+      g.quads = detail::exposed_faces(grid, /*merge=*/true, params.centroids);
       representation = "merged-quads";
       break;
     case CasterParams::Geometry::kUnitQuads:
-      g.quads = detail::exposed_faces(grid, /*merge=*/false);
+      g.quads = detail::exposed_faces(grid, /*merge=*/false, params.centroids);
       representation = "unit-quads";
       break;
     case CasterParams::Geometry::kLeafBoxes:
@@ -85,6 +86,10 @@ void check_params(const Surface& surface, const CasterParams& params) {
   }
   if (params.face_inset_voxels != 0.0 && params.geometry == CasterParams::Geometry::kLeafBoxes) {
     throw std::invalid_argument("embree: face_inset_voxels needs quads, not leaf boxes");
+  }
+  if (params.centroids != nullptr && params.face_inset_voxels == 0.0) {
+    // Faces off the voxel boundary need the inset path of the hit kernels.
+    throw std::invalid_argument("embree: centroids need face_inset_voxels > 0");
   }
   if (params.packet_width != 1 && params.packet_width != 4 && params.packet_width != 8 &&
       params.packet_width != 16) {

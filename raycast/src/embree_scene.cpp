@@ -150,8 +150,9 @@ void EmbreeScene::attach_quads(const KeySpace& keys) {
     const int a = f.axis;
     const int ua = (a + 1) % 3;
     const int wa = (a + 2) % 3;
+    const double f_inset = f.inset_level == FaceQuad::kDefaultInset ? inset : f.inset_level / 254.0;
     const auto plane = static_cast<float>(keys.lower(f.layer + (f.sign > 0 ? 1 : 0)) -
-                                          f.sign * inset * keys.resolution);
+                                          f.sign * f_inset * keys.resolution);
     const auto u_lo = static_cast<float>(keys.lower(f.u0));
     const auto u_hi = static_cast<float>(keys.lower(f.u1 + 1));
     const auto w_lo = static_cast<float>(keys.lower(f.w0));

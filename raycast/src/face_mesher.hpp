@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "incline/raycast/voxel_centroids.hpp"
 #include "incline/raycast/voxel_grid.hpp"
 
 namespace incline::raycast::detail {
@@ -17,11 +18,19 @@ struct FaceQuad {
   std::int8_t sign;
   std::uint16_t layer;
   std::uint16_t u0, u1, w0, w1;
+  /// Where the face lies: kDefaultInset = CasterParams::face_inset_voxels
+  /// from the voxel's outer face, else inset_level / 254 of a voxel.
+  std::uint8_t inset_level{kDefaultInset};
+  static constexpr std::uint8_t kDefaultInset = 255;
 };
 
 /// Every voxel face of `grid` whose neighbour across it is not occupied; with
 /// `merge`, coplanar faces of one orientation are merged into maximal
 /// rectangles (rows first, then extended over rows), else one quad per face.
-std::vector<FaceQuad> exposed_faces(const VoxelGrid& grid, bool merge);
+/// With `centroids`, a listed voxel's face takes the inset of its centroid
+/// on the face's axis (FaceQuad::inset_level) and merges only with faces of
+/// the same inset.
+std::vector<FaceQuad> exposed_faces(const VoxelGrid& grid, bool merge,
+                                    const VoxelCentroids* centroids = nullptr);
 
 }  // namespace incline::raycast::detail

@@ -58,12 +58,20 @@ INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(mapping:
 // The terrain caster reads the ramp's slope and the walls closer to the
 // world's own geometry than the voxels do: beams from 0.7 m above the ramp
 // and the yard, all around and 5-25 degrees down, against the mesh's ranges.
+// A map built from the mesh knows where in each voxel the surface is
+// (Map::centroids): its faces there read closer still than at the
+// mid-plane (0.033 against 0.045 m mean; the voxels: 0.41).
 TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
   const TriangleMesh world = testing::small_world();
   const mapping::Map map = mapping::build_map_from_mesh(world, 0.1, -6.0, -5.0);
+  ASSERT_NE(map.centroids, nullptr);
+  EXPECT_GT(map.centroids->size(), 10000U);
+  mapping::Map without = map;
+  without.centroids.reset();
   const raycast::MeshCaster exact(world);
   const auto voxels = mapping::make_map_caster("embree", map, {});
   const auto terrain = mapping::make_map_caster("terrain", map, {});
+  const auto mid_plane = mapping::make_map_caster("terrain", without, {});
   EXPECT_NE(terrain->build_info().representation.find("+surface"), std::string::npos);
   std::vector<Ray> rays;
   for (double x = -8.0; x <= 6.0; x += 0.37) {
@@ -82,27 +90,33 @@ TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
     }
   }
   ASSERT_GT(rays.size(), 5000U);
-  std::vector<RayResult> truth(rays.size()), a(rays.size()), b(rays.size());
+  std::vector<RayResult> truth(rays.size()), a(rays.size()), b(rays.size()), c(rays.size());
   exact.cast(rays, truth);
   voxels->cast(rays, a);
   terrain->cast(rays, b);
+  mid_plane->cast(rays, c);
   double err_voxels = 0.0;
   double err_terrain = 0.0;
+  double err_mid = 0.0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     if (truth[i].status != RayStatus::kHit || a[i].status != RayStatus::kHit ||
-        b[i].status != RayStatus::kHit) {
+        b[i].status != RayStatus::kHit || c[i].status != RayStatus::kHit) {
       continue;
     }
     err_voxels += std::abs(a[i].range_m - truth[i].range_m);
     err_terrain += std::abs(b[i].range_m - truth[i].range_m);
+    err_mid += std::abs(c[i].range_m - truth[i].range_m);
     ++n;
   }
   ASSERT_GT(n, rays.size() / 2);
   err_voxels /= static_cast<double>(n);
   err_terrain /= static_cast<double>(n);
+  err_mid /= static_cast<double>(n);
   EXPECT_LT(err_terrain, 0.5 * err_voxels)
       << "voxels " << err_voxels << " m, terrain " << err_terrain << " m";
+  EXPECT_LT(err_terrain, 0.8 * err_mid)
+      << "mid-plane " << err_mid << " m, at the centroids " << err_terrain << " m";
 }
 
 TEST(Metrics, StatsAndWrappedYaw) {

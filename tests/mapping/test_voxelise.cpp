@@ -291,6 +291,48 @@ TEST(VoxeliseFile, BinaryPcdIsStreamedAndMatchesTheSamePointsInMemory) {
   fs::remove_all(dir);
 }
 
+// The surface's centroid in each voxel: a wall at x = 1.02 (1 x 1 m, two
+// triangles) sits at 0.2 of its voxels in x (to a quantisation step) and
+// mid-voxel in y and z; a sliver 100 m long costs its area, not its
+// length squared; past `max_samples` nothing is returned.
+TEST(SurfaceCentroids, AWallSitsWhereItIsInItsVoxels) {
+  TriangleMesh wall;
+  wall.add_quad(Eigen::Vector3f(1.02F, -0.5F, 0.0F), Eigen::Vector3f(1.02F, 0.5F, 0.0F),
+                Eigen::Vector3f(1.02F, 0.5F, 1.0F), Eigen::Vector3f(1.02F, -0.5F, 1.0F));
+  const raycast::VoxelCentroids c = surface_centroids(wall, 0.1);
+  EXPECT_EQ(c.size(), 100U);  // 10 x 10 voxels of the column x in [1.0, 1.1)
+  const raycast::KeySpace keys{0.1};
+  for (double y = -0.45; y < 0.5; y += 0.1) {
+    for (double z = 0.05; z < 1.0; z += 0.1) {
+      raycast::VoxelKey k{0, 0, 0};
+      ASSERT_TRUE(keys.key_of(Eigen::Vector3d(1.05, y, z), k));
+      const auto f = c.at(k);
+      ASSERT_TRUE(f.has_value()) << y << " " << z;
+      EXPECT_NEAR((*f)[0], 0.2 * 254, 1.0);
+      // In the wall's plane the samples lie on the triangles' own lattice
+      // (along the diagonal), not the voxels': mid-voxel to a tenth.
+      EXPECT_NEAR((*f)[1], 127, 25.4);
+      EXPECT_NEAR((*f)[2], 127, 25.4);
+    }
+  }
+  TriangleMesh sliver;
+  sliver.vertices = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(100, 0, 0),
+                     Eigen::Vector3f(50, 0.001F, 0)};
+  sliver.triangles.emplace_back(0, 1, 2);
+  // 4000 samples in one row at mid-height, which spans the sliver's middle
+  // half (its tips are thinner than a sample's cell: those voxels are left
+  // out, at the mid-plane).
+  const raycast::VoxelCentroids thin = surface_centroids(sliver, 0.1, 5000);
+  EXPECT_EQ(thin.size(), 500U);
+  raycast::VoxelKey mid{0, 0, 0};
+  ASSERT_TRUE(keys.key_of(Eigen::Vector3d(50.05, 0.0005, 0.0), mid));
+  ASSERT_TRUE(thin.at(mid).has_value());
+  EXPECT_LE((*thin.at(mid))[1], 1);  // y = 0.0005 m: the bottom of its voxel
+  EXPECT_TRUE(surface_centroids(sliver, 0.1, 3000).empty());
+  EXPECT_TRUE(surface_centroids(TriangleMesh{}, 0.1).empty());
+  EXPECT_THROW((void)surface_centroids(wall, 0.0), std::invalid_argument);
+}
+
 TEST(OctreeFromVoxels, HoldsExactlyTheVoxels) {
   TriangleMesh mesh;
   mesh.add_box({-0.5F, -0.5F, 0.0F}, {0.5F, 0.5F, 0.8F});

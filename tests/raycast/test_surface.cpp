@@ -3,14 +3,19 @@
 
 #ifdef INCLINE_HAVE_EMBREE
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include "incline/raycast/embree_caster.hpp"
 #include "incline/raycast/mesh_caster.hpp"
+#include "incline/raycast/voxel_centroids.hpp"
 #include "test_maps.hpp"
 
 namespace incline::raycast {
@@ -174,6 +179,75 @@ TEST(EmbreeInset, FacesMoveIntoTheirVoxels) {
   EXPECT_NEAR(back.range_m, 0.95F, 1e-5F);
 }
 
+/// The voxels of the wall of FacesMoveIntoTheirVoxels, each with its
+/// surface's centroid at `x_fraction` of the voxel in x (mid-voxel in y, z).
+VoxelCentroids wall_centroids(double x_fraction, double res = 0.1) {
+  const KeySpace keys{res};
+  std::vector<VoxelCentroids::Entry> entries;
+  for (double y = -0.45; y < 0.5; y += res) {
+    for (double z = 0.05; z < 1.0; z += res) {
+      VoxelKey k{0, 0, 0};
+      EXPECT_TRUE(keys.key_of(Eigen::Vector3d(1.05, y, z), k));
+      entries.push_back({VoxelCentroids::pack(k),
+                         {VoxelCentroids::quantise(x_fraction), VoxelCentroids::quantise(0.5),
+                          VoxelCentroids::quantise(0.5)}});
+    }
+  }
+  return VoxelCentroids(std::move(entries));
+}
+
+// A map built from a mesh knows where in each voxel the surface is: the
+// faces go there (the wall's surface at x = 1.02, not the mid-plane 1.05),
+// from both sides, and a wall whose voxels agree still merges into as few
+// quads as before. Voxels the table does not list stay at the mid-plane.
+TEST(EmbreeInset, FacesSitAtTheirVoxelsCentroids) {
+  const auto tree = tree_with([](octomap::OcTree& t) {
+    add_box(t, {1.0, -0.5, 0.0}, {1.1, 0.5, 1.0});
+  });
+  const VoxelCentroids at_02 = wall_centroids(0.2);
+  CasterParams p;
+  p.face_inset_voxels = 0.5;
+  p.geometry = CasterParams::Geometry::kMergedQuads;
+  const EmbreeCaster mid(*tree, p);
+  p.centroids = &at_02;
+  const EmbreeCaster placed(*tree, p);
+  const Ray towards{V(0, 0.05F, 0.45F), V(1, 0, 0), 10.0F};
+  const RayResult a = cast_one(placed, towards);
+  ASSERT_EQ(a.status, RayStatus::kHit);
+  EXPECT_NEAR(a.range_m, 1.02F, 0.1F / 254.0F + 1e-5F);
+  EXPECT_NEAR(cast_one(mid, towards).range_m, 1.05F, 1e-5F);
+  const RayResult back = cast_one(placed, {V(2.0F, 0.05F, 0.45F), V(-1, 0, 0), 10.0F});
+  ASSERT_EQ(back.status, RayStatus::kHit);
+  EXPECT_NEAR(back.range_m, 0.98F, 0.1F / 254.0F + 1e-5F);
+  EXPECT_EQ(placed.build_info().primitives, mid.build_info().primitives);
+  // The top face (the centroid is mid-voxel in z): where it was.
+  const RayResult down = cast_one(placed, {V(1.05F, 0.05F, 3.0F), V(0, 0, -1), 10.0F});
+  ASSERT_EQ(down.status, RayStatus::kHit);
+  EXPECT_NEAR(down.range_m, 3.0F - 0.95F, 1e-5F);
+  // A table of other voxels changes nothing.
+  const VoxelCentroids elsewhere(
+      std::vector<VoxelCentroids::Entry>{{VoxelCentroids::pack({1, 2, 3}), {0, 0, 0}}});
+  p.centroids = &elsewhere;
+  EXPECT_NEAR(cast_one(EmbreeCaster(*tree, p), towards).range_m, 1.05F, 1e-5F);
+}
+
+TEST(VoxelCentroids, LooksUpQuantisesAndKeepsTheFirstOfATwice) {
+  const VoxelCentroids c(
+      std::vector<VoxelCentroids::Entry>{{VoxelCentroids::pack({5, 6, 7}), {1, 2, 3}},
+                                         {VoxelCentroids::pack({1, 1, 1}), {9, 9, 9}},
+                                         {VoxelCentroids::pack({5, 6, 7}), {4, 4, 4}}});
+  EXPECT_EQ(c.size(), 2U);
+  ASSERT_TRUE(c.at({5, 6, 7}).has_value());
+  EXPECT_EQ(*c.at({5, 6, 7}), (std::array<std::uint8_t, 3>{1, 2, 3}));
+  EXPECT_FALSE(c.at({7, 6, 5}).has_value());
+  EXPECT_EQ(VoxelCentroids::quantise(0.0), 0);
+  EXPECT_EQ(VoxelCentroids::quantise(1.0), 254);
+  EXPECT_EQ(VoxelCentroids::quantise(0.5), 127);
+  EXPECT_EQ(VoxelCentroids::quantise(-3.0), 0);
+  EXPECT_EQ(VoxelCentroids::quantise(7.0), 254);
+  EXPECT_EQ(VoxelCentroids::quantise(std::nan("")), 127);
+}
+
 TEST(EmbreeInset, RejectsBadValues) {
   const auto tree = empty_tree();
   CasterParams p;
@@ -183,6 +257,12 @@ TEST(EmbreeInset, RejectsBadValues) {
   EXPECT_THROW(EmbreeCaster(*tree, p), std::invalid_argument);
   p.face_inset_voxels = 0.5;
   p.geometry = CasterParams::Geometry::kLeafBoxes;
+  EXPECT_THROW(EmbreeCaster(*tree, p), std::invalid_argument);
+  // Faces at centroids need the inset path.
+  const VoxelCentroids none;
+  p.geometry = CasterParams::Geometry::kMergedQuads;
+  p.face_inset_voxels = 0.0;
+  p.centroids = &none;
   EXPECT_THROW(EmbreeCaster(*tree, p), std::invalid_argument);
 }
 

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "incline/core/elevation_map.hpp"
+#include "incline/raycast/voxel_centroids.hpp"
 
 namespace octomap {
 class OcTree;
@@ -109,6 +110,10 @@ struct Map {
   ElevationGrid grid;
   std::shared_ptr<const octomap::OcTree> octree;  ///< null without `octomap_file`
   MapSource source;
+  /// Where the surface lies inside the OcTree's voxels (built from a mesh:
+  /// build_map_from_mesh); the terrain caster puts its faces there. Null
+  /// when unknown: a map read from files (not saved yet) or a point cloud.
+  std::shared_ptr<const raycast::VoxelCentroids> centroids;
 };
 
 /// Options for `load_map`.

@@ -19,7 +19,8 @@ std::vector<std::string> map_backends();
 /// The ray caster `backend` names over `map`: a raycast::make_caster backend
 /// over the map's OctoMap, or "terrain": Embree over the voxels with the
 /// ground of the elevation grid as a smooth surface in place of its voxel
-/// steps (ground_surface.hpp), faces at their voxels' mid-plane. The OctoMap
+/// steps (ground_surface.hpp), faces at their voxels' mid-plane, or at the
+/// surface's centroid in the voxels `map.centroids` knows. The OctoMap
 /// backend keeps a reference to `map.octree`, which the caller keeps alive.
 /// Throws std::invalid_argument naming the map for a map without an
 /// OctoMap, and the backend for an unknown one (listing the known ones).

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "incline/core/mesh.hpp"
+#include "incline/raycast/voxel_centroids.hpp"
 
 namespace octomap {
 class OcTree;
@@ -70,6 +71,19 @@ struct OccupiedVoxels {
 inline constexpr std::size_t kDefaultMaxVoxels = std::size_t{1} << 27U;
 [[nodiscard]] OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m,
                                                 std::size_t max_voxels = kDefaultMaxVoxels);
+
+/// Where the triangles of `mesh` lie inside each voxel at `resolution_m`:
+/// the area-weighted centroid of each triangle's share of the voxel,
+/// sampled at the centres of a regular subdivision of the triangle into
+/// pieces under a quarter voxel on a side. Triangles with a non-finite
+/// vertex or without area are skipped. Empty when that would take more
+/// than `max_samples` samples (estimated before any is taken; the default,
+/// 2^26, is a few seconds and about the surface of 4 million voxels): such
+/// a map keeps its faces at the mid-plane.
+inline constexpr std::size_t kDefaultMaxCentroidSamples = std::size_t{1} << 26U;
+[[nodiscard]] raycast::VoxelCentroids surface_centroids(
+    const TriangleMesh& mesh, double resolution_m,
+    std::size_t max_samples = kDefaultMaxCentroidSamples);
 
 /// Every voxel at `resolution_m` holding a finite point of `points` (others
 /// skipped), with the highest point in it. Throws std::invalid_argument when

@@ -20,6 +20,8 @@ class OcTree;
 
 namespace incline::raycast {
 
+class VoxelCentroids;
+
 /// Options shared by the backends. Each field: what it does and where its
 /// default comes from (measurements: bench/reports/parameter-defaults.md).
 struct CasterParams {
@@ -50,6 +52,11 @@ struct CasterParams {
   /// mid-plane, what the "terrain" caster uses). Not 0 breaks the exact-voxel
   /// contract: the range is to the inset face, the voxel the hit point's.
   double face_inset_voxels{0.0};
+  /// Embree quads with an inset: each exposed face of a voxel listed here
+  /// at its surface's centroid on the face's axis instead (the others at
+  /// `face_inset_voxels`); only coplanar faces at the same place merge.
+  /// Read while the caster is built, not kept.
+  const VoxelCentroids* centroids{nullptr};
   /// OctoMap: clip each ray to the occupied voxels' bounding box before
   /// castRay (same answers, less walking; off = upstream's plain castRay)
   bool clip_to_map{true};
