@@ -70,7 +70,7 @@ int run_build(const MapOptions& o) {
   std::cerr << "[1/4] reading and voxelising " << o.input << " at " << o.resolution_m << " m ...\n";
   const bool generated = o.input == "builtin" || eval::parse_outdoor_spec(o.input).has_value();
   mapping::OccupiedVoxels voxels =
-      generated ? mapping::voxelise_triangles(eval::load_world(o.input), o.resolution_m)
+      generated ? mapping::voxelise_mesh(eval::load_world(o.input), o.resolution_m)
                 : mapping::voxelise_file(o.input, o.resolution_m);
   std::cerr << "      " << voxels.size() << " occupied voxels (" << elapsed() << " s)\n";
   std::cerr << "[2/4] flood-filling the elevation from the seed ...\n";
@@ -88,6 +88,7 @@ int run_build(const MapOptions& o) {
             << " cells (" << elapsed() << " s)\n";
   std::cerr << "[3/4] building the octree ...\n";
   map.octree = mapping::octree_from_voxels(voxels);
+  map.centroids = voxels.centroids;
   voxels = {};
   std::cerr << "      " << map.octree->size() << " octree nodes (" << elapsed() << " s)\n";
   std::cerr << "[4/4] writing " << o.out << " ...\n";

@@ -279,6 +279,7 @@ Map build_map(OccupiedVoxels voxels, const ElevationBuildParams& params) {
   map.grid = build_elevation(voxels, params);
   map.source.has_elevation = true;
   map.octree = octree_from_voxels(voxels);
+  map.centroids = voxels.centroids;
   return map;
 }
 
@@ -292,11 +293,7 @@ Map build_map_from_mesh(const TriangleMesh& mesh, double resolution_m, double se
   ElevationBuildParams params;
   params.seed_x_m = seed_x_m;
   params.seed_y_m = seed_y_m;
-  Map map = build_map(voxelise_triangles(mesh, resolution_m), params);
-  if (raycast::VoxelCentroids c = surface_centroids(mesh, resolution_m); !c.empty()) {
-    map.centroids = std::make_shared<const raycast::VoxelCentroids>(std::move(c));
-  }
-  return map;
+  return build_map(voxelise_mesh(mesh, resolution_m), params);
 }
 
 }  // namespace incline::mapping

@@ -1,7 +1,9 @@
 #include "incline/mapping/map.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -32,9 +34,9 @@ class YamlKeys {
     }
     if (!root_.IsMap()) throw MapError(path, "not a map YAML (expected key: value pairs)");
     static const std::set<std::string> kKnown{
-        "image",        "resolution", "origin",          "negate",     "occupied_thresh",
-        "free_thresh",  "mode",       "elevation_image", "min_height", "max_height",
-        "octomap_file", "binary",     "wall_height"};
+        "image",        "resolution", "origin",          "negate",        "occupied_thresh",
+        "free_thresh",  "mode",       "elevation_image", "min_height",    "max_height",
+        "octomap_file", "binary",     "wall_height",     "centroids_file"};
     std::set<std::string> seen;
     for (const auto& kv : root_) {
       if (!kv.first.IsScalar()) throw MapError(path, "a key that is not a name (a list or a map)");
@@ -305,6 +307,17 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
     if (keys.has("wall_height")) {
       throw MapError(yaml_path, "'wall_height' is for maps without an octomap_file");
     }
+    if (keys.has("centroids_file") && options.octomap) {
+      const fs::path file = keys.file("centroids_file");
+      std::error_code ec;
+      if (!fs::exists(file, ec)) {
+        throw MapError(yaml_path, "its centroids_file '" + file.string() + "' does not exist");
+      }
+      map.centroids = std::make_shared<const raycast::VoxelCentroids>(
+          load_centroids(file, map.octree->getResolution()));
+    }
+  } else if (keys.has("centroids_file")) {
+    throw MapError(yaml_path, "'centroids_file' needs an octomap_file");
   } else if (keys.has("elevation_image")) {
     if (keys.has("wall_height")) {
       throw MapError(yaml_path, "'wall_height' is for Nav2 maps (no elevation_image)");
@@ -445,8 +458,85 @@ void save_map(const Map& map, const fs::path& yaml_path) {
     out << "#  octomap\n"
         << "octomap_file: " << octo_name << "\n"
         << "binary: " << (map.source.binary_octomap ? "true" : "false") << "\n";
+    if (map.centroids) {
+      const std::string name = stem + "_centroids.bin";
+      save_centroids(*map.centroids, map.octree->getResolution(), dir / name);
+      out << "#  incline: where the surface lies in each voxel\n"
+          << "centroids_file: " << name << "\n";
+    }
   }
   if (!out) throw MapError(yaml_path, "write failed");
+}
+
+namespace {
+
+constexpr char kCentroidsMagic[8] = {'I', 'N', 'C', 'C', 'E', 'N', 'T', '1'};
+constexpr std::size_t kCentroidsHeader = 24;  // magic, resolution, count
+constexpr std::size_t kCentroidBytes = 11;    // key, 3 fractions
+
+}  // namespace
+
+void save_centroids(const raycast::VoxelCentroids& centroids, double resolution_m,
+                    const fs::path& path) {
+  static_assert(std::endian::native == std::endian::little, "the format is little-endian");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw MapError(path, "cannot open for writing");
+  const std::uint64_t count = centroids.size();
+  out.write(kCentroidsMagic, sizeof kCentroidsMagic);
+  out.write(reinterpret_cast<const char*>(&resolution_m), sizeof resolution_m);
+  out.write(reinterpret_cast<const char*>(&count), sizeof count);
+  for (const raycast::VoxelCentroids::Entry& e : centroids.entries()) {
+    out.write(reinterpret_cast<const char*>(&e.key), sizeof e.key);
+    out.write(reinterpret_cast<const char*>(e.fraction.data()), 3);
+  }
+  if (!out) throw MapError(path, "write failed");
+}
+
+raycast::VoxelCentroids load_centroids(const fs::path& path, double resolution_m) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapError(path, "cannot open");
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw MapError(path, "cannot read its size");
+  char magic[8] = {};
+  double res = 0.0;
+  std::uint64_t count = 0;
+  in.read(magic, sizeof magic);
+  in.read(reinterpret_cast<char*>(&res), sizeof res);
+  in.read(reinterpret_cast<char*>(&count), sizeof count);
+  if (!in || !std::equal(magic, magic + 8, kCentroidsMagic)) {
+    throw MapError(path, "not a centroids file (expected the header 'INCCENT1')");
+  }
+  if (!(std::abs(res - resolution_m) <= 1e-6 * resolution_m)) {
+    throw MapError(path, "its resolution " + std::to_string(res) + " m is not the OctoMap's " +
+                             std::to_string(resolution_m) + " m");
+  }
+  // The count against the bytes there before anything is allocated.
+  if (count > (size - kCentroidsHeader) / kCentroidBytes ||
+      size - kCentroidsHeader != count * kCentroidBytes) {
+    throw MapError(path, "declares " + std::to_string(count) + " voxels, but its " +
+                             std::to_string(size) + " bytes hold " +
+                             std::to_string((size - kCentroidsHeader) / kCentroidBytes) +
+                             " (truncated or corrupt)");
+  }
+  std::vector<raycast::VoxelCentroids::Entry> entries(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    raycast::VoxelCentroids::Entry& e = entries[i];
+    in.read(reinterpret_cast<char*>(&e.key), sizeof e.key);
+    in.read(reinterpret_cast<char*>(e.fraction.data()), 3);
+    if (!in) throw MapError(path, "truncated at voxel " + std::to_string(i));
+    if (i > 0 && !(e.key > entries[i - 1].key)) {
+      throw MapError(path, "voxel " + std::to_string(i) +
+                               " is not after the one before it "
+                               "(keys must ascend)");
+    }
+    if ((e.key >> 48U) != 0U || e.fraction[0] > 254 || e.fraction[1] > 254 || e.fraction[2] > 254) {
+      throw MapError(path, "voxel " + std::to_string(i) +
+                               " is corrupt (a key past 48 bits or "
+                               "a fraction past 254)");
+    }
+  }
+  return raycast::VoxelCentroids(std::move(entries));
 }
 
 MapInfo map_info(const Map& map) {

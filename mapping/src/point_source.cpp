@@ -237,7 +237,7 @@ OccupiedVoxels voxelise_file(const fs::path& path, double resolution_m) {
   }
   try {
     if (!cloud.empty()) return voxelise_points(cloud, resolution_m);
-    if (!mesh.triangles.empty()) return voxelise_triangles(mesh, resolution_m);
+    if (!mesh.triangles.empty()) return voxelise_mesh(mesh, resolution_m);
   } catch (const std::invalid_argument& e) {
     throw MapError(path, std::string("cannot voxelise: ") + e.what());
   }

@@ -455,4 +455,12 @@ raycast::VoxelCentroids surface_centroids(const TriangleMesh& mesh, double resol
   return raycast::VoxelCentroids(std::move(entries));
 }
 
+OccupiedVoxels voxelise_mesh(const TriangleMesh& mesh, double resolution_m) {
+  OccupiedVoxels voxels = voxelise_triangles(mesh, resolution_m);
+  if (raycast::VoxelCentroids c = surface_centroids(mesh, resolution_m); !c.empty()) {
+    voxels.centroids = std::make_shared<const raycast::VoxelCentroids>(std::move(c));
+  }
+  return voxels;
+}
+
 }  // namespace incline::mapping

@@ -2,11 +2,15 @@
 // facts, incline's own maps round-trip, and bad files are clear errors.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -227,6 +231,65 @@ TEST_F(MapFiles, RoundTripKeepsLayersWithinOneStep) {
   }
   ASSERT_NE(back.octree, nullptr);
   EXPECT_EQ(back.octree->size(), m.octree->size());
+}
+
+// A map that knows where its surfaces lie in the voxels (built from a mesh)
+// keeps that through save and load; a bad centroids file is an error
+// naming it, its size checked against its count before anything is made.
+TEST_F(MapFiles, CentroidsRoundTripAndBadCentroidFilesAreErrors) {
+  Map m;
+  m.grid.geometry = GridGeometry{0.1, 0.0, 0.0, 0.0, 20, 20};
+  m.grid.elevation_m.assign(m.grid.geometry.cells(), 0.0F);
+  m.grid.occupancy.assign(m.grid.geometry.cells(), kFree);
+  m.octree = incline::testing::tree_with([](octomap::OcTree& t) {
+    add_box(t, {0.5, 0.5, 0.0}, {1.0, 1.0, 1.0});
+  });
+  using raycast::VoxelCentroids;
+  m.centroids = std::make_shared<const VoxelCentroids>(std::vector<VoxelCentroids::Entry>{
+      {VoxelCentroids::pack({32773, 32773, 32768}), {51, 127, 200}},
+      {VoxelCentroids::pack({32774, 32773, 32768}), {0, 254, 3}}});
+  save_map(m, dir_ / "c.yaml");
+  EXPECT_TRUE(fs::exists(dir_ / "c_centroids.bin"));
+  const Map back = load_map(dir_ / "c.yaml");
+  ASSERT_NE(back.centroids, nullptr);
+  ASSERT_EQ(back.centroids->size(), 2U);
+  EXPECT_EQ(*back.centroids->at({32774, 32773, 32768}), (std::array<std::uint8_t, 3>{0, 254, 3}));
+  // Without the OctoMap the centroids are not read either.
+  MapLoadOptions no_octomap;
+  no_octomap.octomap = false;
+  EXPECT_EQ(load_map(dir_ / "c.yaml", no_octomap).centroids, nullptr);
+
+  std::ifstream in(dir_ / "c_centroids.bin", std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(good.size(), 24U + 2U * 11U);
+  const auto with_bytes = [&](const std::string& bytes) {
+    write("c_centroids.bin", bytes);
+    return dir_ / "c.yaml";
+  };
+  expect_error(with_bytes(good.substr(0, good.size() - 1)),
+               "c_centroids.bin: declares 2 voxels, but its 45 bytes hold 1");
+  std::string lying = good;
+  lying[16] = '\xff';  // the count's low byte: 255 voxels
+  expect_error(with_bytes(lying), "declares 255 voxels");
+  std::string huge = good;
+  for (int i = 16; i < 24; ++i) huge[static_cast<std::size_t>(i)] = '\x7f';
+  expect_error(with_bytes(huge), "(truncated or corrupt)");
+  expect_error(with_bytes("INCCENT2" + good.substr(8)), "not a centroids file");
+  expect_error(with_bytes("short"), "not a centroids file");
+  std::string swapped = good.substr(0, 24) + good.substr(35, 11) + good.substr(24, 11);
+  expect_error(with_bytes(swapped), "voxel 1 is not after the one before it");
+  std::string past = good;
+  past[24 + 8] = '\xff';  // a fraction of 255
+  expect_error(with_bytes(past), "voxel 0 is corrupt");
+  std::string other_res = good;
+  const double half = 0.05;
+  std::memcpy(other_res.data() + 8, &half, sizeof half);
+  expect_error(with_bytes(other_res), "its resolution 0.050000 m is not the OctoMap's 0.100000 m");
+  fs::remove(dir_ / "c_centroids.bin");
+  expect_error(dir_ / "c.yaml", "its centroids_file");
+  write("nav2.yaml", yaml("centroids_file: c_centroids.bin\n"));
+  pgm("occ.pgm", {254, 254, 254, 254, 254, 254, 254, 254});
+  expect_error(dir_ / "nav2.yaml", "'centroids_file' needs an octomap_file");
 }
 
 // A YAML whose resolution is not its OctoMap's (issue "hostile input": once

@@ -116,6 +116,19 @@ struct Map {
   std::shared_ptr<const raycast::VoxelCentroids> centroids;
 };
 
+/// A map's voxel centroids (Map::centroids) as `save_map` writes them: the
+/// 8 bytes "INCCENT1", the resolution (float64) and the count (uint64),
+/// then per voxel its packed key (uint64) and 3 fraction bytes, keys
+/// ascending, all little-endian. Throws MapError naming the file when it
+/// cannot be written.
+void save_centroids(const raycast::VoxelCentroids& centroids, double resolution_m,
+                    const std::filesystem::path& path);
+/// Reads what save_centroids wrote. Throws MapError naming the file when it
+/// is missing, not such a file, truncated or longer than its count says
+/// (checked before anything is allocated), at another resolution than
+/// `resolution_m`, or its keys are not ascending or its fractions past 254.
+raycast::VoxelCentroids load_centroids(const std::filesystem::path& path, double resolution_m);
+
 /// Options for `load_map`.
 struct MapLoadOptions {
   /// Load the `octomap_file` too (off: the 2.5D layers only, e.g. for maps

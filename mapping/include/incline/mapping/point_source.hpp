@@ -15,7 +15,8 @@ namespace incline::mapping {
 
 /// The occupied voxels at `resolution_m` of what `path` holds: a mesh (DAE,
 /// OBJ, STL, PLY via Assimp; node transforms applied, COLLADA's Z up kept)
-/// voxelised exactly, its lines and points included (voxelise_triangles);
+/// voxelised exactly, its lines and points included, with the surface's
+/// centroid in each voxel (voxelise_mesh);
 /// a point cloud (PCD via PCL, or a PLY without faces) point by point
 /// (voxelise_points). No points are sampled: memory follows the voxels.
 /// Throws MapError naming the file for an unsupported type, a file it cannot

@@ -34,6 +34,9 @@ struct OccupiedVoxels {
   double resolution_m{0.1};
   std::vector<std::uint64_t> keys;  ///< pack(kx, ky, kz), ascending
   std::vector<float> top_z_m;       ///< m, same order as `keys`
+  /// Where the surface lies inside the voxels (surface_centroids), when the
+  /// source knew (a mesh read by voxelise_file); null otherwise.
+  std::shared_ptr<const raycast::VoxelCentroids> centroids;
 
   [[nodiscard]] std::size_t size() const { return keys.size(); }
   [[nodiscard]] bool empty() const { return keys.empty(); }
@@ -84,6 +87,10 @@ inline constexpr std::size_t kDefaultMaxCentroidSamples = std::size_t{1} << 26U;
 [[nodiscard]] raycast::VoxelCentroids surface_centroids(
     const TriangleMesh& mesh, double resolution_m,
     std::size_t max_samples = kDefaultMaxCentroidSamples);
+
+/// voxelise_triangles with the surface's centroids (surface_centroids)
+/// kept in the result: what a map built from a mesh holds.
+[[nodiscard]] OccupiedVoxels voxelise_mesh(const TriangleMesh& mesh, double resolution_m);
 
 /// Every voxel at `resolution_m` holding a finite point of `points` (others
 /// skipped), with the highest point in it. Throws std::invalid_argument when
