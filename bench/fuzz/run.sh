@@ -29,7 +29,7 @@ library_sources="$(ls core/src/*.cpp raycast/src/*.cpp mapping/src/*.cpp | tr '\
 declare -A target_sources=(
   [cdr]="${bag_sources[*]}"
   [bag_file]="${bag_sources[*]}"
-  [map_file]="mapping/src/pgm.cpp mapping/src/octree_io.cpp"
+  [map_file]="$library_sources"  # the centroids loader lives with the map YAML's (map.cpp)
   [cloud_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
                 mapping/src/octree_io.cpp core/src/mesh.cpp"
   [mesh_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
@@ -43,6 +43,8 @@ declare -A target_seeds=([cdr]="$bags" [bag_file]="$bags" [map_file]="$data" [cl
 declare -A target_extra=(
   [cloud_file]="-Imapping/src $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb"
   [mesh_file]="-Imapping/src $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb"
+  [map_file]="-DINCLINE_HAVE_EMBREE -Iraycast/src -Imapping/src -Icore/src
+               $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb -lembree3"
   [run_folder]="-DINCLINE_HAVE_EMBREE -Iraycast/src -Imapping/src -Icore/src
                 $(pkg-config --cflags --libs pcl_io pcl_common 2>/dev/null) -lassimp -ltbb -lembree3"
   [config_file]="-DINCLINE_HAVE_EMBREE -Iraycast/src -Imapping/src -Icore/src

@@ -28,6 +28,12 @@
 #include "fuzz_run_folder.hpp"
 #elif defined(INCLINE_FUZZ_CONFIG_FILE)
 #include "fuzz_config_file.hpp"
+#elif defined(INCLINE_FUZZ_MAP_FILE)
+#include <Eigen/Core>
+
+#include "incline/core/mesh.hpp"
+#include "incline/mapping/map.hpp"
+#include "incline/mapping/voxelise.hpp"
 #endif
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -104,6 +110,20 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
   const std::vector<std::string> kinds{".pcd"};
 #else
   const std::vector<std::string> kinds{".pgm", ".ot", ".bt"};
+  {
+    // A centroids file, written here (the shared data has none): a wall's.
+    incline::TriangleMesh wall;
+    wall.add_quad(Eigen::Vector3f(1.02F, -0.5F, 0.0F), Eigen::Vector3f(1.02F, 0.5F, 0.0F),
+                  Eigen::Vector3f(1.02F, 0.5F, 0.4F), Eigen::Vector3f(1.02F, -0.5F, 0.4F));
+    const fs::path scratch = fs::temp_directory_path() / "incline_fuzz_seed_centroids.bin";
+    incline::mapping::save_centroids(incline::mapping::surface_centroids(wall, 0.1), 0.1, scratch);
+    const Bytes whole = read_file(scratch);
+    fs::remove(scratch);
+    seeds.push_back(whole);
+    for (const std::size_t n : {std::size_t{8}, std::size_t{24}, whole.size() - 5}) {
+      seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
+    }
+  }
 #endif
   for (const char* sub : {"maps", "real"}) {
     if (!fs::is_directory(dir / sub)) continue;

@@ -1,15 +1,20 @@
 // Fuzz target: the map's own files (mapping/): a PGM image (input starting
-// with 'P') or an OctoMap file (.ot or .bt, told apart by its first line).
+// with 'P'), a voxel centroids file (starting with "INCC": read at the
+// resolution its header says, when that is plausible) or an OctoMap file
+// (.ot or .bt, told apart by its first line).
 // Every input must load or throw MapError: no crash, no hang, no allocation
 // beyond what the bytes justify (a PGM's declared size, an octree's nodes).
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
 #include <octomap/OcTree.h>
 
+#include "incline/mapping/map.hpp"
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/pgm.hpp"
 #include "scratch_file.hpp"
@@ -17,10 +22,16 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace mapping = incline::mapping;
   const bool pgm = size > 0 && data[0] == 'P';
-  const std::filesystem::path file =
-      incline::fuzz::scratch_file(data, size, pgm ? "map.pgm" : "map.ot");
+  const bool centroids = size >= 4 && std::memcmp(data, "INCC", 4) == 0;
+  const std::filesystem::path file = incline::fuzz::scratch_file(
+      data, size, pgm ? "map.pgm" : (centroids ? "map_centroids.bin" : "map.ot"));
   try {
-    if (pgm) {
+    if (centroids) {
+      double res = 0.1;
+      if (size >= 16) std::memcpy(&res, data + 8, sizeof res);
+      if (!mapping::plausible_resolution(res)) res = 0.1;
+      (void)mapping::load_centroids(file, res).size();
+    } else if (pgm) {
       (void)mapping::read_pgm(file);
     } else {
       (void)mapping::load_octree(file)->getNumLeafNodes();
