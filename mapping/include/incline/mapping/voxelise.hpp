@@ -76,14 +76,17 @@ inline constexpr std::size_t kDefaultMaxVoxels = std::size_t{1} << 27U;
                                                 std::size_t max_voxels = kDefaultMaxVoxels);
 
 /// Where the triangles of `mesh` lie inside each voxel at `resolution_m`:
-/// the area-weighted centroid of each triangle's share of the voxel,
-/// sampled at the centres of a regular subdivision of the triangle into
-/// pieces under a quarter voxel on a side. Triangles with a non-finite
+/// the area-weighted centroid of the triangles' share of the voxel,
+/// sampled on a grid of a quarter voxel laid in each triangle's own plane
+/// along its longest edge (a sliver costs its area, not its length
+/// squared; a triangle smaller than a grid cell counts at its centroid;
+/// a sliver's tips, thinner than a cell, go unsampled). Triangles with a non-finite
 /// vertex or without area are skipped. Empty when that would take more
 /// than `max_samples` samples (estimated before any is taken; the default,
-/// 2^26, is a few seconds and about the surface of 4 million voxels): such
+/// 2^28, is about 10 s; the paper world at 0.05 m, 4.1 M voxels, took
+/// 4.6 s more than its map without them and 0.55 GB at the peak): such
 /// a map keeps its faces at the mid-plane.
-inline constexpr std::size_t kDefaultMaxCentroidSamples = std::size_t{1} << 26U;
+inline constexpr std::size_t kDefaultMaxCentroidSamples = std::size_t{1} << 28U;
 [[nodiscard]] raycast::VoxelCentroids surface_centroids(
     const TriangleMesh& mesh, double resolution_m,
     std::size_t max_samples = kDefaultMaxCentroidSamples);
