@@ -43,6 +43,8 @@ int run_info(const MapOptions& o) {
     std::printf("  octomap   %.3f m, %zu nodes, %zu occupied leaves, %.1f MB\n",
                 info.octomap_resolution_m, info.octomap_nodes, info.octomap_occupied_leaves,
                 static_cast<double>(info.octomap_memory_bytes) / 1e6);
+    std::printf("  centroids %zu voxels (%s)\n", info.centroids,
+                info.centroids > 0 ? "faces where the surface is" : "faces at mid-plane");
   }
   write_json(o.json_out, j);
   return 0;

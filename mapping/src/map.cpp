@@ -569,6 +569,7 @@ MapInfo map_info(const Map& map) {
     }
     info.octomap_memory_bytes = map.octree->memoryUsage();
   }
+  info.centroids = map.centroids ? map.centroids->size() : 0;
   return info;
 }
 

@@ -86,6 +86,12 @@ add_test(NAME cli.map_build_floor
   COMMAND ${cli} map build --input ${out}/floor.obj --resolution 0.1 --seed 0,0 --out ${out}/floor.yaml)
 add_test(NAME cli.map_render_floor COMMAND ${cli} map render ${out}/floor.yaml --out ${out}/floor.png)
 set_tests_properties(cli.map_render_floor PROPERTIES DEPENDS cli.map_build_floor)
+# A map built from a mesh keeps where its surfaces lie in the voxels
+# (floor_centroids.bin beside the OctoMap) and loads it back.
+add_test(NAME cli.map_info_floor_centroids
+  COMMAND ${cli} map info ${out}/floor.yaml --json ${out}/floor_info.json)
+set_tests_properties(cli.map_info_floor_centroids PROPERTIES DEPENDS cli.map_build_floor
+                     PASS_REGULAR_EXPRESSION "centroids [1-9][0-9]* voxels \\(faces where the surface is\\)")
 incline_cli_error(map_render_not_png "--out must name a .png file"
                   map render ${out}/floor.yaml --out ${out}/floor.jpg)
 file(WRITE ${out}/nan.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n")

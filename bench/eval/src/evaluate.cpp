@@ -393,7 +393,8 @@ json map_info_json(const mapping::MapInfo& info) {
                     {"nodes", info.octomap_nodes},
                     {"leaves", info.octomap_leaves},
                     {"occupied_leaves", info.octomap_occupied_leaves},
-                    {"memory_mb", static_cast<double>(info.octomap_memory_bytes) / 1e6}};
+                    {"memory_mb", static_cast<double>(info.octomap_memory_bytes) / 1e6},
+                    {"centroids", info.centroids}};
   }
   return j;
 }

@@ -180,6 +180,7 @@ struct MapInfo {
   std::size_t octomap_leaves{0};
   std::size_t octomap_occupied_leaves{0};
   std::size_t octomap_memory_bytes{0};
+  std::size_t centroids{0};  ///< voxels whose surface centroid the map keeps (Map::centroids)
 };
 
 /// Counts the facts of `map` (one pass over the grid and the octree's leaves).
