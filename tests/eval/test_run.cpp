@@ -145,6 +145,11 @@ TEST(RunFormat, MalformedRunsNameTheFileAndLine) {
   // to escape with no file named.
   expect("run.yaml", "format: incline-run/1\nworld: {a: 1}\n", "key 'world' must be text");
   expect("run.yaml", "format: incline-run/1\n? {a: 1}\n: 2\n", "a key that is not a name");
+  // A file cut inside its sensor list (the run-folder fuzz target, under
+  // ASan): an entry that is a word, or a list.
+  expect("run.yaml", "format: incline-run/1\nsensors:\n  - na",
+         "run.yaml: key 'sensors': entry 0 must be a map of the sensor's keys");
+  expect("run.yaml", "format: incline-run/1\nsensors:\n  - [a, b]\n", "entry 0 must be a map");
   expect("ground_truth.tum", "0 0 0 0 0 0 0 1\n0.01 0 0 0 0 0 1\n",
          "ground_truth.tum:2: expected 8 columns");
   fs::remove(dir / "run.yaml");

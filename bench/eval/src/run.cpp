@@ -246,7 +246,16 @@ Run read_run(const fs::path& dir) {
   if (!root["sensors"] || !root["sensors"].IsSequence() || root["sensors"].size() == 0) {
     throw RunError(yaml_path, "key 'sensors' must list at least one sensor");
   }
+  std::size_t index = 0;
   for (const auto& s : root["sensors"]) {
+    // A cut or mangled file can leave an entry that is a word or a list:
+    // yaml-cpp would throw its own error, naming no file (the run-folder
+    // fuzz target found it).
+    if (!s.IsMap()) {
+      throw RunError(yaml_path, "key 'sensors': entry " + std::to_string(index) +
+                                    " must be a map of the sensor's keys");
+    }
+    ++index;
     SensorSpec spec;
     spec.name = yaml_text(s, "name", yaml_path);
     const std::string type = yaml_text(s, "type", yaml_path);
