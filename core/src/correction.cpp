@@ -69,19 +69,7 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
     }
     stats.rays += n * beams;
   }
-  // Normalise in log space: the largest weight becomes exp(0) before scaling.
-  double max_lw = -std::numeric_limits<double>::infinity();
-  for (const double lw : log_weight_) max_lw = std::max(max_lw, lw);
-  if (std::isfinite(max_lw)) {
-    double total = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      particles.weights[i] = std::exp(log_weight_[i] - max_lw);
-      total += particles.weights[i];
-    }
-    for (double& w : particles.weights) w /= total;
-  } else {
-    particles.set_uniform_weights();  // every weight had underflowed: start afresh
-  }
+  particles.set_log_weights(log_weight_);  // every weight underflowed: uniform
   stats.quality = quality(particles);
   return stats;
 }

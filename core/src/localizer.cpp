@@ -264,7 +264,6 @@ void Localizer::weigh_by_slope(double stamp_s) {
   const double inv_var = 1.0 / (params_.slope_sigma_rad * params_.slope_sigma_rad);
   const std::size_t n = particles_.size();
   std::vector<double> log_w(n);
-  double max_lw = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     const Pose3& p = particles_.poses[i];
     double chi2 = kUnknown;
@@ -274,15 +273,9 @@ void Localizer::weigh_by_slope(double stamp_s) {
       const double dp = measured->pitch_rad - expected->pitch_rad;
       chi2 = std::min(kCap, (dr * dr + dp * dp) * inv_var);
     }
-    log_w[i] = std::log(std::max(particles_.weights[i], 1e-300)) - 0.5 * chi2;
-    max_lw = std::max(max_lw, log_w[i]);
+    log_w[i] = std::log(particles_.weights[i]) - 0.5 * chi2;
   }
-  double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    particles_.weights[i] = std::exp(log_w[i] - max_lw);
-    total += particles_.weights[i];
-  }
-  for (double& w : particles_.weights) w /= total;
+  particles_.set_log_weights(log_w);
 }
 
 InputResult Localizer::add_odometry(const Odometry& odometry) {

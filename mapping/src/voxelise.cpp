@@ -445,10 +445,11 @@ raycast::VoxelCentroids surface_centroids(const TriangleMesh& mesh, double resol
     if (!(s.weight > 0.0)) continue;
     const Eigen::Vector3d centroid = s.weighted / s.weight;
     raycast::VoxelCentroids::Entry e{packed, {}};
+    const raycast::VoxelKey key = raycast::VoxelCentroids::unpack(packed);
     for (int axis = 0; axis < 3; ++axis) {
-      const auto key = static_cast<int>((packed >> (16U * static_cast<unsigned>(axis))) & 0xFFFFU);
-      e.fraction[static_cast<std::size_t>(axis)] =
-          raycast::VoxelCentroids::quantise((centroid[axis] - keys.lower(key)) / resolution_m);
+      const auto a = static_cast<std::size_t>(axis);
+      e.fraction[a] =
+          raycast::VoxelCentroids::quantise((centroid[axis] - keys.lower(key[a])) / resolution_m);
     }
     entries.push_back(e);
   }

@@ -3,7 +3,11 @@
 /// The particle set, stored as parallel arrays: the correction reads poses
 /// only, the weight update touches weights only.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
+#include <span>
 #include <vector>
 
 #include "incline/core/pose.hpp"
@@ -36,6 +40,23 @@ struct ParticleSet {
   void set_uniform_weights() {
     const double w = poses.empty() ? 0.0 : 1.0 / static_cast<double>(poses.size());
     weights.assign(poses.size(), w);
+  }
+  /// Sets the weights from unnormalised log weights (one per particle),
+  /// normalised in log space: the largest becomes exp(0) before scaling, so
+  /// no finite set underflows; uniform when none is finite.
+  void set_log_weights(std::span<const double> log_weights) {
+    double max_lw = -std::numeric_limits<double>::infinity();
+    for (const double lw : log_weights) max_lw = std::max(max_lw, lw);
+    if (!std::isfinite(max_lw)) {
+      set_uniform_weights();
+      return;
+    }
+    double total = 0.0;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+      weights[i] = std::exp(log_weights[i] - max_lw);
+      total += weights[i];
+    }
+    for (double& w : weights) w /= total;
   }
 };
 

@@ -39,6 +39,11 @@ class VoxelCentroids {
            (static_cast<std::uint64_t>(static_cast<std::uint16_t>(k[1])) << 16U) |
            (static_cast<std::uint64_t>(static_cast<std::uint16_t>(k[2])) << 32U);
   }
+  /// The voxel key of `pack(key)`.
+  [[nodiscard]] static constexpr VoxelKey unpack(std::uint64_t packed) {
+    return {static_cast<int>(packed & 0xFFFFU), static_cast<int>((packed >> 16U) & 0xFFFFU),
+            static_cast<int>((packed >> 32U) & 0xFFFFU)};
+  }
   /// The quantised fraction of a centroid at `fraction` (clamped to [0, 1]).
   [[nodiscard]] static std::uint8_t quantise(double fraction);
 
