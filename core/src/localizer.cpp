@@ -672,6 +672,22 @@ bool Localizer::maybe_recover(std::size_t source_index, double stamp_s, std::siz
   return adopted;
 }
 
+namespace {
+
+/// The search disc's radius at attempt `attempt` (0: the first since the
+/// quality was last good): `radius_m`, doubled at each attempt.
+double disc_radius(const RecoveryParams& rp, int attempt) {
+  return rp.radius_m * std::pow(2.0, std::min(attempt, 30));
+}
+
+/// Whether attempt `attempt`'s disc is past `max_radius_m` (a hard search
+/// then covers the map).
+bool past_widest_disc(const RecoveryParams& rp, int attempt) {
+  return disc_radius(rp, attempt) > rp.max_radius_m * (1.0 + 1e-9);
+}
+
+}  // namespace
+
 double Localizer::recovery_gap_s() const {
   // The attempts that widen the search (radius, 2 radius, ... up to
   // max_radius) come `after_s` apart; each one past them, at the largest
@@ -681,9 +697,7 @@ double Localizer::recovery_gap_s() const {
   constexpr int kMaxDoublings = 4;
   const RecoveryParams& rp = params_.recovery;
   int widening = 0;
-  while (widening < 30 && rp.radius_m * std::pow(2.0, widening) <= rp.max_radius_m * (1.0 + 1e-9)) {
-    ++widening;
-  }
+  while (widening < 30 && !past_widest_disc(rp, widening)) ++widening;
   const int past = std::clamp(recovery_attempts_ - widening, 0, kMaxDoublings);
   return rp.after_s * std::pow(2.0, past);
 }
@@ -758,9 +772,8 @@ void Localizer::adopt_best(const ParticleSet& pool, std::size_t count) {
 
 bool Localizer::recover(double stamp_s, bool hard) {
   const RecoveryParams& rp = params_.recovery;
-  double radius = rp.radius_m * std::pow(2.0, std::min(recovery_attempts_, 30));
-  const bool global = radius > rp.max_radius_m * (1.0 + 1e-9) && hard && ground_.extent();
-  radius = std::min(radius, rp.max_radius_m);
+  const bool global = past_widest_disc(rp, recovery_attempts_) && hard && ground_.extent();
+  const double radius = std::min(disc_radius(rp, recovery_attempts_), rp.max_radius_m);
   const std::size_t readings = hard ? rp.readings : std::max<std::size_t>(1, rp.readings / 4);
   const std::vector<SourceBatch> scans = held_scans(stamp_s, readings);
   const std::vector<std::size_t> order = heaviest_first(particles_);

@@ -59,10 +59,8 @@ void check_ply_header(const fs::path& path) {
 /// it cannot parse as a number (0xFF, found by the mesh fuzz target) makes
 /// it append zeros without moving on until memory runs out (7 GB and 45 s on
 /// the paper world's file). Throws MapError naming `path`, the element and
-/// the byte.
-void check_collada_number_lists(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+/// the byte. `text` is the file's content.
+void check_collada_number_lists(const fs::path& path, const std::string& text) {
   const auto is_integer_char = [](unsigned char c) {
     return std::isdigit(c) != 0 || std::isspace(c) != 0 || c == '-' || c == '+';
   };
@@ -105,14 +103,24 @@ const aiScene* import_scene(Assimp::Importer& importer, const fs::path& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".ply") check_ply_header(path);
-  if (ext == ".dae") check_collada_number_lists(path);
   // Keep COLLADA's Z-up coordinates instead of Assimp's Y-up convention.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // No aiProcess_Triangulate: on a malformed face it fails an assertion and
   // aborts the process (the mesh fuzz target found it); polygons are split
   // here (fan_triangles).
-  const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  constexpr unsigned kSteps = aiProcess_PreTransformVertices | aiProcess_SortByPType;
+  const aiScene* scene = nullptr;
+  if (ext == ".dae") {
+    // Read once: checked, then parsed from memory (the geometry needs no
+    // file beside it).
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw MapError(path, "cannot open the mesh");
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    check_collada_number_lists(path, text);
+    scene = importer.ReadFileFromMemory(text.data(), text.size(), kSteps, "dae");
+  } else {
+    scene = importer.ReadFile(path.string(), kSteps);
+  }
   if (scene == nullptr)
     throw MapError(path, std::string("cannot read the mesh: ") + importer.GetErrorString());
   return scene;

@@ -7,8 +7,11 @@
 namespace incline::raycast {
 
 VoxelCentroids::VoxelCentroids(std::vector<Entry> entries) : entries_(std::move(entries)) {
-  std::stable_sort(entries_.begin(), entries_.end(),
-                   [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  const auto by_key = [](const Entry& a, const Entry& b) { return a.key < b.key; };
+  // A saved file holds them sorted: checked in one pass, not sorted again.
+  if (!std::is_sorted(entries_.begin(), entries_.end(), by_key)) {
+    std::stable_sort(entries_.begin(), entries_.end(), by_key);
+  }
   entries_.erase(std::unique(entries_.begin(), entries_.end(),
                              [](const Entry& a, const Entry& b) { return a.key == b.key; }),
                  entries_.end());

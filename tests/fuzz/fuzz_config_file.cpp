@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)localizer.estimate();
     } else {
       const fs::path yaml = b.dir / "fuzz.yaml";
-      incline::fuzz::write_text(yaml, text);
+      incline::fuzz::write_file(yaml, text);
       (void)incline::mapping::load_map(yaml);
     }
   } catch (const incline::mapping::MapError&) {

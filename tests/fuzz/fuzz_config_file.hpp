@@ -16,12 +16,9 @@
 #include "incline/mapping/elevation_builder.hpp"
 #include "incline/mapping/localizer_config.hpp"
 #include "incline/mapping/map.hpp"
+#include "scratch_file.hpp"
 
 namespace incline::fuzz {
-
-inline void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
-}
 
 /// The yard's map, saved in `dir` as m.yaml, m.pgm, m_ele.pgm, m_octo.ot.
 inline mapping::Map base_map(const std::filesystem::path& dir) {

@@ -67,9 +67,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Base& b = base();
   if (size == 0) return 0;
   // Every file as the base has it, then the one picked replaced by the input.
-  for (const auto& [name, bytes] : b.files) incline::fuzz::write_bytes(b.dir / name, bytes);
+  for (const auto& [name, bytes] : b.files) incline::fuzz::write_file(b.dir / name, bytes);
   const std::string& name = b.files[data[0] % b.files.size()].first;
-  incline::fuzz::write_bytes(b.dir / name, {data + 1, data + size});
+  incline::fuzz::write_file(b.dir / name, data + 1, size - 1);
   try {
     const incline::eval::Run run = incline::eval::read_run(b.dir);
     const incline::eval::DiskScans scans(run, b.dir);

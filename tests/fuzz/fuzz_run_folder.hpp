@@ -14,18 +14,13 @@
 #include "../eval/test_eval_world.hpp"
 #include "incline/eval/simulator.hpp"
 #include "incline/mapping/elevation_builder.hpp"
+#include "scratch_file.hpp"
 
 namespace incline::fuzz {
 
 /// Each file of the base run the target may replace: its path in the run
 /// folder and its bytes.
 using RunFiles = std::vector<std::pair<std::string, std::vector<std::uint8_t>>>;
-
-inline void write_bytes(const std::filesystem::path& file, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-}
 
 inline Pose3 base_run_start() { return Pose3::from_xyz_rpy(-6.0, -5.0, 0.0, 0.0, 0.0, 1.57); }
 
