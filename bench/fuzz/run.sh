@@ -31,9 +31,9 @@ declare -A target_sources=(
   [bag_file]="${bag_sources[*]}"
   [map_file]="$library_sources"  # the centroids loader lives with the map YAML's (map.cpp)
   [cloud_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
-                mapping/src/octree_io.cpp core/src/mesh.cpp"
+                mapping/src/octree_io.cpp core/src/mesh.cpp raycast/src/voxel_centroids.cpp"
   [mesh_file]="mapping/src/point_source.cpp mapping/src/pcd_source.cpp mapping/src/voxelise.cpp
-               mapping/src/octree_io.cpp core/src/mesh.cpp"
+               mapping/src/octree_io.cpp core/src/mesh.cpp raycast/src/voxel_centroids.cpp"
   [run_folder]="$library_sources"
   [config_file]="$library_sources"
 )
