@@ -11,6 +11,11 @@ function(incline_add_module name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:incline_warnings>)
   target_compile_features(${target} PUBLIC cxx_std_20)
+  if(INCLINE_SANITIZE)
+    # A sanitized static library needs the sanitizer's runtime wherever it
+    # is linked, an installed consumer's program included.
+    target_link_options(${target} INTERFACE $<INSTALL_INTERFACE:-fsanitize=${INCLINE_SANITIZE}>)
+  endif()
   install(TARGETS ${target} EXPORT inclineTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -51,11 +51,20 @@ int main(int argc, char** argv) {
   double max_memory_gb = std::max(2.0, std::floor(0.75 * ram_gb));
   app.add_option("--max-memory", max_memory_gb,
                  "GB of memory the command may take at most (before the command); 0 = no "
-                 "limit; default three quarters of this machine's RAM")
+                 "limit; default three quarters of this machine's RAM (not applied in a sanitizer "
+                 "build)")
       ->check(incline::cli::finite_in(0.0, 1e6))
       ->capture_default_str();
   app.parse_complete_callback([&max_memory_gb] {
-    if (max_memory_gb <= 0.0) return;
+  // AddressSanitizer and ThreadSanitizer reserve terabytes of address
+  // space for their shadow memory: under them the limit is not set (they
+  // could not start their threads and allocators under it).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    constexpr bool kLimitAddressSpace = false;
+#else
+    constexpr bool kLimitAddressSpace = true;
+#endif
+    if (!kLimitAddressSpace || max_memory_gb <= 0.0) return;
     rlimit limit{};
     limit.rlim_cur = limit.rlim_max = static_cast<rlim_t>(max_memory_gb * 1e9);
     rlimit now{};

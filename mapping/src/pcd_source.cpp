@@ -2,6 +2,7 @@
 // are heavy.
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -86,6 +87,31 @@ void check_pcd_header(const std::filesystem::path& path) {
   };
   if (data == "ascii" && points > body / 2) {  // a point is at least "0\n" per line
     throw claim("the file's " + std::to_string(body) + " bytes of rows cannot hold them");
+  }
+  if (data == "ascii") {
+    // PCL's header reader matches keys by their first letters and goes on
+    // reading them among the rows: a row "POINTS 200000000" after DATA made
+    // it size a 2.4 GB buffer from a 168-byte file, and "POINTS993 -8.4"
+    // threw std::length_error out of it (the cloud fuzz target found both).
+    static constexpr std::array<const char*, 11> kPclKeys{
+        "VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+        "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    in.clear();
+    in.seekg(body_start);
+    std::size_t row = 0;
+    for (std::string text; std::getline(in, text);) {
+      ++row;
+      std::istringstream rs(text);
+      std::string first;
+      rs >> first;
+      for (const char* key : kPclKeys) {
+        if (first.rfind(key, 0) == 0) {
+          throw MapError(path, "row " + std::to_string(row) + " of the ascii data starts with '" +
+                                   first.substr(0, 20) + "', a header key (PCL would read it " +
+                                   "as one)");
+        }
+      }
+    }
   }
   if (data == "binary_compressed") {
     std::uint64_t stride = 0;
@@ -210,7 +236,13 @@ std::vector<Eigen::Vector3f> read_pcd(const std::filesystem::path& path) {
   check_pcd_header(path);
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our error says what failed
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  if (pcl::io::loadPCDFile<pcl::PointXYZ>(path.string(), cloud) < 0) {
+  int read = -1;
+  try {
+    read = pcl::io::loadPCDFile<pcl::PointXYZ>(path.string(), cloud);
+  } catch (const std::exception& e) {  // std::length_error, std::bad_alloc from its buffers
+    throw MapError(path, std::string("PCL could not read the PCD point cloud: ") + e.what());
+  }
+  if (read < 0) {
     throw MapError(path,
                    "cannot read the PCD point cloud (missing fields x y z, corrupt or truncated)");
   }

@@ -65,9 +65,13 @@ function(incline_cli_error name regex)
     COMMAND ${CMAKE_COMMAND} -DCMD=${cli} "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 endfunction()
 # An input that needs more memory than --max-memory: a message, not a
-# swapping machine or the bare std::bad_alloc.
-incline_cli_error(max_memory "out of memory \\(the limit: 0.1 GB, --max-memory\\) running: incline"
-                  --max-memory 0.1 evaluate --route auto:5)
+# swapping machine or the bare std::bad_alloc. (Not under AddressSanitizer
+# or ThreadSanitizer: their shadow memory needs terabytes of address space,
+# so the CLI sets no limit there.)
+if(NOT INCLINE_SANITIZE MATCHES "address|thread")
+  incline_cli_error(max_memory "out of memory \\(the limit: 0.1 GB, --max-memory\\) running: incline"
+                    --max-memory 0.1 evaluate --route auto:5)
+endif()
 incline_cli_error(max_memory_negative "--max-memory: must be a finite number in \\[0"
                   --max-memory -1 evaluate)
 file(WRITE ${out}/no_octomap.yaml "image: x.pgm\nresolution: 0.1\n")
@@ -100,6 +104,12 @@ incline_cli_error(map_build_all_nan_cloud "nan\\.pcd: the point cloud has no fin
                   map build --input ${out}/nan.pcd --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_empty_cloud "empty\\.pcd: the PCD holds no points \\(POINTS 0\\)"
                   map build --input ${out}/empty.pcd --seed 0,0 --out ${out}/x.yaml)
+# A header key among the ascii rows (PCL reads it as one: 2.4 GB for this
+# file before the fix; fuzz_cloud_file).
+file(WRITE ${out}/key_row.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nPOINTS 200000000\n1 2 3\n1 2 3\n")
+incline_cli_error(map_build_pcd_key_among_rows
+                  "key_row\\.pcd: row 1 of the ascii data starts with 'POINTS', a header key"
+                  map build --input ${out}/key_row.pcd --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_missing_input "missing\\.dae: file not found"
                   map build --input ${out}/missing.dae --seed 0,0 --out ${out}/x.yaml)
 incline_cli_error(map_build_bad_seed "--seed must be X,Y or X,Y,Z"

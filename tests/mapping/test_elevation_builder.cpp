@@ -352,6 +352,16 @@ TEST(PointClouds, AHeaderThatLiesAboutItsSizeIsAnErrorBeforeAnyBuffer) {
   e = message("cut_lzf.pcd", header(10, "binary_compressed") + body);  // says 10 bytes, has 0
   EXPECT_NE(e.find("the body says 10 compressed bytes and the file holds 0"), std::string::npos)
       << e;
+  // A header key among the ascii rows, which PCL reads as one: 2.4 GB
+  // asked for by 168 bytes, and std::length_error out of PCL (fuzz_cloud_file).
+  e = message("key_row.pcd", header(3, "ascii") + "POINTS 200000000\n1 2 3\n1 2 3\n");
+  EXPECT_NE(e.find("key_row.pcd: row 1 of the ascii data starts with 'POINTS', a header key"),
+            std::string::npos)
+      << e;
+  e = message("key_prefix.pcd", header(2, "ascii") + "1 2 3\nPOINTS993 -8.38 -0.09\n");
+  EXPECT_NE(e.find("key_prefix.pcd: row 2 of the ascii data starts with 'POINTS993'"),
+            std::string::npos)
+      << e;
   // A truthful small cloud still loads.
   std::ofstream(dir / "two.pcd") << header(2, "ascii") << "0.05 0.05 0.05\n1.05 0.05 0.05\n";
   EXPECT_EQ(voxelise_file(dir / "two.pcd", 0.1).size(), 2U);
