@@ -43,7 +43,8 @@ def main():
              f"auto routes of {args.route_m:.0f} m from a random start; converged = under 0.3 m "
              f"and 0.1 rad for the rest of the run.", "",
              "| sensors | converged within 15 s | median s | never | first search ms "
-             "| false confidence |", "| --- | --- | --- | --- | --- | --- |"]
+             "| false confidence (claimed) | Eq. 9 good while off |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
     for sensors in args.sensors:
         folder = os.path.join(args.out, sensors.replace(",", "+"))
         os.makedirs(folder, exist_ok=True)
@@ -65,22 +66,26 @@ def main():
                          "search_ms": j["replay"]["first_search_ms"],
                          "recoveries": j["replay"]["recoveries"],
                          "false_confidence": j["false_confidence"],
+                         "false_good_quality": j["false_good_quality"],
                          "estimates": j["replay"]["corrections"],
                          "duration_s": j["replay"]["duration_s"]})
         ok = [r for r in rows if r["converged_s"] is not None and r["converged_s"] <= args.within]
         done = sorted(r["converged_s"] for r in rows if r["converged_s"] is not None)
         wrong = sum(r["false_confidence"] * r["estimates"] for r in rows)
+        fitted = sum(r["false_good_quality"] * r["estimates"] for r in rows)
         total = sum(r["estimates"] for r in rows)
         s = {"trials": len(rows), "converged_within": len(ok) / len(rows),
              "median_s": done[len(done) // 2] if done else None,
              "never": sum(r["converged_s"] is None for r in rows),
              "search_ms_mean": sum(r["search_ms"] for r in rows) / len(rows),
-             "false_confidence": wrong / total if total else None, "rows": rows}
+             "false_confidence": wrong / total if total else None,
+             "false_good_quality": fitted / total if total else None, "rows": rows}
         summary[sensors] = s
         median = "-" if s["median_s"] is None else f"{s['median_s']:.2f}"
         lines.append(f"| {sensors} | {100 * s['converged_within']:.0f} % | {median} "
                      f"| {s['never']} | {s['search_ms_mean']:.0f} "
-                     f"| {100 * s['false_confidence']:.2f} % |")
+                     f"| {100 * s['false_confidence']:.2f} % "
+                     f"| {100 * s['false_good_quality']:.2f} % |")
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump({"summary": summary, "args": vars(args)}, f, indent=2)
     text = "\n".join(lines) + "\n"

@@ -85,6 +85,7 @@ def summarize(rows, args):
     rec = [r for r in rows if r["recovery_s"] is not None and r["recovery_s"] <= args.recover_within]
     samples = sum(r["samples"] for r in rows)
     wrong = sum(r["false_confidence"] * r["samples"] for r in rows)
+    fitted = sum(r["false_good_quality"] * r["samples"] for r in rows)
     return {
         "trials": n,
         "quality_within_1s": len(q) / n,
@@ -94,6 +95,7 @@ def summarize(rows, args):
         "recovery_s_median": float(np.median([r["recovery_s"] for r in rows
                                               if r["recovery_s"] is not None] or [math.nan])),
         "false_confidence": wrong / samples if samples else None,
+        "false_good_quality": fitted / samples if samples else None,
         "estimates": samples,
         "recover_ms_mean": float(np.mean([r["recover_ms_mean"] for r in rows])),
     }
@@ -115,8 +117,9 @@ def markdown(rows, s, args):
         f"{100 * s['quality_before_trace']:.0f} %",
         f"- recovered (under 0.2 m for 2 s) within {args.recover_within:.0f} s: "
         f"{100 * s['recovered']:.0f} % (median {s['recovery_s_median']:.2f} s)",
-        f"- false confidence (quality above good while > 0.5 m off): "
-        f"{100 * s['false_confidence']:.2f} % of {s['estimates']} estimates",
+        f"- false confidence (claimed confident while > 0.5 m off): "
+        f"{100 * s['false_confidence']:.2f} % of {s['estimates']} estimates "
+        f"(Eq. 9 quality above good while > 0.5 m off: {100 * s['false_good_quality']:.2f} %)",
         f"- a search (recovery or not): {s['recover_ms_mean']:.0f} ms mean",
         "",
         "| trial | route | seed | t s | move m | turn rad | quality s | trace s | recovered s "
@@ -193,6 +196,7 @@ def main():
                      "searches": j["replay"]["recovery_searches"],
                      "recover_ms_mean": j["replay"]["recover_ms_mean"],
                      "false_confidence": j["false_confidence"],
+                     "false_good_quality": j["false_good_quality"],
                      "samples": j["replay"]["corrections"],
                      "translation_mean_m": j["translation_mean_m"]})
     s = summarize(rows, args)

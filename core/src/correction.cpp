@@ -26,6 +26,7 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
   std::fill(particles.possible_hits.begin(), particles.possible_hits.end(), 0.0F);
   log_weight_.resize(n);
   for (std::size_t i = 0; i < n; ++i) log_weight_[i] = std::log(particles.weights[i]);
+  return_hits_.assign(n, 0.0F);
 
   for (const SourceBatch& batch : batches) {
     const std::size_t beams = batch.readings.ranges_m.size();
@@ -40,6 +41,11 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
     hit_.resize(n * beams);
     const auto inv_sigma = static_cast<float>(1.0 / batch.source->distance_perception_error);
     const std::span<const float> measured(batch.readings.ranges_m);
+    returned_.resize(beams);
+    for (std::size_t b = 0; b < beams; ++b) {
+      returned_[b] = std::isfinite(measured[b]) ? 1 : 0;
+      stats.returns += returned_[b];
+    }
     caster.cast_beams(frames_, batch.readings.directions, batch.max_range_m,
                       [&](std::size_t f, std::size_t first, std::span<const RayResult> results) {
                         float* lp = log_p_.data() + f * beams + first;
@@ -59,18 +65,26 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
       const std::uint8_t* h = hit_.data() + i * beams;
       double sum = 0.0;
       unsigned hits = 0;
+      unsigned return_hits = 0;
       for (std::size_t b = 0; b < beams; ++b) {
         sum += static_cast<double>(lp[b]);
         hits += h[b];
+        return_hits += h[b] & returned_[b];
       }
       log_weight_[i] += scale * sum;
       particles.hits[i] += static_cast<float>(hits);
+      return_hits_[i] += static_cast<float>(return_hits);
       particles.possible_hits[i] += static_cast<float>(beams);
     }
     stats.rays += n * beams;
   }
   particles.set_log_weights(log_weight_);  // every weight underflowed: uniform
   stats.quality = quality(particles);
+  if (stats.returns > 0 && n > 0) {
+    double sum = 0.0;
+    for (const float h : return_hits_) sum += static_cast<double>(h);
+    stats.return_quality = sum / (static_cast<double>(n) * static_cast<double>(stats.returns));
+  }
   return stats;
 }
 

@@ -176,6 +176,8 @@ void Localizer::reset(const Pose3& pose) {
   particles_.set_uniform_weights();
   times_ = PhaseTimes{};
   quality_ = 0.0;
+  return_quality_ = 0.0;
+  returns_ = 0;
   last_correct_s_.assign(params_.sources.size(), kNaN);
   last_scan_s_.assign(params_.sources.size(), kNaN);
   last_reseed_s_.reset();
@@ -498,6 +500,8 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   weigh_by_slope(stamp_s);
   record(times_.correct, t0);
   quality_ = stats.quality;
+  return_quality_ = stats.return_quality;
+  returns_ = stats.returns;
   last_rays_ = stats.rays;
   last_correct_s_[source_index] = stamp_s;
   result.corrected = true;
@@ -937,8 +941,14 @@ void Localizer::search_globally(double stamp_s) {
 PoseEstimate Localizer::estimate() const { return estimate(modes()); }
 
 PoseEstimate Localizer::estimate(const std::vector<Mode>& all) const {
-  PoseEstimate e = all.empty() ? PoseEstimate{} : all[incumbent_mode(all).value_or(0)].estimate;
+  const std::size_t reported = incumbent_mode(all).value_or(0);
+  PoseEstimate e = all.empty() ? PoseEstimate{} : all[reported].estimate;
   e.quality = quality_;
+  e.return_quality = return_quality_;
+  const double good = params_.reseed.good_quality_threshold;
+  e.confident = !all.empty() && !incumbent_ && all[reported].weight >= kConfidentWeight &&
+                quality_ > good && return_quality_ > good &&
+                returns_ >= params_.recovery.min_readings;
   return e;
 }
 

@@ -201,7 +201,8 @@ if(Python3_FOUND)
   add_test(NAME cli.evaluate_kidnap_json
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/kidnap.json
             kidnaps.0.t=8.0 kidnaps.0.detect_quality_s kidnaps.0.recovery_s
-            kidnap_rules.trace_factor=3.0 replay.recoveries false_confidence)
+            kidnap_rules.trace_factor=3.0 replay.recoveries false_confidence
+            false_good_quality confident_fraction)
   set_tests_properties(cli.evaluate_kidnap_json PROPERTIES DEPENDS cli.evaluate_kidnap)
   # Told nothing of where it starts, at a random pose on the yard.
   add_test(NAME cli.evaluate_global

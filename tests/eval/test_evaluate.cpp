@@ -167,6 +167,8 @@ TEST(Metrics, KidnapDetectionAndRecovery) {
     const double trace = t >= 10.45 && t < 11.0 ? 0.05 : 0.01;
     r.steps.push_back(
         {t, Pose3::from_xyz_rpy(est, 0, 0, 0, 0, 0), quality, trace, 100, 0, 1.0, "laser"});
+    // The claim: as the quality, but withdrawn from 10.05 s on.
+    r.steps.back().confident = quality > 0.5 && t < 10.05;
   }
   const std::vector<KidnapOutcome> out = score_kidnaps(r, truth, {10.0});
   ASSERT_EQ(out.size(), 1U);
@@ -189,9 +191,13 @@ TEST(Metrics, KidnapDetectionAndRecovery) {
   // Outside the replay: nothing to measure it by.
   EXPECT_THROW((void)score_kidnaps(r, truth, {25.0}), std::invalid_argument);
   EXPECT_THROW((void)score_kidnaps(Replay{}, truth, {5.0}), std::invalid_argument);
-  // Quality 0.8 (> 0.5) while 1 m off from 10.0 to 10.1: 2 of 201 estimates.
-  EXPECT_NEAR(false_confidence(r, truth, 0.5), 2.0 / 201.0, 1e-12);
-  EXPECT_THROW((void)false_confidence(Replay{}, truth, 0.5), std::invalid_argument);
+  // Quality 0.8 (> 0.5) while 1 m off from 10.0 to 10.1: 2 of 201 estimates;
+  // claimed at 10.0 alone: 1 of 201; nothing is more than 1.5 m off.
+  EXPECT_NEAR(false_good_quality(r, truth, 0.5), 2.0 / 201.0, 1e-12);
+  EXPECT_NEAR(false_confidence(r, truth), 1.0 / 201.0, 1e-12);
+  EXPECT_EQ(false_confidence(r, truth, 1.5), 0.0);
+  EXPECT_THROW((void)false_confidence(Replay{}, truth), std::invalid_argument);
+  EXPECT_THROW((void)false_good_quality(Replay{}, truth, 0.5), std::invalid_argument);
 }
 
 TEST(Evaluate, ParsesKidnaps) {

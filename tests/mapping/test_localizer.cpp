@@ -137,6 +137,7 @@ struct RunResult {
   std::vector<double> yaw_errors_rad;
   std::vector<double> attitude_errors_rad;  ///< max of |roll| and |pitch| error
   std::vector<double> stamps_s;             ///< of each error
+  std::vector<bool> confident;              ///< PoseEstimate::confident of each
   ParticleSet final_particles;
   std::size_t min_count{1000000}, max_count{0};
   std::size_t recoveries{0};
@@ -206,6 +207,7 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
         const PoseEstimate e = loc.estimate();
         out.errors_m.push_back((e.pose.translation() - truth.translation()).norm());
         out.stamps_s.push_back(t);
+        out.confident.push_back(e.confident);
         out.yaw_errors_rad.push_back(std::abs(wrap_angle(e.pose.yaw() - truth.yaw())));
         const Rpy er = e.pose.rpy();
         const Rpy tr = truth.rpy();
@@ -350,6 +352,51 @@ TEST(Localizer, HealthyRunNeverRecovers) {
   EXPECT_EQ(r.recoveries, 0U) << "first at "
                               << (r.recovery_stamps_s.empty() ? -1.0 : r.recovery_stamps_s[0]);
   EXPECT_LT(mean_tail(r.errors_m, 50), 0.05);
+}
+
+// The claim (PoseEstimate::confident): made through most of a healthy run
+// once converged, never while more than 0.5 m off after a kidnap, and
+// never on scans that see nothing (every "no return" is a hit of Eq. 9
+// there, so the quality alone is high anywhere).
+TEST(Localizer, ClaimsConfidenceOnlyWhenTheReturnsFitAndOneModeHoldsTheWeight) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const RunResult healthy = drive(*caster, *caster, base_params(), 15.0, true);
+  std::size_t claimed = 0, scored = 0;
+  for (std::size_t i = 0; i < healthy.stamps_s.size(); ++i) {
+    if (healthy.stamps_s[i] < 5.0) continue;
+    ++scored;
+    claimed += healthy.confident[i] ? 1 : 0;
+    EXPECT_FALSE(healthy.confident[i] && healthy.errors_m[i] > 0.5) << healthy.stamps_s[i];
+  }
+  EXPECT_GT(static_cast<double>(claimed), 0.8 * static_cast<double>(scored));
+  const RunResult kidnapped =
+      drive(*caster, *caster, base_params(), 14.0, true, false, 0.0, Carry{8.0, 0.4, -1.2, 0.3});
+  for (std::size_t i = 0; i < kidnapped.stamps_s.size(); ++i) {
+    EXPECT_FALSE(kidnapped.confident[i] && kidnapped.errors_m[i] > 0.5) << kidnapped.stamps_s[i];
+  }
+  // Sky: one box 40 m away, beyond the laser; quality 1, no claim.
+  octomap::OcTree tree(0.1);
+  raycast::add_box(tree, {40.0, 40.0, 40.0}, {40.2, 40.2, 40.2});
+  raycast::finish_tree(tree);
+  const auto sky = raycast::make_caster(backends().front(), tree);
+  const BowlGround bowl;
+  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(2.0, 1.0, 0, 0, 0, 0.3), bowl, {}, {});
+  LocalizerParams p = base_params();
+  p.sources.pop_back();  // the laser alone
+  p.init_pose = truth;
+  Localizer loc(p, *sky, bowl);
+  Rng noise(3);
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * 0.01;
+    ASSERT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+    if (k % 10 == 5) {
+      ASSERT_TRUE(loc.add_scan(laser_scan(*sky, truth, t, noise), kLaserMount).accepted);
+      const PoseEstimate e = loc.estimate();
+      EXPECT_GT(e.quality, 0.9);
+      EXPECT_EQ(e.return_quality, 0.0);
+      EXPECT_FALSE(e.confident);
+    }
+  }
 }
 
 // Carried 1.2 m sideways and turned 0.3 rad at 8 s: with recovery the

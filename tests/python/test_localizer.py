@@ -64,6 +64,7 @@ def test_converges_from_an_offset_start(room):
     assert pose[2, 3] == pytest.approx(FLOOR_Z, abs=0.05)
     assert abs(math.atan2(pose[1, 0], pose[0, 0])) < 0.05
     assert 0.3 < quality <= 1.0
+    assert loc.confident is (quality > 0.5)  # localized in a room: the returns fit too
     assert cov.shape == (6, 6) and np.allclose(cov, cov.T) and np.all(np.diag(cov) >= 0)
     particles, weights = loc.particles, loc.weights
     assert particles.shape == (weights.shape[0], 6)

@@ -38,7 +38,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor,"
-         "modes\n";
+         "modes,return_quality,confident\n";
   out.precision(6);
   out << std::fixed;
   for (const Step& s : r.steps) {
@@ -46,7 +46,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
     out << s.stamp_s << ',' << s.pose.x() << ',' << s.pose.y() << ',' << s.pose.z() << ','
         << a.roll_rad << ',' << a.pitch_rad << ',' << a.yaw_rad << ',' << s.quality << ','
         << s.covariance_trace << ',' << s.particles << ',' << s.rays << ',' << s.correct_ms << ','
-        << s.sensor << ',' << s.modes << '\n';
+        << s.sensor << ',' << s.modes << ',' << s.return_quality << ',' << int{s.confident} << '\n';
   }
 }
 
@@ -542,8 +542,14 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   const json m = metrics_json(r.metrics);
   for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
   if (parse_auto_route(o.route)) j["route_covered_m"] = route.covered_m;
-  j["false_confidence"] =
-      false_confidence(r.replay, sim.run().ground_truth, params.reseed.good_quality_threshold);
+  j["false_confidence"] = false_confidence(r.replay, sim.run().ground_truth);
+  j["false_good_quality"] =
+      false_good_quality(r.replay, sim.run().ground_truth, params.reseed.good_quality_threshold);
+  // How often it claims at all: a claim never made is never false.
+  j["confident_fraction"] =
+      static_cast<double>(std::count_if(r.replay.steps.begin(), r.replay.steps.end(),
+                                        [](const Step& s) { return s.confident; })) /
+      static_cast<double>(std::max<std::size_t>(1, r.replay.steps.size()));
   j["start"] = o.start;
   j["start_pose"] = {route.start.x(), route.start.y(), route.start.z()};
   if (params.init == LocalizerParams::Init::kGlobal) {

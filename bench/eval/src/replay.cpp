@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -65,7 +66,8 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         const PoseEstimate e = loc.estimate(modes);
         out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
                              loc.particles().size(), loc.last_correction_rays(),
-                             1e3 * loc.timings().correct.last_s, spec.name, modes.size()});
+                             1e3 * loc.timings().correct.last_s, spec.name, modes.size(),
+                             e.return_quality, e.confident});
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
@@ -230,22 +232,38 @@ std::vector<KidnapOutcome> score_kidnaps(const Replay& replay,
   return out;
 }
 
-double false_confidence(const Replay& replay, const std::vector<StampedPose>& truth,
-                        double good_quality, double off_m) {
+namespace {
+
+/// The fraction of the estimates within the truth's span that `claims`
+/// while more than `off_m` off.
+double wrong_while(const Replay& replay, const std::vector<StampedPose>& truth, double off_m,
+                   const std::function<bool(const Step&)>& claims, const char* what) {
   std::size_t scored = 0;
   std::size_t wrong = 0;
   for (const Step& s : replay.steps) {
     const std::optional<Pose3> gt = interpolate(truth, s.stamp_s);
     if (!gt) continue;
     ++scored;
-    if (s.quality > good_quality && (s.pose.translation() - gt->translation()).norm() > off_m) {
-      ++wrong;
-    }
+    if (claims(s) && (s.pose.translation() - gt->translation()).norm() > off_m) ++wrong;
   }
   if (scored == 0) {
-    throw std::invalid_argument("false confidence: no estimate within the ground truth's span");
+    throw std::invalid_argument(std::string(what) + ": no estimate within the ground truth's span");
   }
   return static_cast<double>(wrong) / static_cast<double>(scored);
+}
+
+}  // namespace
+
+double false_confidence(const Replay& replay, const std::vector<StampedPose>& truth, double off_m) {
+  return wrong_while(
+      replay, truth, off_m, [](const Step& s) { return s.confident; }, "false confidence");
+}
+
+double false_good_quality(const Replay& replay, const std::vector<StampedPose>& truth,
+                          double good_quality, double off_m) {
+  return wrong_while(
+      replay, truth, off_m, [&](const Step& s) { return s.quality > good_quality; },
+      "false good quality");
 }
 
 std::optional<double> converged_after(const Replay& replay, const std::vector<StampedPose>& truth,

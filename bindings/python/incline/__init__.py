@@ -127,6 +127,13 @@ class Localizer:
         """Quality of the last correction (paper Eq. 9), in [0, 1]."""
         return self._impl.estimate()[2]
 
+    @property
+    def confident(self):
+        """Whether the filter claims its estimate: the quality and the quality of
+        the readings with a return above good_quality_threshold, one mode holding
+        90 % of the weight (a scan of "no return" fits anywhere in the open)."""
+        return self._impl.confident()
+
     def estimate(self):
         """(pose 4x4, covariance 6x6, quality) in one pass."""
         return self._impl.estimate()

@@ -208,6 +208,14 @@ void bind_localizer(py::module_& m) {
              }
              return py::make_tuple(matrix_of(e.pose), cov, e.quality);
            })
+      .def(
+          "confident",
+          [](LocalizerHandle& h) {
+            const std::lock_guard<std::mutex> lock(h.busy);
+            return h.filter->estimate().confident;
+          },
+          "Whether the filter claims its estimate (quality and the quality of the readings "
+          "with a return above good_quality_threshold, one mode holding 90 % of the weight)")
       .def("particles",
            [](LocalizerHandle& h) {
              const std::lock_guard<std::mutex> lock(h.busy);

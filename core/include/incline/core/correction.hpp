@@ -26,6 +26,13 @@ struct SourceBatch {
 struct CorrectionStats {
   std::size_t rays{0};  ///< particles x readings over all sources
   double quality{0.0};  ///< Eq. (9) for this correction
+  /// Readings with a return (a finite range), over all sources: a "no
+  /// return" that the map agrees with counts as a hit in Eq. (9), and in
+  /// the open every place agrees with it.
+  std::size_t returns{0};
+  /// Eq. (9) over those readings alone: the mean over particles of the
+  /// returns that matched / returns; 0 when there are none.
+  double return_quality{0.0};
 };
 
 /// Runs corrections; keeps the per-reading scratch between calls so that a
@@ -48,6 +55,8 @@ class Corrector {
   BeamLikelihood model_;
   std::vector<float> log_p_;
   std::vector<std::uint8_t> hit_;
+  std::vector<std::uint8_t> returned_;  // per reading of a batch: 1 = a finite range
+  std::vector<float> return_hits_;      // per particle: returns that matched
   std::vector<SensorFrame> frames_;
   std::vector<double> log_weight_;
 };

@@ -18,6 +18,15 @@ struct PoseEstimate {
   /// are wrapped to (-pi, pi] about the circular mean.
   Eigen::Matrix<double, 6, 6> covariance{Eigen::Matrix<double, 6, 6>::Zero()};
   double quality{0.0};  ///< Eq. (9) of the last correction
+  /// Eq. (9) over the last correction's readings with a return alone (a
+  /// "no return" the map agrees with says little about where: in the open
+  /// every place agrees with it); 0 when it had none
+  double return_quality{0.0};
+  /// The filter's claim that the estimate can be trusted (Localizer::
+  /// estimate): quality and return quality above `good_quality_threshold`
+  /// on at least `recovery_min_readings` returns, and the reported mode
+  /// holding 90 % of the weight with no search's newcomer competing.
+  bool confident{false};
 };
 
 /// Weighted mean position, weighted circular mean of each angle (paper

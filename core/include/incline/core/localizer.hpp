@@ -253,6 +253,8 @@ class Localizer {
   ParticleSet particles_;
   PhaseTimes times_;
   double quality_{0.0};
+  double return_quality_{0.0};  // of the last correction (CorrectionStats)
+  std::size_t returns_{0};
   std::size_t last_rays_{0};
 
   std::deque<Odometry> odometry_;        // recent odometry, oldest first

@@ -25,7 +25,9 @@ struct Step {
   std::size_t rays{0};
   double correct_ms{0.0};
   std::string sensor;
-  std::size_t modes{1};  ///< Localizer::modes, the hypotheses kept
+  std::size_t modes{1};        ///< Localizer::modes, the hypotheses kept
+  double return_quality{0.0};  ///< PoseEstimate::return_quality
+  bool confident{false};       ///< PoseEstimate::confident
 };
 
 /// What a replay produced.
@@ -115,12 +117,17 @@ std::vector<KidnapOutcome> score_kidnaps(const Replay& replay,
                                          const std::vector<double>& stamps_s,
                                          const KidnapRules& rules = {});
 
-/// The fraction of the replay's estimates (within the truth's span) whose
-/// quality is above `good_quality` while the 3D error is above `off_m`:
-/// the filter claiming it knows where it is when it does not. Throws
+/// The fraction of the replay's estimates (within the truth's span) that
+/// claim to be right (PoseEstimate::confident) while the 3D error is above
+/// `off_m`: the filter saying it knows where it is when it does not. Throws
 /// std::invalid_argument when no estimate is within the truth's span.
 double false_confidence(const Replay& replay, const std::vector<StampedPose>& truth,
-                        double good_quality, double off_m = 0.5);
+                        double off_m = 0.5);
+/// The same for Eq. (9) alone: quality above `good_quality` while the 3D
+/// error is above `off_m` (a fit, not a claim: in the open a wrong place
+/// fits a scan of "no return" as well as the right one).
+double false_good_quality(const Replay& replay, const std::vector<StampedPose>& truth,
+                          double good_quality, double off_m = 0.5);
 
 /// Data time from the truth's start until the estimate is within `max_m`
 /// (3D) and `max_yaw_rad` of the truth and stays there for the rest of the
