@@ -54,6 +54,9 @@ flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undef
        -fno-sanitize-recover=undefined -Ibench/eval/include -Icore/include -Imapping/include
        -Iraycast/include -isystem /usr/include/eigen3)
 libs=(-lsqlite3 -lz -lzstd -llz4 -lyaml-cpp -loctomap -loctomath)
+# Assimp's readers leak what they were building when they throw on a
+# malformed file (not ours to fix: tests/lsan.supp, with the reason).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
 summary="$out/summary.md"
 {
   echo "# libFuzzer campaign, $(date -u +%Y-%m-%d), ${seconds} s per target"
