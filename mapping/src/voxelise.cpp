@@ -398,10 +398,14 @@ raycast::VoxelCentroids surface_centroids(const TriangleMesh& mesh, double resol
     f.h = across.norm();
     if (!(f.h > 0.0)) continue;  // no area
     f.e2 = across / f.h;
-    f.nu = static_cast<std::uint32_t>(std::max(1.0, std::ceil(f.c / step)));
-    f.nv = static_cast<std::uint32_t>(std::max(1.0, std::ceil(f.h / step)));
-    samples += static_cast<double>(f.nu) * f.nv;
+    // Counted in doubles first: a sliver 10^9 m long (the mesh fuzz target)
+    // needs more samples than a 32-bit count holds.
+    const double nu = std::max(1.0, std::ceil(f.c / step));
+    const double nv = std::max(1.0, std::ceil(f.h / step));
+    samples += nu * nv;
     if (samples > static_cast<double>(max_samples)) return {};
+    f.nu = static_cast<std::uint32_t>(nu);  // each under max_samples
+    f.nv = static_cast<std::uint32_t>(nv);
     frames.push_back(f);
   }
   struct Sum {

@@ -329,6 +329,14 @@ TEST(SurfaceCentroids, AWallSitsWhereItIsInItsVoxels) {
   ASSERT_TRUE(thin.at(mid).has_value());
   EXPECT_LE((*thin.at(mid))[1], 1);  // y = 0.0005 m: the bottom of its voxel
   EXPECT_TRUE(surface_centroids(sliver, 0.1, 3000).empty());
+  // A sliver 2 x 10^9 m long: 8 x 10^10 samples along it, past a 32-bit
+  // count (a float-to-int overflow before; the mesh fuzz target): beyond
+  // the bound, so no centroids, whatever the bound's type.
+  TriangleMesh far;
+  far.vertices = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(2e9F, 0, 0),
+                  Eigen::Vector3f(1e9F, 1.0F, 0)};
+  far.triangles.emplace_back(0, 1, 2);
+  EXPECT_TRUE(surface_centroids(far, 0.1, std::size_t{1} << 40U).empty());
   EXPECT_TRUE(surface_centroids(TriangleMesh{}, 0.1).empty());
   EXPECT_THROW((void)surface_centroids(wall, 0.0), std::invalid_argument);
 }
