@@ -296,16 +296,28 @@ class BowlGround final : public ElevationMap {
   }
 };
 
+/// A map that holds one box 40 m away, beyond every sensor: the scans see
+/// only sky.
+octomap::OcTree sky_tree() {
+  octomap::OcTree tree(0.1);
+  raycast::add_box(tree, {40.0, 40.0, 40.0}, {40.2, 40.2, 40.2});
+  raycast::finish_tree(tree);
+  return tree;
+}
+
+/// The true pose on the bowl both sky tests use.
+Pose3 bowl_truth(const BowlGround& bowl) {
+  return settle_on_terrain(Pose3::from_xyz_rpy(2.0, 1.0, 0, 0, 0, 0.3), bowl, {}, {});
+}
+
 // The scans see nothing (one box far away): only the inclination can say
 // where on the bowl the robot stands. Started 0.4 m off, the filter stays
 // off without the slope term and finds the robot with it (slope_sigma).
 TEST(Localizer, TheSlopeUnderTheRobotPlacesItWhenTheScansSeeOnlySky) {
-  octomap::OcTree tree(0.1);
-  raycast::add_box(tree, {40.0, 40.0, 40.0}, {40.2, 40.2, 40.2});
-  raycast::finish_tree(tree);
+  const octomap::OcTree tree = sky_tree();
   const auto caster = raycast::make_caster(backends().front(), tree);
   const BowlGround bowl;
-  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(2.0, 1.0, 0, 0, 0, 0.3), bowl, {}, {});
+  const Pose3 truth = bowl_truth(bowl);
   const auto final_error = [&](double sigma, std::uint64_t seed) {
     LocalizerParams p = base_params();
     p.seed = seed;
@@ -374,13 +386,11 @@ TEST(Localizer, ClaimsConfidenceOnlyWhenTheReturnsFitAndOneModeHoldsTheWeight) {
   for (std::size_t i = 0; i < kidnapped.stamps_s.size(); ++i) {
     EXPECT_FALSE(kidnapped.confident[i] && kidnapped.errors_m[i] > 0.5) << kidnapped.stamps_s[i];
   }
-  // Sky: one box 40 m away, beyond the laser; quality 1, no claim.
-  octomap::OcTree tree(0.1);
-  raycast::add_box(tree, {40.0, 40.0, 40.0}, {40.2, 40.2, 40.2});
-  raycast::finish_tree(tree);
+  // Sky: the scans see nothing; quality 1, no claim.
+  const octomap::OcTree tree = sky_tree();
   const auto sky = raycast::make_caster(backends().front(), tree);
   const BowlGround bowl;
-  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(2.0, 1.0, 0, 0, 0, 0.3), bowl, {}, {});
+  const Pose3 truth = bowl_truth(bowl);
   LocalizerParams p = base_params();
   p.sources.pop_back();  // the laser alone
   p.init_pose = truth;
