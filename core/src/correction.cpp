@@ -26,7 +26,7 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
   std::fill(particles.possible_hits.begin(), particles.possible_hits.end(), 0.0F);
   log_weight_.resize(n);
   for (std::size_t i = 0; i < n; ++i) log_weight_[i] = std::log(particles.weights[i]);
-  return_hits_.assign(n, 0.0F);
+  std::size_t return_hits_all = 0;  // over particles and sources
 
   for (const SourceBatch& batch : batches) {
     const std::size_t beams = batch.readings.ranges_m.size();
@@ -73,17 +73,16 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
       }
       log_weight_[i] += scale * sum;
       particles.hits[i] += static_cast<float>(hits);
-      return_hits_[i] += static_cast<float>(return_hits);
+      return_hits_all += return_hits;
       particles.possible_hits[i] += static_cast<float>(beams);
     }
     stats.rays += n * beams;
   }
   particles.set_log_weights(log_weight_);  // every weight underflowed: uniform
   stats.quality = quality(particles);
-  if (stats.returns > 0 && n > 0) {
-    double sum = 0.0;
-    for (const float h : return_hits_) sum += static_cast<double>(h);
-    stats.return_quality = sum / (static_cast<double>(n) * static_cast<double>(stats.returns));
+  if (stats.returns > 0 && n > 0) {  // every particle scored the same returns
+    stats.return_quality = static_cast<double>(return_hits_all) /
+                           (static_cast<double>(n) * static_cast<double>(stats.returns));
   }
   return stats;
 }

@@ -56,7 +56,6 @@ class Corrector {
   std::vector<float> log_p_;
   std::vector<std::uint8_t> hit_;
   std::vector<std::uint8_t> returned_;  // per reading of a batch: 1 = a finite range
-  std::vector<float> return_hits_;      // per particle: returns that matched
   std::vector<SensorFrame> frames_;
   std::vector<double> log_weight_;
 };
