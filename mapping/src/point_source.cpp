@@ -8,8 +8,11 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <span>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -33,21 +36,63 @@ Eigen::Vector3f to_eigen(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
 /// Reads `path` with node transforms applied and faces triangulated; throws
 /// MapError naming the file when Assimp cannot.
-/// A PLY's header must be whole before Assimp reads it: Debian's Assimp
-/// (5.2) loops for ever on one cut before `end_header` (the mesh fuzz
-/// target found it). Throws MapError naming `path` when it is not.
+/// A PLY's header must be whole and well formed before Assimp reads it:
+/// Debian's Assimp (5.2) loops for ever on one cut before `end_header`, and
+/// corrupts its heap on a header with malformed lines (`property float;y`,
+/// `elemen! face 0`: ASan stopped inside its PLY reader; both found by the
+/// mesh fuzz target). Every line must be `ply` (first), `format`,
+/// `comment`, `obj_info`, `element NAME COUNT`, `property TYPE NAME`,
+/// `property list TYPE TYPE NAME` (after an element) or `end_header`.
+/// Throws MapError naming `path` and the line when it is not.
 void check_ply_header(const fs::path& path) {
   constexpr std::size_t kMaxHeader = 1 << 20;  // bytes; real headers are a few hundred
+  static const std::set<std::string> kTypes{
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::size_t read = 0;
-  bool first = true;
+  std::size_t number = 0;
+  bool in_element = false;
   while (read < kMaxHeader && std::getline(in, line)) {
     read += line.size() + 1;
+    ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (first && line != "ply") throw MapError(path, "not a PLY file (no 'ply' on its first line)");
-    first = false;
+    if (number == 1) {
+      if (line != "ply") throw MapError(path, "not a PLY file (no 'ply' on its first line)");
+      continue;
+    }
     if (line == "end_header") return;
+    std::istringstream ls(line);
+    std::vector<std::string> w;
+    for (std::string word; ls >> word;) w.push_back(word);
+    const auto is_count = [](const std::string& t) {
+      return !t.empty() && t.size() <= 19 &&
+             std::all_of(t.begin(), t.end(), [](unsigned char c) { return std::isdigit(c); });
+    };
+    bool ok = false;
+    if (w.empty()) {
+      ok = false;
+    } else if (w[0] == "comment" || w[0] == "obj_info") {
+      ok = true;
+    } else if (w[0] == "format") {
+      ok = w.size() == 3 &&
+           (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
+    } else if (w[0] == "element") {
+      ok = w.size() == 3 && is_count(w[2]);
+      in_element = ok;
+    } else if (w[0] == "property" && in_element) {
+      ok = (w.size() == 3 && kTypes.count(w[1]) > 0) ||
+           (w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) > 0 && kTypes.count(w[3]) > 0);
+    }
+    if (!ok) {
+      std::string shown = line.substr(0, 40);
+      for (char& c : shown) {
+        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+      }
+      throw MapError(path, "PLY header line " + std::to_string(number) + " '" + shown +
+                               "' is not a PLY header line");
+    }
   }
   throw MapError(path, read >= kMaxHeader ? "PLY header longer than 1 MB (no end_header)"
                                           : "truncated PLY header (no end_header)");

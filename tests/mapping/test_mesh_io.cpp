@@ -94,5 +94,37 @@ TEST(MeshIo, ColladaIndexListOfGarbageIsRefusedBeforeAssimp) {
   std::filesystem::remove(bad);
 }
 
+// Debian's Assimp corrupted its heap on a PLY header of malformed lines
+// (ASan stopped inside its reader; the mesh fuzz target): every header line
+// is checked first, and a Blender-style header still reads.
+TEST(MeshIo, AMalformedPlyHeaderIsRefusedBeforeAssimp) {
+  const auto ply = [](const std::string& name, const std::string& header) {
+    const auto path = std::filesystem::temp_directory_path() / name;
+    std::ofstream(path, std::ios::binary) << "ply\nformat ascii 1.0\ncomment made by hand\n"
+                                          << header << "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    return path;
+  };
+  const auto good = ply("incline_good.ply",
+                        "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                        "element face 1\nproperty list uchar int vertex_indices\n");
+  EXPECT_EQ(load_mesh(good).triangles.size(), 1U);
+  const auto bad = ply("incline_bad_header.ply",
+                       "element vertei 1.0\nelement vertex 3\nproperty float x\n"
+                       "property float;y\nproperty float z\nelemen! face 1\n"
+                       "property daet uchar int vertex_indices\n");
+  try {
+    (void)load_mesh(bad);
+    FAIL() << "a malformed PLY header was read";
+  } catch (const MapError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("incline_bad_header.ply: PLY header line 4 'element vertei 1.0' is not a "
+                        "PLY header line"),
+              std::string::npos)
+        << what;
+  }
+  std::filesystem::remove(good);
+  std::filesystem::remove(bad);
+}
+
 }  // namespace
 }  // namespace incline::mapping
