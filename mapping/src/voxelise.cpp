@@ -413,35 +413,48 @@ raycast::VoxelCentroids surface_centroids(const TriangleMesh& mesh, double resol
     double weight{0.0};
   };
   std::unordered_map<std::uint64_t, Sum> sums;
+  // Neighbouring samples mostly share a voxel (four to a voxel along a
+  // row): the last voxel's sum is kept at hand (a node of the map: its
+  // address survives rehashing).
+  std::uint64_t last_key = 0;
+  Sum* last = nullptr;
   const auto add = [&](const Eigen::Vector3d& p, double w) {
     raycast::VoxelKey k;
     if (!keys.key_of(p, k)) return;
-    Sum& sum = sums[raycast::VoxelCentroids::pack(k)];
-    sum.weighted += w * p;
-    sum.weight += w;
+    const std::uint64_t packed = raycast::VoxelCentroids::pack(k);
+    if (last == nullptr || packed != last_key) {
+      last = &sums[packed];
+      last_key = packed;
+    }
+    last->weighted += w * p;
+    last->weight += w;
   };
-  std::vector<Eigen::Vector3d> inside;
   for (const Frame& f : frames) {
     // In the plane: A = (0, 0), B = (c, 0), C = (cx, h). A point (s, t)
     // with 0 <= t <= h is inside when it is right of AC and left of BC.
-    inside.clear();
+    // Two passes, the first counting, so that no triangle's samples are
+    // ever held (one triangle may have 2^27 of them).
     const double du = f.c / f.nu;
     const double dv = f.h / f.nv;
-    for (std::uint32_t j = 0; j < f.nv; ++j) {
-      const double t = (j + 0.5) * dv;
-      for (std::uint32_t i = 0; i < f.nu; ++i) {
-        const double s = (i + 0.5) * du;
-        if (s * f.h - t * f.cx < 0.0 || (s - f.c) * f.h - t * (f.cx - f.c) > 0.0) continue;
-        inside.push_back(f.a + s * f.e1 + t * f.e2);
+    const auto each_inside = [&](auto&& visit) {
+      for (std::uint32_t j = 0; j < f.nv; ++j) {
+        const double t = (j + 0.5) * dv;
+        for (std::uint32_t i = 0; i < f.nu; ++i) {
+          const double s = (i + 0.5) * du;
+          if (s * f.h - t * f.cx < 0.0 || (s - f.c) * f.h - t * (f.cx - f.c) > 0.0) continue;
+          visit(s, t);
+        }
       }
-    }
+    };
+    std::size_t count = 0;
+    each_inside([&](double, double) { ++count; });
     const double area = 0.5 * f.c * f.h;
-    if (inside.empty()) {  // smaller than a sample's cell: its centroid
+    if (count == 0) {  // smaller than a sample's cell: its centroid
       add(f.a + (f.c + f.cx) / 3.0 * f.e1 + f.h / 3.0 * f.e2, area);
       continue;
     }
-    const double w = area / static_cast<double>(inside.size());
-    for (const Eigen::Vector3d& p : inside) add(p, w);
+    const double w = area / static_cast<double>(count);
+    each_inside([&](double s, double t) { add(f.a + s * f.e1 + t * f.e2, w); });
   }
   std::vector<raycast::VoxelCentroids::Entry> entries;
   entries.reserve(sums.size());
