@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +14,9 @@ namespace incline {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A global search's coarse round scores with a range sigma of this many
+// lattice steps (each later round with half the one before's).
+constexpr double kCoarseSigmaSteps = 0.5;
 // Periods are compared with this slack so that inputs at exactly the rate
 // (0.1 s apart in floating point) are not skipped.
 constexpr double kPeriodSlack_s = 1e-6;
@@ -34,6 +38,22 @@ void record(PhaseTime& phase, Clock::time_point t0) {
 
 void require(bool ok, const std::string& key, const std::string& what) {
   if (!ok) throw std::invalid_argument("parameter '" + key + "' " + what);
+}
+
+/// `scans` scored with each source's range sigma at least `sigma_m`: a pose
+/// a fraction of a lattice step from the truth still earns its returns (a
+/// global search's coarse rounds, where a sharp model would prefer any
+/// place whose readings are mostly "no return"). `storage` holds the
+/// widened sources the batches point to.
+std::vector<SourceBatch> widened(std::vector<SourceBatch> scans, double sigma_m,
+                                 std::deque<SourceParams>& storage) {
+  for (SourceBatch& b : scans) {
+    if (b.source->distance_perception_error >= sigma_m) continue;
+    storage.push_back(*b.source);
+    storage.back().distance_perception_error = sigma_m;
+    b.source = &storage.back();
+  }
+  return scans;
 }
 
 std::string format_s(double t) {
@@ -735,18 +755,13 @@ ParticleSet Localizer::search(ParticleSet pool, const std::vector<SourceBatch>& 
     for (std::size_t k = 0; k < std::min(round.keep, ranked.size()); ++k) {
       const Pose3& parent = pool.poses[ranked[k]];
       const double scale = pool.odom_scales[ranked[k]];
-      const Rpy rpy = parent.rpy();
       next.poses.push_back(parent);
       next.odom_scales.push_back(scale);
       for (std::size_t c = 0; c < round.copies; ++c) {
-        Pose3 p = Pose3::from_xyz_rpy(parent.x() + spread * lattice.step_m * rng.normal(),
-                                      parent.y() + spread * lattice.step_m * rng.normal(),
-                                      parent.z(), rpy.roll_rad, rpy.pitch_rad,
-                                      rpy.yaw_rad + spread * lattice.yaw_step_rad * rng.normal());
-        if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
-        settle(p);
-        next.poses.push_back(p);
-        next.odom_scales.push_back(scale);
+        if (const std::optional<Pose3> p = jittered(parent, spread, lattice, rng)) {
+          next.poses.push_back(*p);
+          next.odom_scales.push_back(scale);
+        }
       }
     }
     next.resize(next.poses.size());
@@ -756,6 +771,67 @@ ParticleSet Localizer::search(ParticleSet pool, const std::vector<SourceBatch>& 
     spread *= 0.5;
   }
   return pool;
+}
+
+std::optional<Pose3> Localizer::jittered(const Pose3& parent, double spread, const Lattice& lattice,
+                                         Rng& rng) const {
+  const Rpy rpy = parent.rpy();
+  Pose3 p = Pose3::from_xyz_rpy(parent.x() + spread * lattice.step_m * rng.normal(),
+                                parent.y() + spread * lattice.step_m * rng.normal(), parent.z(),
+                                rpy.roll_rad, rpy.pitch_rad,
+                                rpy.yaw_rad + spread * lattice.yaw_step_rad * rng.normal());
+  if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) return std::nullopt;
+  settle(p);
+  return p;
+}
+
+ParticleSet Localizer::refine_places(const ParticleSet& pool,
+                                     std::span<const std::vector<SourceBatch>> rounds,
+                                     const Lattice& lattice, double spread, Rng& rng) {
+  constexpr std::size_t kPlaces = 16, kParents = 8, kCopies = 8;
+  // Each place: its poses, heaviest first (indices into `current`).
+  std::vector<Mode> found = incline::modes(pool);
+  std::stable_sort(found.begin(), found.end(), [&](const Mode& a, const Mode& b) {
+    return pool.weights[a.members.front()] > pool.weights[b.members.front()];
+  });
+  found.resize(std::min(found.size(), kPlaces));
+  std::vector<std::vector<std::size_t>> places;
+  for (const Mode& m : found) places.push_back(m.members);
+  ParticleSet current = pool;
+  for (const std::vector<SourceBatch>& scans : rounds) {
+    ParticleSet next;
+    std::vector<std::vector<std::size_t>> next_places(places.size());
+    for (std::size_t k = 0; k < places.size(); ++k) {
+      const std::size_t parents = std::min(kParents, places[k].size());
+      for (std::size_t j = 0; j < parents; ++j) {
+        const std::size_t i = places[k][j];
+        const Pose3& parent = current.poses[i];
+        const double scale = current.odom_scales[i];
+        next_places[k].push_back(next.poses.size());
+        next.poses.push_back(parent);
+        next.odom_scales.push_back(scale);
+        for (std::size_t c = 0; c < kCopies; ++c) {
+          if (const std::optional<Pose3> p = jittered(parent, spread, lattice, rng)) {
+            next_places[k].push_back(next.poses.size());
+            next.poses.push_back(*p);
+            next.odom_scales.push_back(scale);
+          }
+        }
+      }
+    }
+    next.resize(next.poses.size());
+    next.set_uniform_weights();
+    corrector_.correct(next, scans, caster_);
+    for (std::vector<std::size_t>& members : next_places) {
+      std::stable_sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) {
+        return next.weights[a] > next.weights[b];
+      });
+    }
+    current = std::move(next);
+    places = std::move(next_places);
+    spread *= 0.5;
+  }
+  return current;
 }
 
 void Localizer::adopt_best(const ParticleSet& pool, std::size_t count) {
@@ -926,11 +1002,22 @@ ParticleSet Localizer::global_search(double stamp_s, std::size_t& candidates) {
   }
   pool.odom_scales.assign(pool.poses.size(), scale);
   candidates = pool.size();
-  // Coarse to fine: the best 1 % (at least 256) each spread into 4, then the
-  // best 128 into 16, each round with the finer scan.
+  // Coarse to fine: the best 1 % (at least 256) each spread into 4 on the
+  // finer scan, then the best places each refined to its own best fit.
+  // Each round scores with a range sigma of half its spread (a sharp
+  // model is kept for the last), so that a pose a fraction of a step off
+  // the truth still earns its returns.
   const std::size_t keep = std::max<std::size_t>(256, pool.size() / 100);
-  const std::array<SearchRound, 2> rounds{{{keep, 4}, {128, 16}}};
-  return search(std::move(pool), coarse, fine, lattice, rounds, rng);
+  const std::array<SearchRound, 1> rounds{{{keep, 4}}};
+  std::deque<SourceParams> storage;
+  const double step = lattice.step_m;
+  const ParticleSet first =
+      search(std::move(pool), widened(coarse, kCoarseSigmaSteps * step, storage),
+             widened(fine, 0.5 * kCoarseSigmaSteps * step, storage), lattice, rounds, rng);
+  const std::array<std::vector<SourceBatch>, 3> place_rounds{
+      widened(fine, 0.25 * kCoarseSigmaSteps * step, storage),
+      widened(fine, 0.125 * kCoarseSigmaSteps * step, storage), fine};
+  return refine_places(first, place_rounds, lattice, 0.25, rng);
 }
 
 void Localizer::search_globally(double stamp_s) {

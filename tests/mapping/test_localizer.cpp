@@ -591,6 +591,68 @@ TEST(Localizer, TwinRoomsKeepTwoModesUntilTheScansDiffer) {
   EXPECT_LT((loc.estimate().pose.translation() - at.translation()).norm(), 0.1);
 }
 
+/// A 4 x 4 m room open to the east on a 30 x 30 m open floor, searched on
+/// a lattice about 3 m apart (a small `global_candidates`): the nearest
+/// lattice poses lie a metre or more off the robot, in the room.
+struct RoomInTheOpen {
+  std::unique_ptr<octomap::OcTree> tree = std::make_unique<octomap::OcTree>(0.1);
+  mapping::ElevationGrid grid;
+  RoomInTheOpen() {
+    octomap::OcTree& t = *tree;
+    raycast::add_box(t, {-2.2, -2.2, 0.0}, {-2.0, 2.2, 2.0});  // west wall
+    raycast::add_box(t, {-2.0, -2.2, 0.0}, {2.0, -2.0, 2.0});  // south
+    raycast::add_box(t, {-2.0, 2.0, 0.0}, {2.0, 2.2, 2.0});    // north
+    raycast::add_box(t, {-1.0, 1.2, 0.0}, {-0.6, 1.6, 1.0});   // a box in it
+    raycast::finish_tree(t);
+    mapping::GridGeometry& g = grid.geometry;
+    g.resolution_m = 0.1;
+    g.origin_x_m = g.origin_y_m = -15.0;
+    g.width = g.height = 300;
+    grid.elevation_m.assign(g.cells(), 0.0F);
+    grid.occupancy.assign(g.cells(), mapping::kFree);
+    for (int row = 0; row < g.height; ++row) {
+      for (int col = 0; col < g.width; ++col) {
+        const Eigen::Vector2d c = g.cell_centre(col, row);
+        const bool wall = c.x() > -2.3 && c.x() < 2.1 && c.y() > -2.3 && c.y() < 2.3 &&
+                          !(c.x() > -1.9 && c.y() > -1.9 && c.y() < 1.9);
+        if (wall) grid.occupancy[grid.index(col, row)] = mapping::kOccupied;
+      }
+    }
+  }
+};
+
+// Global localization with the laser alone, the robot in the room facing
+// its open side: in the open every reading is "no return" wherever the
+// robot stands, so a sharp range model on the coarse lattice, whose nearest
+// poses sit a metre off the robot and fit none of its returns, ranks the
+// open floor with the room; the search's coarse rounds score with a sigma
+// of half the step and find the room on every seed.
+TEST(Localizer, GlobalSearchFindsARoomInTheOpenFromACoarseLattice) {
+  const RoomInTheOpen room;
+  const auto caster = raycast::make_caster(backends().front(), *room.tree);
+  const Pose3 truth = Pose3::from_xyz_rpy(0.3, -0.4, 0.0, 0, 0, 0.2);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    LocalizerParams p = base_params();
+    p.sources.pop_back();  // the laser alone
+    p.init = LocalizerParams::Init::kGlobal;
+    p.seed = seed;
+    p.recovery.global_candidates = 3000;
+    Localizer loc(p, *caster, room.grid);
+    Rng noise(seed + 20);
+    for (int k = 0; k <= 100; ++k) {
+      const double t = k * 0.01;
+      ASSERT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+      if (k % 10 == 5) {
+        const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+        ASSERT_TRUE(r.accepted) << r.reason;
+      }
+    }
+    const Pose3 e = loc.estimate().pose;
+    EXPECT_LT((e.translation() - truth.translation()).head<2>().norm(), 0.3)
+        << "seed " << seed << ": " << e.x() << " " << e.y();
+  }
+}
+
 // Same seed, 1 thread or 2 in the caster: bit-identical particles.
 TEST(Localizer, OneThreadAndManyGiveIdenticalParticles) {
   raycast::CasterParams one;

@@ -203,8 +203,9 @@ class Localizer {
   /// whether they joined.
   bool recover(double stamp_s, bool hard);
   /// The global search (recovery.hpp, `global_*`): the lattice over the
-  /// map's ground on a coarse scan, then two rounds of refinement; the best
-  /// `max_particles` become the set.
+  /// map's ground on a coarse scan, one round of refinement, then each of
+  /// the best distinct places refined to its own best fit
+  /// (refine_places); the best `max_particles` become the set.
   void search_globally(double stamp_s);
   /// That search's last pool, weighted; `candidates`: its lattice's size.
   ParticleSet global_search(double stamp_s, std::size_t& candidates);
@@ -224,6 +225,21 @@ class Localizer {
   ParticleSet search(ParticleSet pool, const std::vector<SourceBatch>& coarse,
                      const std::vector<SourceBatch>& fine, const Lattice& lattice,
                      std::span<const SearchRound> rounds, Rng& rng);
+  /// The distinct places of `pool` (its modes), the best 16 by their best
+  /// pose, each refined on its own, one round per entry of `rounds` (the
+  /// scans that round scores on): its best 8 poses and 8 jittered copies of
+  /// each, the spread from `spread` of a lattice step, halved each round;
+  /// all places scored together. Two places the scans cannot tell apart
+  /// then score alike: a place whose lattice poses happened to land
+  /// further from its best fit is not dropped for that. Returns the last
+  /// round's pool, weighted.
+  ParticleSet refine_places(const ParticleSet& pool,
+                            std::span<const std::vector<SourceBatch>> rounds,
+                            const Lattice& lattice, double spread, Rng& rng);
+  /// A copy of `parent` jittered by `spread` lattice steps (x, y) and
+  /// heading steps (yaw), settled on the ground; none off traversable ground.
+  [[nodiscard]] std::optional<Pose3> jittered(const Pose3& parent, double spread,
+                                              const Lattice& lattice, Rng& rng) const;
   /// The set becomes the best `count` of `pool`, with their weights.
   void adopt_best(const ParticleSet& pool, std::size_t count);
   /// The reseed (resampling.hpp) into about `count` particles, mode by mode

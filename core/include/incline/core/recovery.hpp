@@ -56,7 +56,7 @@ struct RecoveryParams {
   /// recovery whose radius has passed `recovery_max_radius`): a lattice
   /// over the map's traversable ground.
   double global_step_m{0.5};  ///< m, `global_step`: its spacing (grown to fit the budget)
-  int global_yaw_bins{16};    ///< `global_yaw_bins`
+  int global_yaw_bins{32};    ///< `global_yaw_bins`
   /// `global_candidates`: poses of its first, coarse round at most
   std::size_t global_candidates{60000};
   /// `global_readings`: readings per source of its coarse round
