@@ -77,8 +77,12 @@ for target in ${TARGETS:-cdr bag_file map_file cloud_file mesh_file run_folder c
   seeds=$(ls "$corpus" | wc -l)
   echo "== fuzz_$target: $seeds seeds, $seconds s" >&2
   max_len=$([ "$target" = cdr ] && echo 65536 || echo 4000000)  # the real files are up to 3 MB
+  # A unit slower than this is reported as a hang. The mesh target's seeds
+  # include the paper world's 3.9 MB COLLADA, 6-7 s under ASan alone (0.5 s
+  # without) and past 20 s beside other jobs: 60 s for it.
+  unit_timeout=$([ "$target" = mesh_file ] && echo 60 || echo 20)
   set +e
-  "$out/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=20 \
+  "$out/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout="$unit_timeout" \
     -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$out/$target/crashes/" \
     > "$out/$target/log.txt" 2>&1
   rc=$?
