@@ -103,11 +103,15 @@ void check_ply_header(const fs::path& path) {
 /// (5.2) reads a list until its end and stops at nothing else, so one byte
 /// it cannot parse as a number (0xFF, found by the mesh fuzz target) makes
 /// it append zeros without moving on until memory runs out (7 GB and 45 s on
-/// the paper world's file). Throws MapError naming `path`, the element and
-/// the byte. `text` is the file's content.
+/// the paper world's file; a form feed among the numbers, 16.9 GB and 195
+/// s). Between the numbers only XML's whitespace (space, tab, CR, LF):
+/// C's isspace() takes the form feed and vertical tab too, which XML does
+/// not allow at all. Throws MapError naming `path`, the element and the
+/// byte. `text` is the file's content.
 void check_collada_number_lists(const fs::path& path, const std::string& text) {
   const auto is_integer_char = [](unsigned char c) {
-    return std::isdigit(c) != 0 || std::isspace(c) != 0 || c == '-' || c == '+';
+    return std::isdigit(c) != 0 || c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '-' ||
+           c == '+';
   };
   const auto is_float_char = [&](unsigned char c) {
     // Digits, signs, the decimal point and exponent, and the letters of

@@ -90,8 +90,18 @@ TEST(MeshIo, ColladaIndexListOfGarbageIsRefusedBeforeAssimp) {
     EXPECT_NE(what.find("0xFF"), std::string::npos) << what;
   }
   EXPECT_THROW((void)voxelise_file(bad, 0.5), MapError);
+  // A form feed between the numbers (C's isspace() takes it, XML does not):
+  // 16.9 GB and 195 s inside Assimp on a mutated paper world.
+  const auto feed = write_collada("incline_form_feed_index.dae", "0 1\f\f2");
+  try {
+    (void)load_mesh(feed);
+    FAIL() << "a form feed in an index list was read";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("0x0C"), std::string::npos) << e.what();
+  }
   std::filesystem::remove(good);
   std::filesystem::remove(bad);
+  std::filesystem::remove(feed);
 }
 
 // Debian's Assimp corrupted its heap on a PLY header of malformed lines
