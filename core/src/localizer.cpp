@@ -755,14 +755,7 @@ ParticleSet Localizer::search(ParticleSet pool, const std::vector<SourceBatch>& 
     for (std::size_t k = 0; k < std::min(round.keep, ranked.size()); ++k) {
       const Pose3& parent = pool.poses[ranked[k]];
       const double scale = pool.odom_scales[ranked[k]];
-      next.poses.push_back(parent);
-      next.odom_scales.push_back(scale);
-      for (std::size_t c = 0; c < round.copies; ++c) {
-        if (const std::optional<Pose3> p = jittered(parent, spread, lattice, rng)) {
-          next.poses.push_back(*p);
-          next.odom_scales.push_back(scale);
-        }
-      }
+      (void)spawn(next, parent, scale, round.copies, spread, lattice, rng);
     }
     next.resize(next.poses.size());
     next.set_uniform_weights();
@@ -773,16 +766,24 @@ ParticleSet Localizer::search(ParticleSet pool, const std::vector<SourceBatch>& 
   return pool;
 }
 
-std::optional<Pose3> Localizer::jittered(const Pose3& parent, double spread, const Lattice& lattice,
-                                         Rng& rng) const {
+std::size_t Localizer::spawn(ParticleSet& next, const Pose3& parent, double scale,
+                             std::size_t copies, double spread, const Lattice& lattice,
+                             Rng& rng) const {
+  const std::size_t first = next.poses.size();
+  next.poses.push_back(parent);
+  next.odom_scales.push_back(scale);
   const Rpy rpy = parent.rpy();
-  Pose3 p = Pose3::from_xyz_rpy(parent.x() + spread * lattice.step_m * rng.normal(),
-                                parent.y() + spread * lattice.step_m * rng.normal(), parent.z(),
-                                rpy.roll_rad, rpy.pitch_rad,
-                                rpy.yaw_rad + spread * lattice.yaw_step_rad * rng.normal());
-  if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) return std::nullopt;
-  settle(p);
-  return p;
+  for (std::size_t c = 0; c < copies; ++c) {
+    Pose3 p = Pose3::from_xyz_rpy(parent.x() + spread * lattice.step_m * rng.normal(),
+                                  parent.y() + spread * lattice.step_m * rng.normal(), parent.z(),
+                                  rpy.roll_rad, rpy.pitch_rad,
+                                  rpy.yaw_rad + spread * lattice.yaw_step_rad * rng.normal());
+    if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+    settle(p);
+    next.poses.push_back(p);
+    next.odom_scales.push_back(scale);
+  }
+  return first;
 }
 
 ParticleSet Localizer::refine_places(const ParticleSet& pool,
@@ -807,16 +808,8 @@ ParticleSet Localizer::refine_places(const ParticleSet& pool,
         const std::size_t i = places[k][j];
         const Pose3& parent = current.poses[i];
         const double scale = current.odom_scales[i];
-        next_places[k].push_back(next.poses.size());
-        next.poses.push_back(parent);
-        next.odom_scales.push_back(scale);
-        for (std::size_t c = 0; c < kCopies; ++c) {
-          if (const std::optional<Pose3> p = jittered(parent, spread, lattice, rng)) {
-            next_places[k].push_back(next.poses.size());
-            next.poses.push_back(*p);
-            next.odom_scales.push_back(scale);
-          }
-        }
+        const std::size_t first = spawn(next, parent, scale, kCopies, spread, lattice, rng);
+        for (std::size_t n = first; n < next.poses.size(); ++n) next_places[k].push_back(n);
       }
     }
     next.resize(next.poses.size());

@@ -236,10 +236,12 @@ class Localizer {
   ParticleSet refine_places(const ParticleSet& pool,
                             std::span<const std::vector<SourceBatch>> rounds,
                             const Lattice& lattice, double spread, Rng& rng);
-  /// A copy of `parent` jittered by `spread` lattice steps (x, y) and
-  /// heading steps (yaw), settled on the ground; none off traversable ground.
-  [[nodiscard]] std::optional<Pose3> jittered(const Pose3& parent, double spread,
-                                              const Lattice& lattice, Rng& rng) const;
+  /// Appends `parent` and `copies` copies of it jittered by `spread`
+  /// lattice steps (x, y) and heading steps (yaw), settled on the ground
+  /// (none off traversable ground), all with odometry scale `scale`, to
+  /// `next`. Returns the parent's index there.
+  std::size_t spawn(ParticleSet& next, const Pose3& parent, double scale, std::size_t copies,
+                    double spread, const Lattice& lattice, Rng& rng) const;
   /// The set becomes the best `count` of `pool`, with their weights.
   void adopt_best(const ParticleSet& pool, std::size_t count);
   /// The reseed (resampling.hpp) into about `count` particles, mode by mode
