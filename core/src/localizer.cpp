@@ -942,11 +942,17 @@ bool Localizer::recover(double stamp_s, bool hard) {
   // chance, and only the next scans tell. It starts at a third of the
   // weight (the current one keeps the estimate until a scan prefers the
   // other); the reseed keeps both modes until one falls under 1e-4. After
-  // a kidnap the next correction alone decides.
+  // a kidnap the next correction alone decides. Only poses that beat the
+  // current hypothesis by the margin themselves join: a global search's
+  // other places were never judged, and each one let in is one more chance
+  // for a short scan to fit a wrong place (the Neato bag: a place 2 m off,
+  // let in beside the winner, took the estimate on the next scan).
   std::vector<std::size_t> newcomers;
   for (const std::size_t i : heaviest_first(found)) {
     if (newcomers.size() == (global ? params_.reseed.max_particles : particles_.size())) break;
-    if (!near(found.poses[i])) newcomers.push_back(i);
+    if (near(found.poses[i])) continue;
+    if (best_near > 0.0 && std::log(found.weights[i] / best_near) < margin) break;
+    newcomers.push_back(i);
   }
   constexpr double kNewcomerShare = 1.0 / 3.0;
   incumbent_.emplace(estimate().pose, predicted_odom_.value_or(Pose3{}));
