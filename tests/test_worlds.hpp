@@ -4,6 +4,7 @@
 // 8 m (14 deg), then a raised platform, with pillars for features. The
 // elevation grid is the floor's exact height, so the tests know the truth.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -77,6 +78,58 @@ inline RampWorld make_ramp_world(double res = 0.1) {
       w.grid.occupancy[i] = mapping::kFree;
     }
   }
+  return w;
+}
+
+/// A world of two levels at one (x, y): a walled 24 x 16 m hall with a
+/// road along y on its floor and a bridge along x over it: ramps rising 2 m
+/// over 8 m (x 3..11 and -11..-3, 0.3 m slabs) to a deck at z 2 (x -3..3,
+/// y -1.5..1.5, 0.3 m thick, railings 0.5 m high on its sides), with 1.7 m
+/// of headroom under the deck and the ramps' upper parts; pillars on the
+/// floor for features. The OcTree only: the tests build its elevation grid
+/// with the builder (one level per cell would cut the deck or the road).
+struct BridgeWorld {
+  std::unique_ptr<octomap::OcTree> tree;
+  static constexpr double kX0 = -12.0, kX1 = 12.0, kY0 = -8.0, kY1 = 8.0;
+  static constexpr double kDeckZ = 2.0, kDeckX = 3.0, kRampX = 11.0, kHalfWidth = 1.5;
+
+  /// The top of the bridge at x (whole voxels, as the map stores it), 0
+  /// past its ramps' feet.
+  static double bridge_top(double x, double res) {
+    const double a = std::abs(x);
+    const double h =
+        a <= kDeckX ? kDeckZ : kDeckZ * std::max(0.0, (kRampX - a) / (kRampX - kDeckX));
+    return std::floor(h / res + 1e-9) * res;
+  }
+};
+
+inline BridgeWorld make_bridge_world(double res = 0.1) {
+  BridgeWorld w;
+  w.tree = std::make_unique<octomap::OcTree>(res);
+  octomap::OcTree& t = *w.tree;
+  using W = BridgeWorld;
+  raycast::add_box(t, {W::kX0, W::kY0, -0.3}, {W::kX1, W::kY1, 0.0});  // the floor
+  raycast::add_box(t, {W::kX0 - 0.2, W::kY0 - 0.2, -0.3}, {W::kX1 + 0.2, W::kY0, 3.0});
+  raycast::add_box(t, {W::kX0 - 0.2, W::kY1, -0.3}, {W::kX1 + 0.2, W::kY1 + 0.2, 3.0});
+  raycast::add_box(t, {W::kX0 - 0.2, W::kY0, -0.3}, {W::kX0, W::kY1, 3.0});
+  raycast::add_box(t, {W::kX1, W::kY0, -0.3}, {W::kX1 + 0.2, W::kY1, 3.0});
+  for (double x = -W::kRampX; x < W::kRampX - 1e-9; x += res) {
+    const double top = W::bridge_top(x + 0.5 * res, res);
+    if (top < res) continue;
+    const double under = std::max(0.0, top - 0.3);  // 0.3 m slabs
+    raycast::add_box(t, {x, -W::kHalfWidth, under}, {x + res, W::kHalfWidth, top});
+    if (std::abs(x + 0.5 * res) < W::kDeckX) {
+      raycast::add_box(t, {x, -W::kHalfWidth - 0.1, top - res},
+                       {x + res, -W::kHalfWidth, top + 0.5});
+      raycast::add_box(t, {x, W::kHalfWidth, top - res}, {x + res, W::kHalfWidth + 0.1, top + 0.5});
+    }
+  }
+  const double pillars[][2] = {{-7.0, 4.0}, {-4.0, -5.0}, {-1.0, 3.5}, {1.5, -4.0},
+                               {4.0, 5.0},  {7.0, -3.0},  {9.5, 4.5},  {-9.5, -3.5}};
+  for (const auto& p : pillars) {
+    raycast::add_box(t, {p[0] - 0.2, p[1] - 0.2, 0.0}, {p[0] + 0.2, p[1] + 0.2, 2.5});
+  }
+  raycast::finish_tree(t);
   return w;
 }
 

@@ -290,7 +290,7 @@ void Localizer::weigh_by_slope(double stamp_s) {
     const Pose3& p = particles_.poses[i];
     double chi2 = kUnknown;
     if (const std::optional<Rpy> expected =
-            attitude_from_map(ground_, p.x(), p.y(), p.rpy().yaw_rad, params_.terrain)) {
+            attitude_from_map(ground_, p.x(), p.y(), p.rpy().yaw_rad, params_.terrain, p.z())) {
       const double dr = measured->roll_rad - expected->roll_rad;
       const double dp = measured->pitch_rad - expected->pitch_rad;
       chi2 = std::min(kCap, (dr * dr + dp * dp) * inv_var);
@@ -778,7 +778,7 @@ std::size_t Localizer::spawn(ParticleSet& next, const Pose3& parent, double scal
                                   parent.y() + spread * lattice.step_m * rng.normal(), parent.z(),
                                   rpy.roll_rad, rpy.pitch_rad,
                                   rpy.yaw_rad + spread * lattice.yaw_step_rad * rng.normal());
-    if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+    if (ground_.ground_near(p.x(), p.y(), p.z()).status != GroundStatus::kTraversable) continue;
     settle(p);
     next.poses.push_back(p);
     next.odom_scales.push_back(scale);
@@ -867,7 +867,7 @@ bool Localizer::recover(double stamp_s, bool hard) {
     const Lattice lattice = disc_candidates(centre, radius, lattice_params, rng);
     ParticleSet pool;
     for (Pose3 p : lattice.poses) {
-      if (ground_.ground_at(p.x(), p.y()).status != GroundStatus::kTraversable) continue;
+      if (ground_.ground_near(p.x(), p.y(), p.z()).status != GroundStatus::kTraversable) continue;
       settle(p);
       pool.poses.push_back(p);
       pool.odom_scales.push_back(scale);

@@ -42,13 +42,16 @@ Lattice disc_candidates(const Pose3& centre, double radius_m, const RecoveryPara
 namespace {
 
 /// The traversable points of a lattice of spacing `step` over `e`, offset by
-/// (ox, oy) fractions of a step.
-std::vector<std::pair<double, double>> traversable_points(const ElevationMap& map, const Extent& e,
-                                                          double step, double ox, double oy) {
-  std::vector<std::pair<double, double>> out;
+/// (ox, oy) fractions of a step: (x, y, ground height), one per traversable
+/// level.
+std::vector<Eigen::Vector3d> traversable_points(const ElevationMap& map, const Extent& e,
+                                                double step, double ox, double oy) {
+  std::vector<Eigen::Vector3d> out;
   for (double y = e.y_min + (0.5 + oy) * step; y < e.y_max; y += step) {
     for (double x = e.x_min + (0.5 + ox) * step; x < e.x_max; x += step) {
-      if (map.ground_at(x, y).status == GroundStatus::kTraversable) out.emplace_back(x, y);
+      for (const GroundHeight& g : map.levels_at(x, y)) {
+        if (g.status == GroundStatus::kTraversable) out.emplace_back(x, y, g.z_m);
+      }
     }
   }
   return out;
@@ -70,7 +73,7 @@ Lattice global_candidates(const ElevationMap& map, const RecoveryParams& params,
   const double area = (e->x_max - e->x_min) * (e->y_max - e->y_min);
   double step =
       std::max(params.global_step_m, std::sqrt(area / (100.0 * static_cast<double>(budget))));
-  std::vector<std::pair<double, double>> points = traversable_points(map, *e, step, ox, oy);
+  std::vector<Eigen::Vector3d> points = traversable_points(map, *e, step, ox, oy);
   if (points.size() > budget) {
     step *= std::sqrt(static_cast<double>(points.size()) / static_cast<double>(budget));
     points = traversable_points(map, *e, step, ox, oy);
@@ -82,10 +85,11 @@ Lattice global_candidates(const ElevationMap& map, const RecoveryParams& params,
   out.step_m = step;
   out.yaw_step_rad = bin;
   out.poses.reserve(points.size() * bins);
-  for (const auto& [x, y] : points) {
+  for (const Eigen::Vector3d& p : points) {
     for (std::size_t b = 0; b < bins; ++b) {
-      out.poses.push_back(Pose3::from_xyz_rpy(
-          x, y, 0.0, 0.0, 0.0, wrap_angle(oyaw + static_cast<double>(b) * bin - std::numbers::pi)));
+      out.poses.push_back(
+          Pose3::from_xyz_rpy(p.x(), p.y(), p.z(), 0.0, 0.0,
+                              wrap_angle(oyaw + static_cast<double>(b) * bin - std::numbers::pi)));
     }
   }
   return out;

@@ -8,14 +8,15 @@ namespace {
 /// dz per metre along (dx, dy) around (x, y): a central difference over the
 /// traversable neighbours, one-sided when only one is, 0 when neither is
 /// (walls and unknown cells say nothing about the ground's slope).
-GroundHeight lookup(const ElevationMap& map, double x, double y, bool interpolate) {
-  return interpolate ? map.surface_at(x, y) : map.ground_at(x, y);
+/// The ground at (x, y) on the level nearest in height to z.
+GroundHeight lookup(const ElevationMap& map, double x, double y, double z, bool interpolate) {
+  return interpolate ? map.surface_near(x, y, z) : map.ground_near(x, y, z);
 }
 
 std::optional<double> known_slope_along(const ElevationMap& map, double x, double y, double dx,
                                         double dy, float z_here, bool interpolate) {
-  const GroundHeight ahead = lookup(map, x + dx, y + dy, interpolate);
-  const GroundHeight behind = lookup(map, x - dx, y - dy, interpolate);
+  const GroundHeight ahead = lookup(map, x + dx, y + dy, z_here, interpolate);
+  const GroundHeight behind = lookup(map, x - dx, y - dy, z_here, interpolate);
   const bool a = ahead.status == GroundStatus::kTraversable;
   const bool b = behind.status == GroundStatus::kTraversable;
   const double h = std::hypot(dx, dy);
@@ -48,8 +49,8 @@ Rpy attitude_on_slope(double dz_dx, double dz_dy, double yaw_rad) {
 }
 
 std::optional<Rpy> attitude_from_map(const ElevationMap& map, double x, double y, double yaw_rad,
-                                     const TerrainParams& params) {
-  const GroundHeight here = lookup(map, x, y, params.interpolate);
+                                     const TerrainParams& params, double z_m) {
+  const GroundHeight here = lookup(map, x, y, z_m, params.interpolate);
   if (here.status != GroundStatus::kTraversable) return std::nullopt;
   const double h = params.slope_half_baseline_m;
   const auto gx = known_slope_along(map, x, y, h, 0.0, here.z_m, params.interpolate);
@@ -64,7 +65,7 @@ Pose3 settle_on_terrain(const Pose3& pose, const ElevationMap& map, const Terrai
   const double y = pose.y();
   const Rpy rpy = pose.rpy();
   if (params.planar) return Pose3::from_xyz_rpy(x, y, pose.z(), 0.0, 0.0, rpy.yaw_rad);
-  const GroundHeight here = lookup(map, x, y, params.interpolate);
+  const GroundHeight here = lookup(map, x, y, pose.z(), params.interpolate);
   const double z = std::isfinite(here.z_m) ? static_cast<double>(here.z_m) : pose.z();
   double roll = rpy.roll_rad;
   double pitch = rpy.pitch_rad;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <octomap/OcTree.h>
 
@@ -155,33 +156,45 @@ ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuild
                                 std::to_string(p.seed_y_m) + ") is inside an obstacle");
   }
 
-  std::deque<std::pair<int, int>> queue;
+  // The fill walks on levels: an item is a cell and the height of the
+  // ground it stands on there, its first level (the layers) or another one
+  // (`more`, by cell, when the fill reaches a cell it has settled at another
+  // height: a deck over a road).
+  struct Item {
+    int col, row;
+    double h;
+  };
+  std::deque<Item> queue;
   std::vector<std::uint8_t> under(g.cells(), 0);  // settled as ground with an obstacle above
+  std::unordered_map<std::size_t, std::vector<GroundLevel>> more;
   // A cell with ground keeps the fill going, obstacle above it or not (the
   // ground runs on under a table); a solid column (a wall) stops it.
   auto settle = [&](int col, int row, double h, bool obstacle, bool expand) {
     const std::size_t i = grid.index(col, row);
     grid.elevation_m[i] = static_cast<float>(h);
     grid.occupancy[i] = obstacle ? kOccupied : kFree;
-    if (expand) queue.emplace_back(col, row);
+    if (expand) queue.push_back({col, row, h});
+  };
+  // Whether cell i already has a level other than its first within a step
+  // of h.
+  auto has_more_level = [&](std::size_t i, double h) {
+    const auto it = more.find(i);
+    if (it == more.end()) return false;
+    return std::any_of(it->second.begin(), it->second.end(),
+                       [&](const GroundLevel& l) { return std::abs(l.z_m - h) <= p.step_m; });
   };
   settle(seed_col, seed_row, *seed_ground, false, true);
   constexpr int kDx[4] = {1, -1, 0, 0};
   constexpr int kDy[4] = {0, 0, 1, -1};
   while (!queue.empty()) {
-    const auto [col, row] = queue.front();
+    const Item item = queue.front();
     queue.pop_front();
-    const double h = grid.elevation_m[grid.index(col, row)];
+    const double h = item.h;
     for (int k = 0; k < 4; ++k) {
-      const int nc = col + kDx[k];
-      const int nr = row + kDy[k];
+      const int nc = item.col + kDx[k];
+      const int nr = item.row + kDy[k];
       if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
       const std::size_t ni = grid.index(nc, nr);
-      // Ground under something (a low ramp over a floor) gives way to free
-      // ground that the fill reaches later at another level: whichever way
-      // the fill arrives first, the robot's level wins.
-      const bool replaceable = under[ni] != 0;
-      if (grid.occupancy[ni] != kUnknown && !replaceable) continue;
       const Column column = cols.at(nc, nr);
       // The ground within a step of ours, nearest in height.
       std::optional<double> ground;
@@ -192,14 +205,35 @@ ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuild
           ground = t;
         }
       }
+      if (grid.occupancy[ni] != kUnknown) {
+        // Settled already. Ground under something (a low ramp over a floor)
+        // gives way to free ground that the fill reaches later at another
+        // level: whichever way the fill arrives first, the robot's level
+        // wins. Ground at another height than the first level, with the
+        // robot's headroom, is another level of the cell.
+        if (!ground) continue;
+        const bool blocked = obstructed(column, *ground);
+        if (under[ni] != 0) {
+          if (blocked) continue;
+          settle(nc, nr, *ground, false, true);
+          under[ni] = 0;
+          continue;
+        }
+        const double first = grid.elevation_m[ni];
+        if (!p.multi_level || !(std::abs(first - *ground) > p.step_m) ||
+            has_more_level(ni, *ground)) {
+          continue;
+        }
+        more[ni].push_back({ni, static_cast<float>(*ground), blocked ? kOccupied : kFree});
+        queue.push_back({nc, nr, *ground});
+        continue;
+      }
       if (ground) {
         const bool blocked = obstructed(column, *ground);
-        if (replaceable && blocked) continue;
         settle(nc, nr, *ground, blocked, true);
         under[ni] = blocked ? 1 : 0;
         continue;
       }
-      if (replaceable) continue;
       if (column.empty() && p.bridge_gaps) {
         // A hole in the scan: bridge it when the ground goes on beyond.
         const int fc = nc + kDx[k];
@@ -225,26 +259,56 @@ ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuild
       if (solid) settle(nc, nr, h, true, false);
     }
   }
+  for (auto& [cell, levels] : more) {
+    grid.more_levels.insert(grid.more_levels.end(), levels.begin(), levels.end());
+  }
+  std::sort(grid.more_levels.begin(), grid.more_levels.end(),
+            [](const GroundLevel& a, const GroundLevel& b) {
+              return a.cell != b.cell ? a.cell < b.cell : a.z_m < b.z_m;
+            });
   if (p.mark_drop_offs) {
+    // A free level is an edge where a known neighbour has no level within
+    // a step of it (ramp sides, ledges, a deck's sides over the road).
+    const auto levels_of = [&](std::size_t n, std::vector<float>& out) {
+      out.clear();
+      if (grid.occupancy[n] != kUnknown && std::isfinite(grid.elevation_m[n])) {
+        out.push_back(grid.elevation_m[n]);
+      }
+      const auto it = more.find(n);
+      if (it != more.end()) {
+        for (const GroundLevel& l : it->second) out.push_back(l.z_m);
+      }
+    };
+    std::vector<float> near;
+    const auto edge = [&](int col, int row, double z) {
+      for (int k = 0; k < 4; ++k) {
+        const int nc = col + kDx[k];
+        const int nr = row + kDy[k];
+        if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
+        levels_of(grid.index(nc, nr), near);
+        if (!near.empty() && std::none_of(near.begin(), near.end(),
+                                          [&](float t) { return std::abs(t - z) <= p.step_m; })) {
+          return true;
+        }
+      }
+      return false;
+    };
     std::vector<std::size_t> edges;
+    std::vector<std::size_t> level_edges;  // into grid.more_levels
     for (int row = 0; row < g.height; ++row) {
       for (int col = 0; col < g.width; ++col) {
         const std::size_t i = grid.index(col, row);
-        if (grid.occupancy[i] != kFree) continue;
-        for (int k = 0; k < 4; ++k) {
-          const int nc = col + kDx[k];
-          const int nr = row + kDy[k];
-          if (nc < 0 || nr < 0 || nc >= g.width || nr >= g.height) continue;
-          const std::size_t n = grid.index(nc, nr);
-          if (grid.occupancy[n] == kUnknown || !std::isfinite(grid.elevation_m[n])) continue;
-          if (std::abs(grid.elevation_m[n] - grid.elevation_m[i]) > p.step_m) {
-            edges.push_back(i);
-            break;
-          }
-        }
+        if (grid.occupancy[i] == kFree && edge(col, row, grid.elevation_m[i])) edges.push_back(i);
       }
     }
+    for (std::size_t k = 0; k < grid.more_levels.size(); ++k) {
+      const GroundLevel& l = grid.more_levels[k];
+      const auto col = static_cast<int>(l.cell % static_cast<std::size_t>(g.width));
+      const auto row = static_cast<int>(l.cell / static_cast<std::size_t>(g.width));
+      if (l.occupancy == kFree && edge(col, row, l.z_m)) level_edges.push_back(k);
+    }
     for (const std::size_t i : edges) grid.occupancy[i] = kOccupied;  // elevation kept
+    for (const std::size_t k : level_edges) grid.more_levels[k].occupancy = kOccupied;
   }
   if (p.centre_heights && std::isfinite(voxels.top_z_m.front())) {
     // On sloped ground a cell's highest point lies on its uphill edge, up

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include <octomap/OcTree.h>
 #include <yaml-cpp/yaml.h>
@@ -34,9 +35,9 @@ class YamlKeys {
     }
     if (!root_.IsMap()) throw MapError(path, "not a map YAML (expected key: value pairs)");
     static const std::set<std::string> kKnown{
-        "image",        "resolution", "origin",          "negate",        "occupied_thresh",
-        "free_thresh",  "mode",       "elevation_image", "min_height",    "max_height",
-        "octomap_file", "binary",     "wall_height",     "centroids_file"};
+        "image",        "resolution", "origin",          "negate",         "occupied_thresh",
+        "free_thresh",  "mode",       "elevation_image", "min_height",     "max_height",
+        "octomap_file", "binary",     "wall_height",     "centroids_file", "levels_file"};
     std::set<std::string> seen;
     for (const auto& kv : root_) {
       if (!kv.first.IsScalar()) throw MapError(path, "a key that is not a name (a list or a map)");
@@ -162,7 +163,22 @@ std::optional<Extent> ElevationGrid::extent() const {
   return e;
 }
 
-GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
+namespace {
+
+/// Whether a level with this occupancy and height is traversable (the
+/// layers' rule, ElevationGrid::traversable).
+bool traversable_level(std::int8_t occupancy, float z_m) {
+  return occupancy >= 0 && occupancy < 50 && z_m == z_m;
+}
+
+/// The surface through the four cell centres around (x, y) (the square's
+/// split as `splits_along_ae`), each cell's height from `level(i)`, the
+/// nearest cell's first; where a corner is not traversable, or `same(here,
+/// corner)` says it is on another level, the nearest cell's height.
+template <typename Level, typename Same>
+GroundHeight interpolated(const ElevationGrid& grid, double x_m, double y_m, const Level& level,
+                          const Same& same) {
+  const GridGeometry& geometry = grid.geometry;
   // The nearest cell, as ground_at finds it, from the one grid transform.
   const Eigen::Vector2d g = geometry.to_grid(x_m, y_m) / geometry.resolution_m;
   const double nc = std::floor(g.x());
@@ -170,9 +186,8 @@ GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
   if (!(nc >= 0.0 && nc < geometry.width && nr >= 0.0 && nr < geometry.height)) {
     return {GroundStatus::kOffMap, kNaN};
   }
-  const std::size_t n = index(static_cast<int>(nc), static_cast<int>(nr));
-  if (!traversable(n)) return {GroundStatus::kNotTraversable, elevation_m[n]};
-  GroundHeight here{GroundStatus::kTraversable, elevation_m[n]};
+  GroundHeight here = level(grid.index(static_cast<int>(nc), static_cast<int>(nr)), kNaN);
+  if (here.status != GroundStatus::kTraversable) return here;
   // The square between cell centres (c, r) .. (c + 1, r + 1) that holds the
   // point, and where in it the point lies (u, v in [0, 1]).
   const double fc = std::floor(g.x() - 0.5);
@@ -184,17 +199,19 @@ GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
   const auto r = static_cast<int>(fr);
   const double u = g.x() - 0.5 - fc;
   const double v = g.y() - 0.5 - fr;
-  const std::size_t ia = index(c, r);
-  const std::size_t ib = index(c + 1, r);
-  const std::size_t ie = index(c + 1, r + 1);
-  const std::size_t id = index(c, r + 1);
-  if (!traversable(ia) || !traversable(ib) || !traversable(ie) || !traversable(id)) return here;
-  const bool split_ae =
-      splits_along_ae(elevation_m[ia], elevation_m[ib], elevation_m[ie], elevation_m[id]);
-  const double za = elevation_m[ia];
-  const double zb = elevation_m[ib];
-  const double ze = elevation_m[ie];
-  const double zd = elevation_m[id];
+  const double z_here = here.z_m;
+  const GroundHeight a = level(grid.index(c, r), z_here);
+  const GroundHeight b = level(grid.index(c + 1, r), z_here);
+  const GroundHeight e = level(grid.index(c + 1, r + 1), z_here);
+  const GroundHeight d = level(grid.index(c, r + 1), z_here);
+  for (const GroundHeight& corner : {a, b, e, d}) {
+    if (corner.status != GroundStatus::kTraversable || !same(here, corner)) return here;
+  }
+  const bool split_ae = splits_along_ae(a.z_m, b.z_m, e.z_m, d.z_m);
+  const double za = a.z_m;
+  const double zb = b.z_m;
+  const double ze = e.z_m;
+  const double zd = d.z_m;
   double z = 0.0;
   if (split_ae) {
     z = u >= v ? za + u * (zb - za) + v * (ze - zb) : za + v * (zd - za) + u * (ze - zd);
@@ -204,6 +221,79 @@ GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
   }
   here.z_m = static_cast<float>(z);
   return here;
+}
+
+}  // namespace
+
+GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
+  const auto first = [&](std::size_t i, double) {
+    return GroundHeight{traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
+                        elevation_m[i]};
+  };
+  return interpolated(*this, x_m, y_m, first,
+                      [](const GroundHeight&, const GroundHeight&) { return true; });
+}
+
+GroundHeight ElevationGrid::level_near(std::size_t i, double z_m) const {
+  GroundHeight best{traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
+                    elevation_m[i]};
+  if (more_levels.empty() || std::isnan(z_m)) return best;
+  const auto [lo, hi] =
+      std::equal_range(more_levels.begin(), more_levels.end(), GroundLevel{i},
+                       [](const GroundLevel& l, const GroundLevel& r) { return l.cell < r.cell; });
+  double nearest =
+      std::isfinite(best.z_m) ? std::abs(best.z_m - z_m) : std::numeric_limits<double>::infinity();
+  for (auto it = lo; it != hi; ++it) {
+    const double d = std::abs(it->z_m - z_m);
+    if (d < nearest) {
+      nearest = d;
+      best = {traversable_level(it->occupancy, it->z_m) ? GroundStatus::kTraversable
+                                                        : GroundStatus::kNotTraversable,
+              it->z_m};
+    }
+  }
+  return best;
+}
+
+GroundHeight ElevationGrid::ground_near(double x_m, double y_m, double z_m) const {
+  int col = 0;
+  int row = 0;
+  if (!geometry.cell_of(x_m, y_m, col, row)) return {GroundStatus::kOffMap, kNaN};
+  return level_near(index(col, row), z_m);
+}
+
+GroundHeight ElevationGrid::surface_near(double x_m, double y_m, double z_m) const {
+  if (more_levels.empty()) return surface_at(x_m, y_m);
+  // The centre cell's level nearest to z_m, the corners' nearest to it.
+  const auto level = [&](std::size_t i, double z_here) {
+    return level_near(i, std::isnan(z_here) ? z_m : z_here);
+  };
+  return interpolated(*this, x_m, y_m, level, [](const GroundHeight& h, const GroundHeight& c) {
+    return std::abs(h.z_m - c.z_m) <= kSameLevel_m;
+  });
+}
+
+std::vector<GroundHeight> ElevationGrid::levels_at(double x_m, double y_m) const {
+  int col = 0;
+  int row = 0;
+  if (!geometry.cell_of(x_m, y_m, col, row)) return {};
+  const std::size_t i = index(col, row);
+  std::vector<GroundHeight> out{
+      {traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
+       elevation_m[i]}};
+  const auto [lo, hi] =
+      std::equal_range(more_levels.begin(), more_levels.end(), GroundLevel{i},
+                       [](const GroundLevel& l, const GroundLevel& r) { return l.cell < r.cell; });
+  for (auto it = lo; it != hi; ++it) {
+    out.push_back({traversable_level(it->occupancy, it->z_m) ? GroundStatus::kTraversable
+                                                             : GroundStatus::kNotTraversable,
+                   it->z_m});
+  }
+  // Lowest first; an unknown first level (NaN) last.
+  std::stable_sort(out.begin(), out.end(), [](const GroundHeight& a, const GroundHeight& b) {
+    return std::isnan(b.z_m) ? !std::isnan(a.z_m) : a.z_m < b.z_m;
+  });
+  return out;
 }
 
 Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
@@ -283,6 +373,12 @@ Map load_map(const fs::path& yaml_path, const MapLoadOptions& options) {
     }
   } else if (keys.has("min_height") || keys.has("max_height")) {
     throw MapError(yaml_path, "'min_height'/'max_height' given without 'elevation_image'");
+  }
+  if (keys.has("levels_file")) {
+    if (!keys.has("elevation_image")) {
+      throw MapError(yaml_path, "'levels_file' needs an elevation_image");
+    }
+    grid.more_levels = load_levels(keys.file("levels_file"), g);
   }
 
   if (keys.has("octomap_file")) {
@@ -454,6 +550,12 @@ void save_map(const Map& map, const fs::path& yaml_path) {
       << "elevation_image: " << ele_name << "\n"
       << "min_height: " << zmin << "\n"
       << "max_height: " << zmax << "\n";
+  if (!grid.more_levels.empty()) {
+    const std::string name = stem + "_levels.csv";
+    save_levels(grid, dir / name);
+    out << "#  incline: the cells' other ground levels (a deck over a road)\n"
+        << "levels_file: " << name << "\n";
+  }
   if (map.octree) {
     out << "#  octomap\n"
         << "octomap_file: " << octo_name << "\n"
@@ -475,6 +577,77 @@ constexpr std::size_t kCentroidsHeader = 24;  // magic, resolution, count
 constexpr std::size_t kCentroidBytes = 11;    // key, 3 fractions
 
 }  // namespace
+
+void save_levels(const ElevationGrid& grid, const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw MapError(path, "cannot open for writing");
+  out.precision(9);
+  out << "col,row,z,occupancy\n";
+  const auto width = static_cast<std::size_t>(grid.geometry.width);
+  for (const GroundLevel& l : grid.more_levels) {
+    out << l.cell % width << ',' << l.cell / width << ',' << l.z_m << ','
+        << static_cast<int>(l.occupancy) << '\n';
+  }
+  if (!out) throw MapError(path, "write failed");
+}
+
+std::vector<GroundLevel> load_levels(const fs::path& path, const GridGeometry& geometry) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(path, ec);
+  if (ec) throw MapError(path, "levels file not found or unreadable");
+  std::ifstream in(path);
+  if (!in) throw MapError(path, "levels file not found or unreadable");
+  std::string line;
+  if (!std::getline(in, line) || line != "col,row,z,occupancy") {
+    throw MapError(path, "line 1: expected the header 'col,row,z,occupancy'");
+  }
+  // A row is 8 bytes at least ("0,0,0,0\n"): the count is bounded by the
+  // file's size before anything is kept, and by the cells it may describe.
+  constexpr std::size_t kMaxLevelsPerCell = 16;
+  const std::size_t most = std::min<std::size_t>(static_cast<std::size_t>(bytes) / 8,
+                                                 kMaxLevelsPerCell * geometry.cells());
+  std::vector<GroundLevel> levels;
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    const std::string where = "line " + std::to_string(number) + ": ";
+    if (levels.size() == most) {
+      throw MapError(path, where + "more levels than " + std::to_string(kMaxLevelsPerCell) +
+                               " per cell of the grid");
+    }
+    std::istringstream row_in(line);
+    long long col = 0;
+    long long row = 0;
+    double z = 0.0;
+    int occupancy = 0;
+    char c1 = 0, c2 = 0, c3 = 0;
+    if (!(row_in >> col >> c1 >> row >> c2 >> z >> c3 >> occupancy) || c1 != ',' || c2 != ',' ||
+        c3 != ',' || !(row_in >> std::ws).eof()) {
+      throw MapError(path, where + "expected col,row,z,occupancy (integers, a number, an integer)");
+    }
+    if (col < 0 || row < 0 || col >= geometry.width || row >= geometry.height) {
+      throw MapError(path, where + "cell (" + std::to_string(col) + ", " + std::to_string(row) +
+                               ") is off the " + std::to_string(geometry.width) + "x" +
+                               std::to_string(geometry.height) + " grid");
+    }
+    // The elevation layer's own plausibility: within 1e5 m of the datum.
+    if (!(std::abs(z) <= 1e5)) {
+      throw MapError(path, where + "z must be a finite height within +-1e5 m");
+    }
+    if (occupancy < -1 || occupancy > 100) {
+      throw MapError(path, where + "occupancy must be -1 (unknown) to 100");
+    }
+    levels.push_back({static_cast<std::size_t>(row) * static_cast<std::size_t>(geometry.width) +
+                          static_cast<std::size_t>(col),
+                      static_cast<float>(z), static_cast<std::int8_t>(occupancy)});
+  }
+  if (in.bad()) throw MapError(path, "read failed");
+  std::sort(levels.begin(), levels.end(), [](const GroundLevel& a, const GroundLevel& b) {
+    return a.cell != b.cell ? a.cell < b.cell : a.z_m < b.z_m;
+  });
+  return levels;
+}
 
 void save_centroids(const raycast::VoxelCentroids& centroids, double resolution_m,
                     const fs::path& path) {

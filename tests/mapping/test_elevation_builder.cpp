@@ -16,6 +16,7 @@
 #include "incline/mapping/octree_io.hpp"
 #include "incline/mapping/point_source.hpp"
 #include "test_maps.hpp"
+#include "test_worlds.hpp"
 
 namespace incline::mapping {
 
@@ -117,6 +118,54 @@ TEST(ElevationBuilder, FindsTheFloorUnderARoofAndPicksLevelsBySeedZ) {
   EXPECT_NEAR(z_at(deck, 0.0, 0.0), 3.0, 1e-6);
   EXPECT_NEAR(z_at(deck, 1.9, -1.9), 3.0, 1e-6);
   EXPECT_TRUE(std::isnan(z_at(deck, 3.5, 3.5)));  // a 3 m drop is not a step
+}
+
+// Several levels at one (x, y): the floor under the bridge and its deck are
+// both kept, each traversable, each where a robot at its height finds it;
+// with `multi_level` off the deck is cut where it crosses the floor the fill
+// reached first (the old single-level grid).
+TEST(ElevationBuilder, KeepsTheDeckOverTheRoadAndTheRoadUnderIt) {
+  const testing::BridgeWorld world = testing::make_bridge_world(0.1);
+  ElevationBuildParams p;
+  p.seed_x_m = 0.0;
+  p.seed_y_m = -5.0;
+  const ElevationGrid g = build_elevation(*world.tree, p);
+  ASSERT_FALSE(g.more_levels.empty());
+  const std::vector<GroundHeight> levels = g.levels_at(0.05, 0.05);
+  ASSERT_EQ(levels.size(), 2U);
+  EXPECT_NEAR(levels[0].z_m, 0.0, 1e-6);
+  EXPECT_NEAR(levels[1].z_m, 2.0, 1e-6);
+  EXPECT_EQ(levels[0].status, GroundStatus::kTraversable);
+  EXPECT_EQ(levels[1].status, GroundStatus::kTraversable);
+  EXPECT_NEAR(g.ground_near(0.05, 0.05, 1.7).z_m, 2.0, 1e-6);
+  EXPECT_NEAR(g.ground_near(0.05, 0.05, 0.3).z_m, 0.0, 1e-6);
+  // The ramp's upper part over the floor: both; its lower part, too low
+  // to pass under, the ramp.
+  EXPECT_EQ(g.levels_at(5.05, 0.05).size(), 2U);
+  for (const double x : {9.55, 7.05, 5.05, 3.55}) {
+    const double top = testing::BridgeWorld::bridge_top(x, 0.1);
+    const GroundHeight ramp = g.ground_near(x, 0.05, top);
+    EXPECT_EQ(ramp.status, GroundStatus::kTraversable) << x;
+    EXPECT_NEAR(ramp.z_m, top, 1e-5) << x;
+  }
+  // The deck's side over the road is a drop: an obstacle on that level,
+  // the road under it free.
+  const GroundHeight side = g.ground_near(0.05, 1.45, 2.0);
+  EXPECT_NEAR(side.z_m, 2.0, 0.05);
+  EXPECT_EQ(side.status, GroundStatus::kNotTraversable);
+  EXPECT_EQ(g.ground_near(0.05, 1.45, 0.0).status, GroundStatus::kTraversable);
+  // Interpolated along the ramp on the ramp's level, not the floor's.
+  const GroundHeight on_ramp = g.surface_near(5.0, 0.0, 1.5);
+  EXPECT_EQ(on_ramp.status, GroundStatus::kTraversable);
+  EXPECT_NEAR(on_ramp.z_m, 1.5, 0.1);
+  EXPECT_NEAR(g.surface_near(5.0, 0.0, 0.1).z_m, 0.0, 1e-6);
+
+  ElevationBuildParams single = p;
+  single.multi_level = false;
+  const ElevationGrid one = build_elevation(*world.tree, single);
+  EXPECT_TRUE(one.more_levels.empty());
+  EXPECT_EQ(one.levels_at(0.05, 0.05).size(), 1U);
+  EXPECT_NEAR(one.ground_near(0.05, 0.05, 2.0).z_m, 0.0, 1e-6);  // the deck is gone
 }
 
 TEST(ElevationBuilder, WorksForAMapFarFromTheOrigin) {

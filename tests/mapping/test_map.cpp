@@ -292,6 +292,47 @@ TEST_F(MapFiles, CentroidsRoundTripAndBadCentroidFilesAreErrors) {
   expect_error(dir_ / "nav2.yaml", "'centroids_file' needs an octomap_file");
 }
 
+// A map of several levels saves them beside its layers and loads them back;
+// a bad levels file is an error naming it and the line.
+TEST_F(MapFiles, LevelsRoundTripAndBadLevelFilesAreErrors) {
+  Map m;
+  m.grid.geometry = GridGeometry{0.5, 0.0, 0.0, 0.0, 4, 2};
+  m.grid.elevation_m.assign(m.grid.geometry.cells(), 0.0F);
+  m.grid.occupancy.assign(m.grid.geometry.cells(), kFree);
+  m.grid.more_levels = {{1, 2.25F, kFree}, {1, 4.5F, kOccupied}, {6, 2.0F, kFree}};
+  save_map(m, dir_ / "l.yaml");
+  ASSERT_TRUE(fs::exists(dir_ / "l_levels.csv"));
+  const Map back = load_map(dir_ / "l.yaml");
+  EXPECT_EQ(back.grid.more_levels, m.grid.more_levels);
+  EXPECT_NEAR(back.grid.ground_near(0.75, 0.25, 2.0).z_m, 2.25, 1e-6);  // cell (1, 0)
+  EXPECT_EQ(back.grid.ground_near(0.75, 0.25, 5.0).status, GroundStatus::kNotTraversable);
+  EXPECT_NEAR(back.grid.ground_near(0.75, 0.25, 0.5).z_m, 0.0, 1e-6);
+  EXPECT_EQ(back.grid.levels_at(0.75, 0.25).size(), 3U);
+  EXPECT_EQ(back.grid.levels_at(0.25, 0.25).size(), 1U);
+
+  const auto with_levels = [&](const std::string& text) {
+    write("l_levels.csv", text);
+    return dir_ / "l.yaml";
+  };
+  const std::string header = "col,row,z,occupancy\n";
+  expect_error(with_levels("x,y,z\n"), "l_levels.csv: line 1: expected the header");
+  expect_error(with_levels(header + "1,0,2.0\n"), "l_levels.csv: line 2: expected col,row,z");
+  expect_error(with_levels(header + "1,0,abc,0\n"), "line 2: expected col,row,z");
+  expect_error(with_levels(header + "1,0,2,0,7\n"), "line 2: expected col,row,z");
+  expect_error(with_levels(header + "0,0,1,0\n4,0,2.0,0\n"), "line 3: cell (4, 0) is off the 4x2");
+  expect_error(with_levels(header + "1,-1,2.0,0\n"), "is off the 4x2 grid");
+  expect_error(with_levels(header + "1,0,1e300,0\n"), "line 2: z must be a finite height");
+  expect_error(with_levels(header + "1,0,2.0,101\n"), "occupancy must be -1 (unknown) to 100");
+  std::string many = header;
+  for (int k = 0; k < 200; ++k) many += "1,1," + std::to_string(k) + ",0\n";
+  expect_error(with_levels(many), "more levels than 16 per cell");
+  fs::remove(dir_ / "l_levels.csv");
+  expect_error(dir_ / "l.yaml", "l_levels.csv: levels file not found");
+  write("nav2.yaml", yaml("levels_file: l_levels.csv\n"));
+  pgm("occ.pgm", {254, 254, 254, 254, 254, 254, 254, 254});
+  expect_error(dir_ / "nav2.yaml", "'levels_file' needs an elevation_image");
+}
+
 // A YAML whose resolution is not its OctoMap's (issue "hostile input": once
 // taken silently, the grid's columns then missing the voxels'): an error
 // naming both.

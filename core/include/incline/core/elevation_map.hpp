@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace incline {
 
@@ -26,7 +27,8 @@ struct Extent {
   double x_min{0.0}, y_min{0.0}, x_max{0.0}, y_max{0.0};
 };
 
-/// A 2.5D ground model: height at (x, y) in the map frame.
+/// A 2.5D ground model: height at (x, y) in the map frame, with more than
+/// one level at an (x, y) where the map has them.
 class ElevationMap {
  public:
   virtual ~ElevationMap() = default;
@@ -37,6 +39,26 @@ class ElevationMap {
   /// `ground_at`'s; a map that cannot interpolate answers `ground_at`.
   [[nodiscard]] virtual GroundHeight surface_at(double x_m, double y_m) const {
     return ground_at(x_m, y_m);
+  }
+  /// The ground at (x_m, y_m) nearest in height to `z_m`: where the map
+  /// holds several levels at one (x, y) (a deck over a road, a ramp over a
+  /// passage), the one a robot at height z_m stands on. A map of one level
+  /// answers `ground_at`.
+  [[nodiscard]] virtual GroundHeight ground_near(double x_m, double y_m, double z_m) const {
+    (void)z_m;
+    return ground_at(x_m, y_m);
+  }
+  /// `surface_at` on the level `ground_near` picks.
+  [[nodiscard]] virtual GroundHeight surface_near(double x_m, double y_m, double z_m) const {
+    (void)z_m;
+    return surface_at(x_m, y_m);
+  }
+  /// Every level at (x_m, y_m), lowest first: one for a map of one level
+  /// (`ground_at`'s answer), none off the map.
+  [[nodiscard]] virtual std::vector<GroundHeight> levels_at(double x_m, double y_m) const {
+    const GroundHeight g = ground_at(x_m, y_m);
+    if (g.status == GroundStatus::kOffMap) return {};
+    return {g};
   }
   /// A box holding every point `ground_at` can call traversable (where a
   /// global search looks); nothing for a map without bounds.

@@ -79,13 +79,12 @@ struct Lattice {
 Lattice disc_candidates(const Pose3& centre, double radius_m, const RecoveryParams& params,
                         Rng& rng);
 
-/// Poses (x, y, yaw; z, roll, pitch 0, for the caller to settle) on a
-/// lattice over the traversable ground of `map` (`ground_at`'s status,
-/// within `map.extent()`), `params.global_yaw_bins` headings at each point,
-/// shifted by `rng`. The spacing is `params.global_step_m`, or more when the
-/// ground would need more than `params.global_candidates` poses. Throws
-/// std::invalid_argument when the map has no extent or no traversable
-/// point on the lattice.
+/// Poses (x, y, yaw, z the ground's; roll, pitch 0, for the caller to
+/// settle) on a lattice over the traversable ground of `map` (each
+/// traversable level of `levels_at`, within `map.extent()`), `params.global_yaw_bins` headings at
+/// each point, shifted by `rng`. The spacing is `params.global_step_m`, or more when the ground
+/// would need more than `params.global_candidates` poses. Throws std::invalid_argument when the map
+/// has no extent or no traversable point on the lattice.
 Lattice global_candidates(const ElevationMap& map, const RecoveryParams& params, Rng& rng);
 
 }  // namespace incline

@@ -43,8 +43,13 @@ struct ElevationBuildParams {
   /// one-cell holes of sparse real scans; the hole gets the mean height)
   bool bridge_gaps{true};
   /// Mark as obstacles the cells beside ground more than `step_m` higher or
-  /// lower (ramp sides, ledges; the paper's maps mark them so)
+  /// lower (ramp sides, ledges; the paper's maps mark them so), on every
+  /// level
   bool mark_drop_offs{true};
+  /// Keep every level the fill reaches at one (x, y) (a deck over a road, a
+  /// ramp over a passage: ElevationGrid::more_levels); off: the first level
+  /// it reaches, the others cut out
+  bool multi_level{true};
   /// Where ground heights are highest points (voxelised input, not an
   /// OcTree's voxel tops): move each free cell with free neighbours on both
   /// axes from its highest point to its centre, by half the rise the
@@ -60,7 +65,10 @@ struct ElevationBuildParams {
 /// on under it) when something occupied rises into [ground + clearance,
 /// ground + robot height]; a column that is solid at the current level (a
 /// wall) is an obstacle at the current elevation where the fill stops.
-/// Obstacles never change elevation. Cells the fill does
+/// Obstacles never change elevation. Where the fill reaches a settled cell
+/// on ground more than `step_m` from its first level, that ground is
+/// another level of the cell (`multi_level`), which the fill walks on too;
+/// the heights are centred (`centre_heights`) on first levels only. Cells the fill does
 /// not reach are unknown (NaN elevation, occupancy kUnknown). Throws
 /// std::invalid_argument naming the seed when it is off the map, has no
 /// ground, or stands inside an obstacle. A ground voxel's height is the

@@ -50,13 +50,26 @@ inline constexpr std::int8_t kFree = 0;
 inline constexpr std::int8_t kOccupied = 100;
 inline constexpr std::int8_t kUnknown = -1;
 
+/// One more ground level of a cell, beside its first (`elevation_m`,
+/// `occupancy`): a deck over a road, a ramp over a passage.
+struct GroundLevel {
+  std::size_t cell{0};           ///< index into the layers
+  float z_m{0.0F};               ///< ground height, finite
+  std::int8_t occupancy{kFree};  ///< as the `occupancy` layer's values
+  friend bool operator==(const GroundLevel&, const GroundLevel&) = default;
+};
+
 /// The 2.5D layers: ground elevation and occupancy, one value per cell,
-/// row-major with row 0 at the lowest y.
+/// row-major with row 0 at the lowest y; and, where the ground has several
+/// levels at one (x, y), the others in `more_levels`.
 class ElevationGrid final : public ElevationMap {
  public:
   GridGeometry geometry;
   std::vector<float> elevation_m;      ///< ground height; NaN where unknown
   std::vector<std::int8_t> occupancy;  ///< kFree, kOccupied, kUnknown, or 1..99 (scale mode)
+  /// The cells' other levels, sorted by cell, then height; empty for a map
+  /// of one level (then every answer is the layers').
+  std::vector<GroundLevel> more_levels;
 
   /// Index of cell (col, row) in the layers.
   [[nodiscard]] std::size_t index(int col, int row) const {
@@ -67,7 +80,20 @@ class ElevationGrid final : public ElevationMap {
   [[nodiscard]] bool traversable(std::size_t i) const {
     return occupancy[i] >= 0 && occupancy[i] < 50 && elevation_m[i] == elevation_m[i];
   }
+  /// The first level of the cell under (x, y) (the layers').
   [[nodiscard]] GroundHeight ground_at(double x_m, double y_m) const override;
+  /// The level of the cell under (x, y) nearest in height to z_m.
+  [[nodiscard]] GroundHeight ground_near(double x_m, double y_m, double z_m) const override;
+  /// `surface_at` on that level: the four cell centres around (x, y) each
+  /// on their level nearest to it, interpolated where all four are
+  /// traversable and within `kSameLevel_m` of it.
+  [[nodiscard]] GroundHeight surface_near(double x_m, double y_m, double z_m) const override;
+  [[nodiscard]] std::vector<GroundHeight> levels_at(double x_m, double y_m) const override;
+  /// Cell i's level nearest in height to z_m (its first when it has one).
+  [[nodiscard]] GroundHeight level_near(std::size_t i, double z_m) const;
+  /// Levels of neighbouring cells further apart in height than this are
+  /// different levels to `surface_near`.
+  static constexpr double kSameLevel_m = 0.5;
   /// The nearest cell's status; the height on the surface `ground_surface`
   /// triangulates (between the four cell centres around (x, y), split along
   /// the same diagonal), where those four cells are traversable; elsewhere
@@ -128,6 +154,18 @@ void save_centroids(const raycast::VoxelCentroids& centroids, double resolution_
 /// (checked before anything is allocated), at another resolution than
 /// `resolution_m`, or its keys are not ascending or its fractions past 254.
 raycast::VoxelCentroids load_centroids(const std::filesystem::path& path, double resolution_m);
+
+/// A grid's other levels (ElevationGrid::more_levels) as `save_map` writes
+/// them: a CSV with the header `col,row,z,occupancy`, one level a row.
+/// Throws MapError naming the file when it cannot be written.
+void save_levels(const ElevationGrid& grid, const std::filesystem::path& path);
+/// Reads what save_levels wrote for a grid of `geometry`, sorted. Throws
+/// MapError naming the file and line for a missing file, another header,
+/// a malformed row, a cell off the grid, a height that is not finite or
+/// past +-1e5 m, an occupancy outside -1..100, or more than 16 levels per
+/// cell of the grid.
+std::vector<GroundLevel> load_levels(const std::filesystem::path& path,
+                                     const GridGeometry& geometry);
 
 /// Options for `load_map`.
 struct MapLoadOptions {
