@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "incline/core/beam_pattern.hpp"
+#include "incline/mapping/elevation_builder.hpp"
 #include "incline/raycast/octree_ray_caster.hpp"
 #include "test_worlds.hpp"
 
@@ -650,6 +651,114 @@ TEST(Localizer, GlobalSearchFindsARoomInTheOpenFromACoarseLattice) {
     const Pose3 e = loc.estimate().pose;
     EXPECT_LT((e.translation() - truth.translation()).head<2>().norm(), 0.3)
         << "seed " << seed << ": " << e.x() << " " << e.y();
+  }
+}
+
+/// The bridge world (tests/test_worlds.hpp) and the grid the builder makes
+/// of it: with every level, or the first the fill reaches (the deck cut).
+struct BridgeMap {
+  testing::BridgeWorld world = testing::make_bridge_world(0.1);
+  mapping::ElevationGrid grid;
+  explicit BridgeMap(bool multi_level) {
+    mapping::ElevationBuildParams p;
+    p.seed_x_m = 0.0;
+    p.seed_y_m = -5.0;
+    p.multi_level = multi_level;
+    grid = mapping::build_elevation(*world.tree, p);
+  }
+};
+
+const BridgeMap& bridge(bool multi_level) {
+  static const BridgeMap levels(true);
+  static const BridgeMap one(false);
+  return multi_level ? levels : one;
+}
+
+/// The largest height and (x, y) errors of the estimate over a straight
+/// drive at 1 m/s from (x0, y0) heading `yaw` (on the level nearest
+/// `z_hint`), the truth on the bridge world's levels, the filter on
+/// `filter_ground`, started at the truth.
+struct LevelErrors {
+  double dz_m{0.0}, dxy_m{0.0};
+};
+LevelErrors drive_on_levels(const ElevationMap& filter_ground, double x0, double y0, double yaw,
+                            double z_hint, double duration_s) {
+  const BridgeMap& map = bridge(true);
+  const auto caster = raycast::make_caster(backends().front(), *map.world.tree);
+  const ElevationMap& ground = map.grid;
+  Pose3 truth =
+      settle_on_terrain(Pose3::from_xyz_rpy(x0, y0, z_hint, 0, 0, yaw), ground, {}, std::nullopt);
+  LocalizerParams params = base_params();
+  params.init_pose = truth;
+  params.init_error_x = params.init_error_y = 0.1;
+  params.init_error_yaw = 0.05;
+  Localizer loc(params, *caster, filter_ground);
+  Rng noise(7);
+  Pose3 odom;
+  LevelErrors out;
+  const double dt = 0.01;
+  for (int k = 0; k * dt <= duration_s; ++k) {
+    const double t = k * dt;
+    if (k > 0) {
+      const Pose3 step = Pose3::from_xyz_rpy(1.0 * dt, 0, 0, 0, 0, 0);
+      truth = settle_on_terrain(truth * step, ground, {}, std::nullopt);
+      odom = odom * step;
+    }
+    EXPECT_TRUE(loc.add_odometry({t, odom}).accepted);
+    if (k % 10 != 5) continue;
+    const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+    const InputResult c = loc.add_cloud(lidar_cloud(*caster, truth, t, noise), kLidarMount);
+    if (!r.corrected && !c.corrected) continue;
+    const Pose3 e = loc.estimate().pose;
+    out.dz_m = std::max(out.dz_m, std::abs(e.z() - truth.z()));
+    out.dxy_m = std::max(out.dxy_m, (e.translation() - truth.translation()).head<2>().norm());
+  }
+  return out;
+}
+
+// A map with two levels at one (x, y): over the bridge, up one ramp, along
+// the deck 2 m above the road and down the other, the filter stays on the
+// deck; along the road under it, on the road. With one level per cell (the
+// grid before levels) the deck is not in the map and the particles, put on
+// the road, are 2 m below the robot there.
+TEST(Localizer, StaysOnTheDeckOverTheRoadAndOnTheRoadUnderIt) {
+  const double pi = std::numbers::pi;
+  const LevelErrors over = drive_on_levels(bridge(true).grid, 8.0, 0.0, pi, 1.0, 16.0);
+  EXPECT_LT(over.dz_m, 0.15);
+  EXPECT_LT(over.dxy_m, 0.3);
+  const LevelErrors under = drive_on_levels(bridge(true).grid, 0.3, -6.0, pi / 2, 0.0, 12.0);
+  EXPECT_LT(under.dz_m, 0.15);
+  EXPECT_LT(under.dxy_m, 0.3);
+  const LevelErrors cut = drive_on_levels(bridge(false).grid, 8.0, 0.0, pi, 1.0, 16.0);
+  EXPECT_GT(cut.dz_m, 1.0);
+}
+
+// Global localization on the bridge world: the lattice covers both levels,
+// and the scans tell the deck (open sky, the railings) from the road under
+// it (the deck overhead): found on the level the robot is on.
+TEST(Localizer, GlobalSearchFindsTheLevelTheRobotIsOn) {
+  const BridgeMap& map = bridge(true);
+  const auto caster = raycast::make_caster(backends().front(), *map.world.tree);
+  for (const double z : {0.0, 2.0}) {
+    const Pose3 truth =
+        settle_on_terrain(Pose3::from_xyz_rpy(0.4, 0.2, z, 0, 0, 0.3), map.grid, {}, std::nullopt);
+    ASSERT_NEAR(truth.z(), z, 1e-6);
+    LocalizerParams p = base_params();
+    p.init = LocalizerParams::Init::kGlobal;
+    Localizer loc(p, *caster, map.grid);
+    Rng noise(3);
+    for (int k = 0; k <= 100; ++k) {
+      const double t = k * 0.01;
+      ASSERT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+      if (k % 10 == 5) {
+        (void)loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+        (void)loc.add_cloud(lidar_cloud(*caster, truth, t, noise), kLidarMount);
+      }
+    }
+    const Pose3 e = loc.estimate().pose;
+    EXPECT_LT((e.translation() - truth.translation()).head<2>().norm(), 0.3)
+        << "z " << z << ": " << e.x() << " " << e.y() << " " << e.z();
+    EXPECT_NEAR(e.z(), z, 0.15);
   }
 }
 
