@@ -39,6 +39,10 @@ int run_info(const MapOptions& o) {
       "  elevation %.3f .. %.3f m\n  traversable %.1f m2, %zu occupied cells, %zu unknown\n",
       static_cast<double>(info.elevation_min_m), static_cast<double>(info.elevation_max_m),
       info.traversable_area_m2, info.occupied_cells, info.unknown_cells);
+  if (info.more_levels > 0) {
+    std::printf("  levels    %zu more beside the cells' first (%zu traversable)\n", info.more_levels,
+                info.more_levels_traversable);
+  }
   if (info.has_octomap) {
     std::printf("  octomap   %.3f m, %zu nodes, %zu occupied leaves, %.1f MB\n",
                 info.octomap_resolution_m, info.octomap_nodes, info.octomap_occupied_leaves,

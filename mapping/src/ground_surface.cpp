@@ -11,16 +11,29 @@
 #include "occupied_leaves.hpp"
 
 namespace incline::mapping {
+namespace {
+
+/// The cells the surface may stand on: traversable, with one level (where
+/// a cell has several, its voxels stay: the surface is of one level).
+std::vector<bool> single_level_ground(const ElevationGrid& grid) {
+  std::vector<bool> out(grid.geometry.cells(), false);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = grid.traversable(i);
+  for (const GroundLevel& l : grid.more_levels) out[l.cell] = false;
+  return out;
+}
+
+}  // namespace
 
 std::vector<bool> interior_ground(const ElevationGrid& grid) {
   const int w = grid.geometry.width;
   const int h = grid.geometry.height;
+  const std::vector<bool> ground = single_level_ground(grid);
   std::vector<bool> inside(grid.geometry.cells(), false);
   for (int r = 1; r + 1 < h; ++r) {
     for (int c = 1; c + 1 < w; ++c) {
       bool all = true;
       for (int dr = -1; dr <= 1 && all; ++dr) {
-        for (int dc = -1; dc <= 1 && all; ++dc) all = grid.traversable(grid.index(c + dc, r + dr));
+        for (int dc = -1; dc <= 1 && all; ++dc) all = ground[grid.index(c + dc, r + dr)];
       }
       inside[grid.index(c, r)] = all;
     }
@@ -32,6 +45,7 @@ raycast::Surface terrain_surface(const ElevationGrid& grid) {
   const int w = grid.geometry.width;
   const int h = grid.geometry.height;
   raycast::Surface out;
+  const std::vector<bool> ground = single_level_ground(grid);
   // One grid vertex per cell centre, at its elevation (0 where no ground:
   // no patch uses those).
   out.grid_width = static_cast<std::uint32_t>(w);
@@ -41,7 +55,7 @@ raycast::Surface terrain_surface(const ElevationGrid& grid) {
       const std::size_t i = grid.index(c, r);
       const Eigen::Vector2d xy = grid.geometry.cell_centre(c, r);
       out.grid_vertices[i] = Eigen::Vector3f(static_cast<float>(xy.x()), static_cast<float>(xy.y()),
-                                             grid.traversable(i) ? grid.elevation_m[i] : 0.0F);
+                                             ground[i] ? grid.elevation_m[i] : 0.0F);
     }
   }
   // Square (c, r) spans the centres of cells (c, r) .. (c + 1, r + 1).
@@ -50,7 +64,7 @@ raycast::Surface terrain_surface(const ElevationGrid& grid) {
   if (sw <= 0 || sh <= 0) return out;
   const auto corner = [&](int c, int r) -> const Eigen::Vector3f* {
     const std::size_t i = grid.index(c, r);
-    return grid.traversable(i) ? &out.grid_vertices[i] : nullptr;
+    return ground[i] ? &out.grid_vertices[i] : nullptr;
   };
   const auto flat_height = [&](int c, int r, float& z) {
     const Eigen::Vector3f* a = corner(c, r);

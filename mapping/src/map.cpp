@@ -731,7 +731,12 @@ MapInfo map_info(const Map& map) {
   info.elevation_max_m = zmin <= zmax ? zmax : kNaN;
   const double cell = grid.geometry.resolution_m;
   info.traversable_area_m2 = static_cast<double>(info.traversable_cells) * cell * cell;
-  info.grid_memory_bytes = grid.geometry.cells() * (sizeof(float) + sizeof(std::int8_t));
+  info.more_levels = grid.more_levels.size();
+  for (const GroundLevel& l : grid.more_levels) {
+    info.more_levels_traversable += l.occupancy >= 0 && l.occupancy < 50 ? 1 : 0;
+  }
+  info.grid_memory_bytes = grid.geometry.cells() * (sizeof(float) + sizeof(std::int8_t)) +
+                           grid.more_levels.size() * sizeof(GroundLevel);
   if (map.octree) {
     info.has_octomap = true;
     info.octomap_resolution_m = map.octree->getResolution();

@@ -192,6 +192,29 @@ TEST(GroundSurface, InteriorExcludesTheRim) {
   EXPECT_TRUE(inside[g.index(2, 3)]);
 }
 
+// Where the ground has two levels (a deck over the floor) the surface is of
+// neither: the cell and its neighbours keep their voxels, and no triangle
+// stands in the floor's place under the deck.
+TEST(GroundSurface, CellsOfSeveralLevelsKeepTheirVoxels) {
+  ElevationGrid g = sloped_grid(7, 7);
+  g.more_levels = {{g.index(3, 3), 2.0F, kFree}};
+  const std::vector<bool> inside = interior_ground(g);
+  EXPECT_TRUE(inside[g.index(1, 1)]);
+  EXPECT_FALSE(inside[g.index(3, 3)]);
+  EXPECT_FALSE(inside[g.index(2, 2)]);  // beside it
+  EXPECT_TRUE(inside[g.index(5, 5)]);
+  const TriangleMesh m = ground_surface(g);
+  const Eigen::Vector2d centre = g.geometry.cell_centre(3, 3);
+  ASSERT_FALSE(m.triangles.empty());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f& p = m.vertices[m.triangles[t][k]];
+      EXPECT_FALSE(std::abs(p.x() - centre.x()) < 1e-4 && std::abs(p.y() - centre.y()) < 1e-4)
+          << "triangle " << t << " uses the two-level cell";
+    }
+  }
+}
+
 TEST(GroundSurface, WithoutGroundKeepsWallsAndTheRim) {
   // A floor slab one voxel thick (top at z = 0) over 1 x 1 m, and a wall on it.
   octomap::OcTree tree(0.1);

@@ -387,6 +387,8 @@ json map_info_json(const mapping::MapInfo& info) {
          {"traversable_area_m2", info.traversable_area_m2},
          {"occupied_cells", info.occupied_cells},
          {"unknown_cells", info.unknown_cells},
+         {"more_levels", info.more_levels},
+         {"more_levels_traversable", info.more_levels_traversable},
          {"grid_memory_mb", static_cast<double>(info.grid_memory_bytes) / 1e6}};
   if (info.has_octomap) {
     j["octomap"] = {{"resolution_m", info.octomap_resolution_m},

@@ -16,13 +16,14 @@
 
 namespace incline::mapping {
 
-/// Which cells the surface covers: traversable cells whose eight neighbours
-/// are all traversable too (at the rim of the ground, beside walls, ledges
-/// and unknown space, the voxels stay).
+/// Which cells the surface covers: traversable cells of one level whose
+/// eight neighbours are the same (at the rim of the ground, beside walls,
+/// ledges and unknown space, and where the ground has several levels, the
+/// voxels stay).
 [[nodiscard]] std::vector<bool> interior_ground(const ElevationGrid& grid);
 
 /// The ground as the terrain caster traces it: triangles through the
-/// centres of the traversable cells at their elevation, two per 2 x 2 block
+/// centres of the traversable cells of one level at their elevation, two per 2 x 2 block
 /// of traversable cells, cut as `splits_along_ae` says, one where three of
 /// the four are; flat blocks of one height merged into rectangles of two
 /// triangles. Blocks cut along b-d are grid patches (raycast::Surface), the

@@ -211,6 +211,8 @@ struct MapInfo {
   double traversable_area_m2{0.0};
   std::size_t occupied_cells{0};  ///< occupancy >= 50
   std::size_t unknown_cells{0};
+  std::size_t more_levels{0};              ///< levels beside the cells' first (several levels)
+  std::size_t more_levels_traversable{0};  ///< of which traversable
   std::size_t grid_memory_bytes{0};
   bool has_octomap{false};
   double octomap_resolution_m{0.0};
