@@ -40,8 +40,8 @@ int run_info(const MapOptions& o) {
       static_cast<double>(info.elevation_min_m), static_cast<double>(info.elevation_max_m),
       info.traversable_area_m2, info.occupied_cells, info.unknown_cells);
   if (info.more_levels > 0) {
-    std::printf("  levels    %zu more beside the cells' first (%zu traversable)\n", info.more_levels,
-                info.more_levels_traversable);
+    std::printf("  levels    %zu more beside the cells' first (%zu traversable)\n",
+                info.more_levels, info.more_levels_traversable);
   }
   if (info.has_octomap) {
     std::printf("  octomap   %.3f m, %zu nodes, %zu occupied leaves, %.1f MB\n",

@@ -127,6 +127,46 @@ def test_build_from_a_mesh_file_as_the_cli(tmp_path):
     assert np.array_equal(cli.traversable, m.traversable)
 
 
+def test_a_deck_over_the_ground_is_a_second_level(tmp_path):
+    # A 2 m deck over the yard's ground, reached by a slab ramp with room
+    # under its upper half: at (0, 0) the ground and the deck are both levels.
+    obj = tmp_path / "deck.obj"
+    verts, faces = [], []
+
+    def quad(a, b, c, d):
+        base = len(verts) + 1
+        verts.extend([a, b, c, d])
+        faces.extend([(base, base + 1, base + 2), (base, base + 2, base + 3)])
+
+    quad((-10, -10, 0), (10, -10, 0), (10, 10, 0), (-10, 10, 0))
+    quad((-2, -1.5, 2), (2, -1.5, 2), (2, 1.5, 2), (-2, 1.5, 2))  # the deck's top
+    quad((-2, -1.5, 1.8), (-2, 1.5, 1.8), (2, 1.5, 1.8), (2, -1.5, 1.8))  # its underside
+    quad((2, -1.5, 2), (10, -1.5, 0), (10, 1.5, 0), (2, 1.5, 2))  # the ramp down to +x
+    with open(obj, "w") as f:
+        f.writelines("v %g %g %g\n" % v for v in verts)
+        f.writelines("f %d %d %d\n" % t for t in faces)
+    m = incline.Map.build(str(obj), resolution=0.1, seed=(0.0, -5.0))
+    assert m.more_levels > 0
+    levels = m.levels_at(0.05, 0.05)
+    assert [s for _, s in levels] == [0, 0]
+    assert levels[0][0] == pytest.approx(0.0, abs=0.06)
+    assert levels[1][0] == pytest.approx(2.0, abs=0.06)
+    z, status = m.ground_near((0.05, 0.05, 1.9))
+    assert status == 0 and z == pytest.approx(2.0, abs=0.06)
+    z, status = m.ground_near(np.array([[0.05, 0.05, 0.2], [0.05, 0.05, 2.2], [50.0, 0.0, 0.0]]))
+    assert z[0] == pytest.approx(0.0, abs=0.06) and z[1] == pytest.approx(2.0, abs=0.06)
+    assert list(status) == [0, 0, 2]
+    assert m.levels_at(50.0, 0.0) == []
+    assert m.info()["more_levels"] == m.more_levels
+    with pytest.raises(ValueError, match="xyz"):
+        m.ground_near((1.0, 2.0))
+    # Saved and loaded back, the levels stay.
+    m.save(tmp_path / "deck.yaml")
+    back = incline.Map.load(tmp_path / "deck.yaml")
+    assert back.more_levels == m.more_levels
+    assert back.ground_near((0.05, 0.05, 1.9))[0] == pytest.approx(2.0, abs=0.06)
+
+
 def test_build_from_builtin_world():
     m = incline.Map.build("builtin", resolution=0.5, seed=(-4.0, -13.0))
     assert m.info()["traversable_area_m2"] > 1000

@@ -136,6 +136,29 @@ py::tuple ground(const MapHandle& h, const py::object& xy) {
   return py::make_tuple(z, status);
 }
 
+/// Ground heights and statuses at the rows of `xyz` ((3,) or (N, 3)), each on
+/// the level nearest its z.
+py::tuple ground_near(const MapHandle& h, const py::object& xyz) {
+  const auto a = real_array(xyz, "xyz");
+  const bool single = a.ndim() == 1;
+  if (!(single && a.shape(0) == 3) && !(a.ndim() == 2 && a.shape(1) == 3)) {
+    bad_argument("xyz", "expected (x, y, z) or shape (N, 3)");
+  }
+  const py::ssize_t n = single ? 1 : a.shape(0);
+  py::array_t<float> z(n);
+  py::array_t<std::uint8_t> status(n);
+  const double* d = a.data();
+  float* zp = z.mutable_data();
+  std::uint8_t* sp = status.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const GroundHeight g = h.map.grid.ground_near(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+    zp[i] = g.status == GroundStatus::kOffMap ? std::numeric_limits<float>::quiet_NaN() : g.z_m;
+    sp[i] = static_cast<std::uint8_t>(g.status);
+  }
+  if (single) return py::make_tuple(zp[0], sp[0]);
+  return py::make_tuple(z, status);
+}
+
 }  // namespace
 
 void bind_maps(py::module_& m) {
@@ -228,7 +251,25 @@ bottom row of the map's images); cell (row, col) spans
           "Ground height at (x, y), or a float32 array for (N, 2) points; NaN off the map.")
       .def("ground_at", &ground, py::arg("xy"),
            "(height, status) at (x, y) or for (N, 2) points; status 0 traversable, "
-           "1 not traversable, 2 off the map.")
+           "1 not traversable, 2 off the map. On a map of several levels, the cell's first.")
+      .def("ground_near", &ground_near, py::arg("xyz"),
+           "(height, status) at (x, y) on the level nearest z, or for (N, 3) points: where the "
+           "map has several levels at one (x, y) (a deck over a road), the one a robot at "
+           "that height stands on.")
+      .def(
+          "levels_at",
+          [](const MapHandle& h, double x, double y) {
+            py::list out;
+            for (const GroundHeight& g : h.map.grid.levels_at(x, y)) {
+              out.append(py::make_tuple(g.z_m, static_cast<int>(g.status)));
+            }
+            return out;
+          },
+          py::arg("x"), py::arg("y"),
+          "Every ground level at (x, y), lowest first: [(height, status), ...]; [] off the map.")
+      .def_property_readonly(
+          "more_levels", [](const MapHandle& h) { return h.map.grid.more_levels.size(); },
+          "How many levels the cells have beside their first (0: a map of one level).")
       .def_property_readonly("resolution",
                              [](const MapHandle& h) { return h.map.grid.geometry.resolution_m; })
       .def_property_readonly("origin",
