@@ -3,8 +3,8 @@
 // drawn from the shared data (`--seeds-from DIR`: for the CDR target the
 // messages of the bags in DIR, for the bag target the bag files and cuts of
 // them; for the map, cloud and mesh targets DIR is the data folder: its
-// maps' PGMs and OctoMaps, its PCD clouds, or its worlds' meshes and small
-// OBJ/PLY/STL ones, whole and cut; the run-folder and config targets make
+// maps' PGMs and OctoMaps (and a centroids and a levels file made here), its PCD clouds, or its
+// worlds' meshes and small OBJ/PLY/STL ones, whole and cut; the run-folder and config targets make
 // theirs in code and ignore DIR)
 // and `--mutations N` deterministic mutants of each seed (bytes flipped,
 // cut, inserted, sizes set to extremes). `--write-seeds DIR` writes the
@@ -123,6 +123,21 @@ std::vector<Bytes> seeds_from(const fs::path& dir) {
     for (const std::size_t n : {std::size_t{8}, std::size_t{24}, whole.size() - 5}) {
       seeds.emplace_back(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n));
     }
+  }
+  {
+    // A levels file, written here: a deck's cells over a 64 x 64 grid's.
+    incline::mapping::ElevationGrid grid;
+    grid.geometry.width = grid.geometry.height = 64;
+    for (std::size_t cell = 100; cell < 140; ++cell) {
+      grid.more_levels.push_back({cell, 2.5F, cell % 7 == 0 ? std::int8_t{100} : std::int8_t{0}});
+    }
+    const fs::path scratch = fs::temp_directory_path() / "incline_fuzz_seed_levels.csv";
+    incline::mapping::save_levels(grid, scratch);
+    const Bytes whole = read_file(scratch);
+    fs::remove(scratch);
+    seeds.push_back(whole);
+    seeds.emplace_back(whole.begin(),
+                       whole.begin() + static_cast<std::ptrdiff_t>(whole.size() / 2));
   }
 #endif
   for (const char* sub : {"maps", "real"}) {
