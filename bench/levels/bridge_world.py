@@ -3,9 +3,10 @@
 road runs north-south under a bridge. The bridge runs east-west: ramps
 rising 2.5 m over 10 m (14 degrees, 0.3 m slabs with room underneath their
 upper halves) up to a deck at z 2.5 (x -4..4, y -2..2, railings 0.6 m high),
-with 2.2 m of headroom under the deck. Buildings and poles on the ground
-give the scans something to see. Writes OUT/bridge.obj and the routes
-OUT/bridge_*.csv (x,y waypoints, the first the start):
+with 2.2 m of headroom under the deck. Buildings and poles on the ground,
+with no half-turn symmetry, give the scans something to see. Writes
+OUT/bridge.obj and the routes OUT/bridge_*.csv (x,y waypoints, the first
+the start):
 
     bench/levels/bridge_world.py OUT
 
@@ -99,11 +100,15 @@ def world():
     for x in (-4.4, 4.0):
         for y in (-2.0, 1.6):
             m.box((x, y, 0.0), (x + 0.4, y + 0.4, DECK_Z - SLAB))
-    # Buildings and poles.
-    for lo, hi in [((-13, 5), (-8, 9)), ((7, 5), (12, 8)), ((-12, -10), (-8, -6)),
-                   ((8, -10), (13, -6)), ((-5, -14), (-2, -13)), ((4, 11.5), (9, 12.5))]:
-        m.box((lo[0], lo[1], 0.0), (hi[0], hi[1], 2.8))
-    for x, y in [(-6, -4), (6, 4), (-15, 4), (15, -4), (3, -7), (-3, 7), (-18, -13), (18, 12)]:
+    # Buildings (3.5 m: the deck's laser, 2.9 m up, sees them) and poles,
+    # placed so that no half turn about the deck maps the yard onto itself
+    # (the first version nearly did: the 2D laser alone, started on the
+    # deck, then tracked the mirror image).
+    for lo, hi in [((-13, 5), (-8, 9)), ((6, 4), (9, 9)), ((-12, -10), (-8, -6)),
+                   ((9, -9.5), (14, -6.5)), ((-5, -14), (-2, -13)), ((4, 11.5), (9, 12.5))]:
+        m.box((lo[0], lo[1], 0.0), (hi[0], hi[1], 3.5))
+    m.box((15.0, 2.5, 0.0), (15.3, 6.0, 1.5))  # a low wall by the east ramp's foot
+    for x, y in [(-6, -4), (5, -4.5), (-15, 4), (16, -7), (3, -7), (-2, 9), (-18, -13), (18, 6)]:
         m.box((x - 0.15, y - 0.15, 0.0), (x + 0.15, y + 0.15, 3.0))
     return m
 

@@ -213,6 +213,29 @@ if(Python3_FOUND)
             init=global start=random global_converged_s start_pose.2 replay.recoveries)
   set_tests_properties(cli.evaluate_global_json PROPERTIES DEPENDS cli.evaluate_global)
 endif()
+# Two levels at one (x, y): the bridge world of bench/levels/, its map keeps
+# the deck over the road, and the trial script's global run from the deck
+# (2D alone) finds it.
+add_test(NAME cli.levels_bridge_world
+  COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/levels/bridge_world.py ${out}/levels)
+add_test(NAME cli.levels_bridge_map
+  COMMAND ${cli} map build --input ${out}/levels/bridge.obj --seed 0,-12
+          --out ${out}/levels/map.yaml)
+set_tests_properties(cli.levels_bridge_map PROPERTIES DEPENDS cli.levels_bridge_world)
+add_test(NAME cli.levels_bridge_map_info COMMAND ${cli} map info ${out}/levels/map.yaml)
+set_tests_properties(cli.levels_bridge_map_info PROPERTIES DEPENDS cli.levels_bridge_map
+  PASS_REGULAR_EXPRESSION "levels +[0-9]+ more beside the cells' first \\([1-9][0-9]+ traversable\\)")
+add_test(NAME cli.levels_trials_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out}/levels_trials)
+add_test(NAME cli.levels_trials_smoke
+  COMMAND ${CMAKE_COMMAND} -E env INCLINE=${cli}
+          ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/levels/trials.py ${out}/levels_trials
+          --seeds 1 --sensors 2d --modes global --routes over_then_under)
+set_tests_properties(cli.levels_trials_smoke PROPERTIES DEPENDS cli.levels_trials_clean)
+add_test(NAME cli.levels_trials_summary
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py
+          ${out}/levels_trials/summary.json "summary.global 2d.converged_within=1.0"
+          "summary.global 2d.false_confidence=0.0")
+set_tests_properties(cli.levels_trials_summary PROPERTIES DEPENDS cli.levels_trials_smoke)
 # Smokes of the kidnap and global-localization trial scripts (bench/kidnap/).
 if(TARGET _incline)
   add_test(NAME cli.kidnap_trials_smoke
