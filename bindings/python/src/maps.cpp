@@ -114,12 +114,15 @@ MapPtr with_layers(const MapHandle& h, const py::object& elevation, const py::ob
   return out;
 }
 
-/// Ground heights and statuses at the rows of `xy` ((2,) or (N, 2)).
-py::tuple ground(const MapHandle& h, const py::object& xy) {
-  const auto a = real_array(xy, "xy");
+/// Ground heights and statuses at the rows of `points` ((D,) or (N, D), D
+/// = `dims`), each from `lookup(row)`: `name` and `shape` word the error.
+template <typename Lookup>
+py::tuple ground_lookups(const py::object& points, const char* name, py::ssize_t dims,
+                         const char* shape, const Lookup& lookup) {
+  const auto a = real_array(points, name);
   const bool single = a.ndim() == 1;
-  if (!(single && a.shape(0) == 2) && !(a.ndim() == 2 && a.shape(1) == 2)) {
-    bad_argument("xy", "expected (x, y) or shape (N, 2)");
+  if (!(single && a.shape(0) == dims) && !(a.ndim() == 2 && a.shape(1) == dims)) {
+    bad_argument(name, shape);
   }
   const py::ssize_t n = single ? 1 : a.shape(0);
   py::array_t<float> z(n);
@@ -128,7 +131,7 @@ py::tuple ground(const MapHandle& h, const py::object& xy) {
   float* zp = z.mutable_data();
   std::uint8_t* sp = status.mutable_data();
   for (py::ssize_t i = 0; i < n; ++i) {
-    const GroundHeight g = h.map.grid.ground_at(d[2 * i], d[2 * i + 1]);
+    const GroundHeight g = lookup(d + dims * i);
     zp[i] = g.status == GroundStatus::kOffMap ? std::numeric_limits<float>::quiet_NaN() : g.z_m;
     sp[i] = static_cast<std::uint8_t>(g.status);
   }
@@ -136,27 +139,17 @@ py::tuple ground(const MapHandle& h, const py::object& xy) {
   return py::make_tuple(z, status);
 }
 
-/// Ground heights and statuses at the rows of `xyz` ((3,) or (N, 3)), each on
-/// the level nearest its z.
+/// Ground heights and statuses at the rows of `xy` ((2,) or (N, 2)).
+py::tuple ground(const MapHandle& h, const py::object& xy) {
+  return ground_lookups(xy, "xy", 2, "expected (x, y) or shape (N, 2)",
+                        [&](const double* p) { return h.map.grid.ground_at(p[0], p[1]); });
+}
+
+/// The same at the rows of `xyz` ((3,) or (N, 3)), each on the level
+/// nearest its z.
 py::tuple ground_near(const MapHandle& h, const py::object& xyz) {
-  const auto a = real_array(xyz, "xyz");
-  const bool single = a.ndim() == 1;
-  if (!(single && a.shape(0) == 3) && !(a.ndim() == 2 && a.shape(1) == 3)) {
-    bad_argument("xyz", "expected (x, y, z) or shape (N, 3)");
-  }
-  const py::ssize_t n = single ? 1 : a.shape(0);
-  py::array_t<float> z(n);
-  py::array_t<std::uint8_t> status(n);
-  const double* d = a.data();
-  float* zp = z.mutable_data();
-  std::uint8_t* sp = status.mutable_data();
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const GroundHeight g = h.map.grid.ground_near(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
-    zp[i] = g.status == GroundStatus::kOffMap ? std::numeric_limits<float>::quiet_NaN() : g.z_m;
-    sp[i] = static_cast<std::uint8_t>(g.status);
-  }
-  if (single) return py::make_tuple(zp[0], sp[0]);
-  return py::make_tuple(z, status);
+  return ground_lookups(xyz, "xyz", 3, "expected (x, y, z) or shape (N, 3)",
+                        [&](const double* p) { return h.map.grid.ground_near(p[0], p[1], p[2]); });
 }
 
 }  // namespace
