@@ -234,24 +234,39 @@ GroundHeight ElevationGrid::surface_at(double x_m, double y_m) const {
                       [](const GroundHeight&, const GroundHeight&) { return true; });
 }
 
+namespace {
+
+/// Calls `f(GroundHeight)` for each level of cell i: its first, then the
+/// others of `more_levels`.
+template <typename F>
+void for_each_level(const ElevationGrid& g, std::size_t i, const F& f) {
+  f(GroundHeight{g.traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
+                 g.elevation_m[i]});
+  const auto [lo, hi] =
+      std::equal_range(g.more_levels.begin(), g.more_levels.end(), GroundLevel{i},
+                       [](const GroundLevel& l, const GroundLevel& r) { return l.cell < r.cell; });
+  for (auto it = lo; it != hi; ++it) {
+    f(GroundHeight{traversable_level(it->occupancy, it->z_m) ? GroundStatus::kTraversable
+                                                             : GroundStatus::kNotTraversable,
+                   it->z_m});
+  }
+}
+
+}  // namespace
+
 GroundHeight ElevationGrid::level_near(std::size_t i, double z_m) const {
   GroundHeight best{traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
                     elevation_m[i]};
   if (more_levels.empty() || std::isnan(z_m)) return best;
-  const auto [lo, hi] =
-      std::equal_range(more_levels.begin(), more_levels.end(), GroundLevel{i},
-                       [](const GroundLevel& l, const GroundLevel& r) { return l.cell < r.cell; });
-  double nearest =
-      std::isfinite(best.z_m) ? std::abs(best.z_m - z_m) : std::numeric_limits<double>::infinity();
-  for (auto it = lo; it != hi; ++it) {
-    const double d = std::abs(it->z_m - z_m);
+  // The first level wins a tie; an unknown one (NaN) none.
+  double nearest = std::numeric_limits<double>::infinity();
+  for_each_level(*this, i, [&](const GroundHeight& l) {
+    const double d = std::abs(l.z_m - z_m);
     if (d < nearest) {
       nearest = d;
-      best = {traversable_level(it->occupancy, it->z_m) ? GroundStatus::kTraversable
-                                                        : GroundStatus::kNotTraversable,
-              it->z_m};
+      best = l;
     }
-  }
+  });
   return best;
 }
 
@@ -277,18 +292,8 @@ std::vector<GroundHeight> ElevationGrid::levels_at(double x_m, double y_m) const
   int col = 0;
   int row = 0;
   if (!geometry.cell_of(x_m, y_m, col, row)) return {};
-  const std::size_t i = index(col, row);
-  std::vector<GroundHeight> out{
-      {traversable(i) ? GroundStatus::kTraversable : GroundStatus::kNotTraversable,
-       elevation_m[i]}};
-  const auto [lo, hi] =
-      std::equal_range(more_levels.begin(), more_levels.end(), GroundLevel{i},
-                       [](const GroundLevel& l, const GroundLevel& r) { return l.cell < r.cell; });
-  for (auto it = lo; it != hi; ++it) {
-    out.push_back({traversable_level(it->occupancy, it->z_m) ? GroundStatus::kTraversable
-                                                             : GroundStatus::kNotTraversable,
-                   it->z_m});
-  }
+  std::vector<GroundHeight> out;
+  for_each_level(*this, index(col, row), [&](const GroundHeight& l) { out.push_back(l); });
   // Lowest first; an unknown first level (NaN) last.
   std::stable_sort(out.begin(), out.end(), [](const GroundHeight& a, const GroundHeight& b) {
     return std::isnan(b.z_m) ? !std::isnan(a.z_m) : a.z_m < b.z_m;
