@@ -141,10 +141,10 @@ OccupiedVoxels from_entries(std::vector<Entry>&& entries, double resolution_m) {
   OccupiedVoxels voxels;
   voxels.resolution_m = resolution_m;
   voxels.keys.reserve(entries.size());
-  voxels.top_z_m.reserve(entries.size());
+  voxels.surface_z_m.reserve(entries.size());
   for (const Entry& e : entries) {
     voxels.keys.push_back(e.key);
-    voxels.top_z_m.push_back(e.top_z);
+    voxels.surface_z_m.push_back(e.top_z);
   }
   std::vector<Entry>().swap(entries);
   return voxels;
@@ -249,35 +249,64 @@ OccupiedVoxels voxelise_triangles(const TriangleMesh& mesh, double resolution_m,
   OccupiedVoxels voxels;
   voxels.resolution_m = resolution_m;
   voxels.keys.reserve(total);
-  voxels.top_z_m.reserve(total);
+  voxels.surface_z_m.reserve(total);
   for (auto& band : per_band) {
     for (const Entry& e : band) {
       voxels.keys.push_back(e.key);
-      voxels.top_z_m.push_back(e.top_z);
+      voxels.surface_z_m.push_back(e.top_z);
     }
     std::vector<Entry>().swap(band);
   }
   return voxels;
 }
 
+/// One voxel of a point cloud before duplicates are merged: how many points
+/// fell in it and the sum of their positions inside it (in voxels, from its
+/// lower corner), whose mean is where the points lie in it.
+struct PointEntry {
+  std::uint64_t key;
+  std::uint32_t count;
+  std::array<float, 3> sum;
+};
+
+/// The order of point entries: by key, then by everything else, so that
+/// the duplicates of a key are summed in one order however the sort ran.
+bool point_before(const PointEntry& a, const PointEntry& b) {
+  if (a.key != b.key) return a.key < b.key;
+  if (a.count != b.count) return a.count < b.count;
+  return a.sum < b.sum;
+}
+
 struct PointVoxeliser::State {
   double resolution;
   double inv;
-  std::vector<Entry> merged;
-  std::vector<Entry> chunk;
-  std::vector<Entry> next;
+  std::vector<PointEntry> merged;
+  std::vector<PointEntry> chunk;
+  std::vector<PointEntry> next;
 
   /// Sorts the pending chunk and merges it into what came before.
   void flush() {
     if (chunk.empty()) return;
-    tbb::parallel_sort(chunk.begin(), chunk.end(), [](const Entry& a, const Entry& b) {
-      return a.key < b.key || (a.key == b.key && a.top_z < b.top_z);
-    });
+    tbb::parallel_sort(chunk.begin(), chunk.end(), point_before);
     next.clear();
     next.reserve(merged.size() + chunk.size());
     std::merge(merged.begin(), merged.end(), chunk.begin(), chunk.end(), std::back_inserter(next),
-               [](const Entry& a, const Entry& b) { return a.key < b.key; });
-    sort_and_merge(next);  // already sorted: merges the duplicates
+               [](const PointEntry& a, const PointEntry& b) { return a.key < b.key; });
+    // Sorted by key: each run of one key becomes one entry.
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < next.size(); ++i) {
+      PointEntry& last = next[out == 0 ? 0 : out - 1];
+      if (out > 0 && last.key == next[i].key) {
+        // Past 2^32 points in one voxel its mean is known well enough.
+        if (next[i].count <= std::numeric_limits<std::uint32_t>::max() - last.count) {
+          last.count += next[i].count;
+          for (std::size_t a = 0; a < 3; ++a) last.sum[a] += next[i].sum[a];
+        }
+      } else {
+        next[out++] = next[i];
+      }
+    }
+    next.resize(out);
     merged.swap(next);
     chunk.clear();
   }
@@ -295,13 +324,17 @@ PointVoxeliser::~PointVoxeliser() = default;
 void PointVoxeliser::add(std::span<const Eigen::Vector3f> points) {
   // In chunks, each merged into what came before: memory follows the
   // voxels, not the points.
-  constexpr std::size_t kChunk = std::size_t{1} << 22U;
+  constexpr std::size_t kChunk = std::size_t{1} << 21U;
   State& s = *state_;
   for (const Eigen::Vector3f& p : points) {
     const Eigen::Vector3d u = s.inv * p.cast<double>();
     if (!u.allFinite() || !(u.array() >= -kHalfRange).all() || !(u.array() < kHalfRange).all())
       continue;
-    s.chunk.push_back({OccupiedVoxels::pack(key_of(u.x()), key_of(u.y()), key_of(u.z())), p.z()});
+    const Eigen::Vector3d lower = u.array().floor();
+    const Eigen::Vector3f inside = (u - lower).cast<float>();
+    s.chunk.push_back({OccupiedVoxels::pack(key_of(u.x()), key_of(u.y()), key_of(u.z())),
+                       1U,
+                       {inside.x(), inside.y(), inside.z()}});
     if (s.chunk.size() == kChunk) s.flush();
   }
 }
@@ -312,7 +345,28 @@ OccupiedVoxels PointVoxeliser::finish() {
   if (s.merged.empty()) {
     throw std::invalid_argument("voxelise_points: the point cloud has no finite points");
   }
-  return from_entries(std::move(s.merged), s.resolution);
+  std::vector<raycast::VoxelCentroids::Entry> centroids;
+  centroids.reserve(s.merged.size());
+  std::vector<Entry> entries;
+  entries.reserve(s.merged.size());
+  for (const PointEntry& e : s.merged) {
+    const double mean_z = static_cast<double>(e.sum[2]) / e.count;
+    const double lower_z = static_cast<double>(OccupiedVoxels::kz(e.key)) - kHalfRange;
+    entries.push_back({e.key, static_cast<float>((lower_z + mean_z) * s.resolution)});
+    raycast::VoxelCentroids::Entry c{
+        raycast::VoxelCentroids::pack({static_cast<int>(OccupiedVoxels::kx(e.key)),
+                                       static_cast<int>(OccupiedVoxels::ky(e.key)),
+                                       static_cast<int>(OccupiedVoxels::kz(e.key))}),
+        {}};
+    for (std::size_t a = 0; a < 3; ++a) {
+      c.fraction[a] = raycast::VoxelCentroids::quantise(static_cast<double>(e.sum[a]) / e.count);
+    }
+    centroids.push_back(c);
+  }
+  std::vector<PointEntry>().swap(s.merged);
+  OccupiedVoxels voxels = from_entries(std::move(entries), s.resolution);
+  voxels.centroids = std::make_shared<const raycast::VoxelCentroids>(std::move(centroids));
+  return voxels;
 }
 
 OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points, double resolution_m) {

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "incline/eval/evaluate.hpp"
 #include "incline/eval/replay.hpp"
@@ -55,24 +58,13 @@ TEST_P(EvaluateBackend, SmallWorldMeetsALooseBound) {
 INSTANTIATE_TEST_SUITE_P(Backends, EvaluateBackend, ::testing::ValuesIn(mapping::map_backends()),
                          [](const auto& param_info) { return param_info.param; });
 
-// The terrain caster reads the ramp's slope and the walls closer to the
-// world's own geometry than the voxels do: beams from 0.7 m above the ramp
-// and the yard, all around and 5-25 degrees down, against the mesh's ranges.
-// A map built from the mesh knows where in each voxel the surface is
-// (Map::centroids): its faces there read closer still than at the
-// mid-plane (0.033 against 0.045 m mean; the voxels: 0.41).
-TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
-  const TriangleMesh world = testing::small_world();
-  const mapping::Map map = mapping::build_map_from_mesh(world, 0.1, -6.0, -5.0);
-  ASSERT_NE(map.centroids, nullptr);
-  EXPECT_GT(map.centroids->size(), 10000U);
-  mapping::Map without = map;
-  without.centroids.reset();
+/// The mean range error against the mesh `world` of each caster in
+/// `casters`, over the same beams: from 0.7 m above the traversable ground
+/// of the small world, all around and 5-25 degrees down, counting only the
+/// beams every caster and the mesh hit.
+std::vector<double> range_errors(const TriangleMesh& world, const mapping::Map& map,
+                                 const std::vector<const RayCaster*>& casters) {
   const raycast::MeshCaster exact(world);
-  const auto voxels = mapping::make_map_caster("embree", map, {});
-  const auto terrain = mapping::make_map_caster("terrain", map, {});
-  const auto mid_plane = mapping::make_map_caster("terrain", without, {});
-  EXPECT_NE(terrain->build_info().representation.find("+surface"), std::string::npos);
   std::vector<Ray> rays;
   for (double x = -8.0; x <= 6.0; x += 0.37) {
     for (double y = -6.0; y <= 6.0; y += 1.1) {
@@ -89,34 +81,112 @@ TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
       }
     }
   }
-  ASSERT_GT(rays.size(), 5000U);
-  std::vector<RayResult> truth(rays.size()), a(rays.size()), b(rays.size()), c(rays.size());
+  EXPECT_GT(rays.size(), 5000U);
+  std::vector<RayResult> truth(rays.size());
   exact.cast(rays, truth);
-  voxels->cast(rays, a);
-  terrain->cast(rays, b);
-  mid_plane->cast(rays, c);
-  double err_voxels = 0.0;
-  double err_terrain = 0.0;
-  double err_mid = 0.0;
+  std::vector<std::vector<RayResult>> got(casters.size(), std::vector<RayResult>(rays.size()));
+  for (std::size_t c = 0; c < casters.size(); ++c) casters[c]->cast(rays, got[c]);
+  std::vector<double> err(casters.size(), 0.0);
   std::size_t n = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    if (truth[i].status != RayStatus::kHit || a[i].status != RayStatus::kHit ||
-        b[i].status != RayStatus::kHit || c[i].status != RayStatus::kHit) {
-      continue;
-    }
-    err_voxels += std::abs(a[i].range_m - truth[i].range_m);
-    err_terrain += std::abs(b[i].range_m - truth[i].range_m);
-    err_mid += std::abs(c[i].range_m - truth[i].range_m);
+    bool all = truth[i].status == RayStatus::kHit;
+    for (const auto& g : got) all = all && g[i].status == RayStatus::kHit;
+    if (!all) continue;
+    for (std::size_t c = 0; c < casters.size(); ++c)
+      err[c] += std::abs(got[c][i].range_m - truth[i].range_m);
     ++n;
   }
-  ASSERT_GT(n, rays.size() / 2);
-  err_voxels /= static_cast<double>(n);
-  err_terrain /= static_cast<double>(n);
-  err_mid /= static_cast<double>(n);
-  EXPECT_LT(err_terrain, 0.5 * err_voxels)
-      << "voxels " << err_voxels << " m, terrain " << err_terrain << " m";
-  EXPECT_LT(err_terrain, 0.8 * err_mid)
-      << "mid-plane " << err_mid << " m, at the centroids " << err_terrain << " m";
+  EXPECT_GT(n, rays.size() / 2);
+  for (double& e : err) e /= static_cast<double>(std::max<std::size_t>(n, 1));
+  return err;
+}
+
+// The terrain caster reads the ramp's slope and the walls closer to the
+// world's own geometry than the voxels do: beams from 0.7 m above the ramp
+// and the yard, all around and 5-25 degrees down, against the mesh's ranges.
+// A map built from the mesh knows where in each voxel the surface is
+// (Map::centroids): its faces there read closer still than at the
+// mid-plane (0.033 against 0.045 m mean; the voxels: 0.41).
+TEST(TerrainCaster, RangesCloserToTheWorldThanVoxels) {
+  const TriangleMesh world = testing::small_world();
+  const mapping::Map map = mapping::build_map_from_mesh(world, 0.1, -6.0, -5.0);
+  ASSERT_NE(map.centroids, nullptr);
+  EXPECT_GT(map.centroids->size(), 10000U);
+  mapping::Map without = map;
+  without.centroids.reset();
+  const auto voxels = mapping::make_map_caster("embree", map, {});
+  const auto terrain = mapping::make_map_caster("terrain", map, {});
+  const auto mid_plane = mapping::make_map_caster("terrain", without, {});
+  EXPECT_NE(terrain->build_info().representation.find("+surface"), std::string::npos);
+  const std::vector<double> err =
+      range_errors(world, map, {voxels.get(), terrain.get(), mid_plane.get()});
+  EXPECT_LT(err[1], 0.5 * err[0]) << "voxels " << err[0] << " m, terrain " << err[1] << " m";
+  EXPECT_LT(err[1], 0.8 * err[2]) << "mid-plane " << err[2] << " m, at the centroids " << err[1]
+                                  << " m";
+}
+
+// A map built from a point cloud (the small world's surface sampled as a
+// survey would, one point per ~3 cm on average, 1 cm of noise) keeps each
+// voxel's mean point, and its faces there read closer to the world than at
+// the mid-plane, as a map built from the mesh does.
+TEST(TerrainCaster, APointCloudMapsWallsSitWhereItsPointsAre) {
+  const TriangleMesh world = testing::small_world();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0F, 1.0F);
+  std::normal_distribution<float> noise(0.0F, 0.01F);
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& t : world.triangles) {
+    const Eigen::Vector3f a = world.vertices[t[0]];
+    const Eigen::Vector3f b = world.vertices[t[1]];
+    const Eigen::Vector3f c = world.vertices[t[2]];
+    const float area = 0.5F * (b - a).cross(c - a).norm();
+    const auto n = static_cast<int>(std::ceil(area / 0.001F));
+    for (int i = 0; i < n; ++i) {
+      float s = u(rng);
+      float r = u(rng);
+      if (s + r > 1.0F) {
+        s = 1.0F - s;
+        r = 1.0F - r;
+      }
+      const Eigen::Vector3f p = a + s * (b - a) + r * (c - a);
+      points.push_back(p + Eigen::Vector3f(noise(rng), noise(rng), noise(rng)));
+    }
+  }
+  ASSERT_GT(points.size(), 100000U);
+  mapping::ElevationBuildParams bp;
+  bp.seed_x_m = -6.0;
+  bp.seed_y_m = -5.0;
+  const mapping::Map map = mapping::build_map(points, 0.1, bp);
+  ASSERT_NE(map.centroids, nullptr);
+  EXPECT_GT(map.centroids->size(), 10000U);
+  mapping::Map without = map;
+  without.centroids.reset();
+  const auto terrain = mapping::make_map_caster("terrain", map, {});
+  const auto mid_plane = mapping::make_map_caster("terrain", without, {});
+  const std::vector<double> err = range_errors(world, map, {terrain.get(), mid_plane.get()});
+  EXPECT_LT(err[0], 0.95 * err[1])
+      << "mid-plane " << err[1] << " m, at the mean points " << err[0] << " m";
+  // The ground lies at the points' mean height, not 2-3 sigma above it at
+  // the highest of their noise: over the yard, against the mesh.
+  const raycast::MeshCaster exact(world);
+  double off = 0.0;
+  int cells = 0;
+  for (double x = -7.95; x < -2.0; x += 0.5) {
+    for (double y = -4.95; y < 4.0; y += 0.5) {
+      const GroundHeight g = map.grid.ground_at(x, y);
+      if (g.status != GroundStatus::kTraversable) continue;
+      const std::vector<Ray> down{
+          {Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), 9.0F),
+           Eigen::Vector3f(0.0F, 0.0F, -1.0F), 20.0F}};
+      std::vector<RayResult> hit(1);
+      exact.cast(down, hit);
+      if (hit[0].status != RayStatus::kHit) continue;
+      off += std::abs(g.z_m - (9.0 - hit[0].range_m));
+      ++cells;
+    }
+  }
+  ASSERT_GT(cells, 50);
+  EXPECT_LT(off / cells, 0.01) << "mean ground height error over " << cells << " cells";
 }
 
 TEST(Metrics, StatsAndWrappedYaw) {

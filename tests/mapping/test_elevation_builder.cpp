@@ -303,7 +303,7 @@ TEST(MeshSampling, ObjFloorAndBlockBecomeAMap) {
   // layer's floor), its sides 40 columns round in the 9 layers between the
   // floor's and the top's.
   EXPECT_EQ(voxels.size(), 41U * 41U + 11U * 11U + 40U * 9U);
-  for (const float top : voxels.top_z_m) {
+  for (const float top : voxels.surface_z_m) {
     ASSERT_GE(top, -1e-4F);
     ASSERT_LE(top, 1.0F + 1e-4F);
   }

@@ -98,9 +98,9 @@ TEST(Voxelise, MarksExactlyTheVoxelsATriangleTouches) {
     // The top of each voxel is the triangle's highest point inside it.
     for (std::size_t i = 0; i < got.size(); ++i) {
       const double floor_z = (static_cast<int>(OccupiedVoxels::kz(got.keys[i])) - kZero) * res;
-      EXPECT_GE(got.top_z_m[i], floor_z - 1e-5);
-      EXPECT_LE(got.top_z_m[i], floor_z + res + 1e-5);
-      EXPECT_LE(got.top_z_m[i], std::max({a.z(), b.z(), c.z()}) + 1e-5F);
+      EXPECT_GE(got.surface_z_m[i], floor_z - 1e-5);
+      EXPECT_LE(got.surface_z_m[i], floor_z + res + 1e-5);
+      EXPECT_LE(got.surface_z_m[i], std::max({a.z(), b.z(), c.z()}) + 1e-5F);
     }
   }
 }
@@ -113,7 +113,7 @@ TEST(Voxelise, APointOnABoundaryBelongsToTheVoxelAboveIt) {
   ASSERT_EQ(v.size(), 121U);
   for (std::size_t i = 0; i < v.size(); ++i) {
     EXPECT_EQ(OccupiedVoxels::kz(v.keys[i]), static_cast<unsigned>(kZero));
-    EXPECT_EQ(v.top_z_m[i], 0.0F);
+    EXPECT_EQ(v.surface_z_m[i], 0.0F);
   }
   EXPECT_EQ(OccupiedVoxels::kx(v.keys.front()), static_cast<unsigned>(kZero));
   EXPECT_EQ(OccupiedVoxels::kx(v.keys.back()), static_cast<unsigned>(kZero + 10));
@@ -125,7 +125,8 @@ TEST(Voxelise, LargeTrianglesCostTheirVoxelsNotSamples) {
                  {-200.0F, 200.0F, 0.25F});
   const OccupiedVoxels v = voxelise_triangles(field, 0.5);
   EXPECT_EQ(v.size(), 801U * 801U);
-  EXPECT_TRUE(std::all_of(v.top_z_m.begin(), v.top_z_m.end(), [](float z) { return z == 0.25F; }));
+  EXPECT_TRUE(
+      std::all_of(v.surface_z_m.begin(), v.surface_z_m.end(), [](float z) { return z == 0.25F; }));
 }
 
 TEST(Voxelise, SegmentsAndPointsMarkWhatTheyTouch) {
@@ -135,7 +136,7 @@ TEST(Voxelise, SegmentsAndPointsMarkWhatTheyTouch) {
   mesh.triangles.emplace_back(2, 2, 2);  // a point
   const OccupiedVoxels v = voxelise_triangles(mesh, 0.1);
   ASSERT_EQ(v.size(), 11U);
-  EXPECT_NEAR(v.top_z_m[9], 0.95F, 1e-6F);  // the segment's top voxel
+  EXPECT_NEAR(v.surface_z_m[9], 0.95F, 1e-6F);  // the segment's top voxel
   const std::uint64_t point = OccupiedVoxels::pack(kZero + 5, kZero + 3, kZero + 1);
   EXPECT_EQ(v.keys.back(), point);
 }
@@ -209,7 +210,7 @@ TEST(Voxelise, SameVoxelsOnOneThreadOrMany) {
     one = voxelise_triangles(hills, 0.1);
   }
   EXPECT_EQ(one.keys, many.keys);
-  EXPECT_EQ(one.top_z_m, many.top_z_m);
+  EXPECT_EQ(one.surface_z_m, many.surface_z_m);
   // A continuous sheet: every column of the 60 m square is covered.
   std::set<std::pair<unsigned, unsigned>> columns;
   for (const std::uint64_t k : many.keys)
@@ -217,17 +218,19 @@ TEST(Voxelise, SameVoxelsOnOneThreadOrMany) {
   EXPECT_EQ(columns.size(), 601U * 601U);
 }
 
-TEST(VoxelisePoints, KeepsTheHighestPointOfEachVoxelAcrossChunks) {
-  // More points than one chunk (2^22), all in 1000 voxels.
+TEST(VoxelisePoints, KeepsTheMeanHeightOfEachVoxelAcrossChunks) {
+  // More points than one chunk (2^21), all in 1000 voxels.
   std::vector<Eigen::Vector3f> points;
   const std::size_t n = (std::size_t{1} << 22U) + 123456U;
   points.reserve(n + 1);
-  std::vector<float> highest(1000, -1.0F);
+  std::vector<double> sum(1000, 0.0);
+  std::vector<double> count(1000, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t v = i % 1000U;
     const float z = 0.005F + 0.09F * static_cast<float>(i % 7919U) / 7919.0F;
     points.emplace_back(0.1F * static_cast<float>(v) + 0.005F, 0.005F, z);
-    highest[v] = std::max(highest[v], z);
+    sum[v] += z;
+    count[v] += 1.0;
   }
   points.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.0F, 0.0F);
   const OccupiedVoxels v = voxelise_points(points, 0.1);
@@ -235,10 +238,54 @@ TEST(VoxelisePoints, KeepsTheHighestPointOfEachVoxelAcrossChunks) {
   EXPECT_TRUE(std::is_sorted(v.keys.begin(), v.keys.end()));
   for (std::size_t i = 0; i < v.size(); ++i) {
     EXPECT_EQ(OccupiedVoxels::kx(v.keys[i]), static_cast<unsigned>(kZero) + i);
-    EXPECT_EQ(v.top_z_m[i], highest[i]);
+    EXPECT_NEAR(v.surface_z_m[i], sum[i] / count[i], 1e-5);
   }
   const std::vector<Eigen::Vector3f> none{{std::numeric_limits<float>::infinity(), 0.0F, 0.0F}};
   EXPECT_THROW((void)voxelise_points(none, 0.1), std::invalid_argument);
+}
+
+// A point cloud's voxels keep the mean of their points: a wall sampled at
+// x = 1.02 sits at 0.2 of its voxels in x; a voxel holding points at 0.31
+// and 0.33 in z, one in each of two chunks, at 0.2 of its height; the same
+// centroids on one thread as on many.
+TEST(VoxelisePoints, KeepsTheMeanPointOfEachVoxelAsItsCentroid) {
+  std::vector<Eigen::Vector3f> points;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-0.5F, 0.5F);
+  for (int i = 0; i < 20000; ++i) points.emplace_back(1.02F, u(rng), 0.5F + u(rng));
+  points.emplace_back(-2.05F, -2.05F, 0.31F);
+  // Past one chunk (2^21 entries), so that the two points of the last voxel
+  // are summed across a merge.
+  points.resize(std::size_t{1} << 22U, Eigen::Vector3f(5.05F, 5.05F, 0.05F));
+  points.emplace_back(-2.05F, -2.05F, 0.33F);
+  const OccupiedVoxels v = voxelise_points(points, 0.1);
+  ASSERT_NE(v.centroids, nullptr);
+  EXPECT_EQ(v.centroids->size(), v.size());
+  const raycast::KeySpace keys{0.1};
+  std::size_t wall = 0;
+  for (const auto& e : v.centroids->entries()) {
+    const raycast::VoxelKey k = raycast::VoxelCentroids::unpack(e.key);
+    if (k[0] != static_cast<int>(kZero) + 10) continue;  // the column x in [1.0, 1.1)
+    ++wall;
+    EXPECT_NEAR(e.fraction[0], 0.2 * 254, 1.0);
+  }
+  EXPECT_EQ(wall, 100U);
+  raycast::VoxelKey corner{0, 0, 0};
+  ASSERT_TRUE(keys.key_of(Eigen::Vector3d(-2.05, -2.05, 0.32), corner));
+  ASSERT_TRUE(v.centroids->at(corner).has_value());
+  EXPECT_NEAR((*v.centroids->at(corner))[2], 0.2 * 254, 1.0);
+  EXPECT_NEAR((*v.centroids->at(corner))[0], 0.5 * 254, 1.0);
+  OccupiedVoxels single;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    single = voxelise_points(points, 0.1);
+  }
+  ASSERT_NE(single.centroids, nullptr);
+  ASSERT_EQ(single.centroids->size(), v.centroids->size());
+  for (std::size_t i = 0; i < v.centroids->size(); ++i) {
+    EXPECT_EQ(single.centroids->entries()[i].key, v.centroids->entries()[i].key);
+    EXPECT_EQ(single.centroids->entries()[i].fraction, v.centroids->entries()[i].fraction);
+  }
 }
 
 /// Writes a binary PCD of `points` with an intensity field first and x, y,
@@ -277,7 +324,12 @@ TEST(VoxeliseFile, BinaryPcdIsStreamedAndMatchesTheSamePointsInMemory) {
     const OccupiedVoxels got =
         voxelise_file(write_binary_pcd(dir / "cloud.pcd", points, doubles), 0.25);
     EXPECT_EQ(got.keys, expected.keys) << (doubles ? "doubles" : "floats");
-    EXPECT_EQ(got.top_z_m, expected.top_z_m);
+    EXPECT_EQ(got.surface_z_m, expected.surface_z_m);
+    ASSERT_NE(got.centroids, nullptr);
+    ASSERT_EQ(got.centroids->size(), expected.centroids->size());
+    for (std::size_t i = 0; i < got.centroids->size(); ++i) {
+      EXPECT_EQ(got.centroids->entries()[i].fraction, expected.centroids->entries()[i].fraction);
+    }
   }
   // A header that claims more points than the file holds is refused before
   // anything is allocated for them.

@@ -12,9 +12,9 @@ from conftest import cli_json, room_points, shared_map, write_yard_obj
 def test_built_room_has_its_floor_walls_and_boxes(room):
     assert room.has_octomap
     assert room.resolution == pytest.approx(0.1)
-    # Floor points at z = -0.075 and -0.025: the ground is the highest point in its voxel.
+    # Floor points at z = -0.075 and -0.025: the ground is their mean height in its voxel.
     z, status = room.ground_at((0.3, -0.4))
-    assert status == 0 and z == pytest.approx(-0.025, abs=1e-4)
+    assert status == 0 and z == pytest.approx(-0.05, abs=1e-4)
     # A box rising into the robot's height is an obstacle, at the floor's elevation.
     z, status = room.ground_at((1.3, 1.2))
     assert status == 1

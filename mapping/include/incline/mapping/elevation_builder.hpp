@@ -50,10 +50,13 @@ struct ElevationBuildParams {
   /// ramp over a passage: ElevationGrid::more_levels); off: the first level
   /// it reaches, the others cut out
   bool multi_level{true};
-  /// Where ground heights are highest points (voxelised input, not an
+  /// Where ground heights are surface heights (voxelised input, not an
   /// OcTree's voxel tops): move each free cell with free neighbours on both
   /// axes from its highest point to its centre, by half the rise the
-  /// neighbours give (a cell of a 15 degree slope at 0.1 m: 1.3 cm)
+  /// neighbours give (a cell of a 15 degree slope at 0.1 m: 1.3 cm). A
+  /// cloud's mean over a sloped cell's top voxel lies above the centre too:
+  /// the small world sampled with 1-2 cm of noise reads 8-10 % closer
+  /// centred, without noise 3 % less close (TerrainCaster tests' rays).
   bool centre_heights{true};
 };
 
@@ -72,8 +75,8 @@ struct ElevationBuildParams {
 /// not reach are unknown (NaN elevation, occupancy kUnknown). Throws
 /// std::invalid_argument naming the seed when it is off the map, has no
 /// ground, or stands inside an obstacle. A ground voxel's height is the
-/// highest point in it (`OccupiedVoxels::top_z_m`), or its top face where
-/// that is unknown. Memory: the grid and one index per cell, beside `voxels`.
+/// surface height in it (`OccupiedVoxels::surface_z_m`: a mesh's highest point, a cloud's mean), or
+/// its top face where that is unknown. Memory: the grid and one index per cell, beside `voxels`.
 ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuildParams& params);
 
 /// The same over the occupied voxels of `tree`, the ground at voxel tops.

@@ -17,10 +17,10 @@ namespace incline::mapping {
 /// OBJ, STL, PLY via Assimp; node transforms applied, COLLADA's Z up kept)
 /// voxelised exactly, its lines and points included, with the surface's
 /// centroid in each voxel (voxelise_mesh);
-/// a point cloud (PCD via PCL, or a PLY without faces) point by point
-/// (voxelise_points). No points are sampled: memory follows the voxels.
-/// Throws MapError naming the file for an unsupported type, a file it cannot
-/// read, or one with no usable geometry (no finite point).
+/// a point cloud (PCD via PCL, or a PLY without faces) point by point, with
+/// the mean point in each voxel (voxelise_points). No points are sampled: memory follows the
+/// voxels. Throws MapError naming the file for an unsupported type, a file it cannot read, or one
+/// with no usable geometry (no finite point).
 OccupiedVoxels voxelise_file(const std::filesystem::path& path, double resolution_m);
 
 /// The triangles of the mesh in `path` (DAE, OBJ, STL, PLY; node transforms

@@ -5,8 +5,9 @@
 /// triangle touches, none it does not), point clouds keyed point by point.
 /// The result is a sorted list of voxels, column by column, from which the
 /// OcTree and the elevation grid are both built (elevation_builder.hpp).
-/// Memory is 12 bytes per occupied voxel, whatever the number of points or
-/// the size of the triangles.
+/// Memory is 12 bytes per occupied voxel, 16 more where it keeps where its
+/// surface lies (VoxelCentroids), whatever the number of points or the size
+/// of the triangles.
 
 #include <cstddef>
 #include <cstdint>
@@ -28,14 +29,18 @@ namespace incline::mapping {
 /// The occupied voxels of a map at one resolution, keyed as OctoMap keys
 /// them (`OcTree::coordToKey`), sorted by column: y key, then x key, then z
 /// key, so each (x, y) column's voxels are contiguous and ascending. With
-/// each voxel, the highest input point that fell in it (NaN when unknown,
-/// e.g. voxels read back from an OcTree).
+/// each voxel, the height of the surface in it, which the elevation grid
+/// takes as the ground's where the voxel is a column's top: a mesh's
+/// highest point in it; a point cloud's mean point height (its highest
+/// point is its noise's, 2-3 sigma above the surface); NaN when unknown,
+/// e.g. voxels read back from an OcTree.
 struct OccupiedVoxels {
   double resolution_m{0.1};
   std::vector<std::uint64_t> keys;  ///< pack(kx, ky, kz), ascending
-  std::vector<float> top_z_m;       ///< m, same order as `keys`
-  /// Where the surface lies inside the voxels (surface_centroids), when the
-  /// source knew (a mesh read by voxelise_file); null otherwise.
+  std::vector<float> surface_z_m;   ///< m, same order as `keys`
+  /// Where the surface lies inside the voxels, when the source knew: a
+  /// mesh's surface_centroids, a point cloud's mean point per voxel; null
+  /// otherwise (voxels read back from an OcTree).
   std::shared_ptr<const raycast::VoxelCentroids> centroids;
 
   [[nodiscard]] std::size_t size() const { return keys.size(); }
@@ -96,8 +101,12 @@ inline constexpr std::size_t kDefaultMaxCentroidSamples = std::size_t{1} << 28U;
 [[nodiscard]] OccupiedVoxels voxelise_mesh(const TriangleMesh& mesh, double resolution_m);
 
 /// Every voxel at `resolution_m` holding a finite point of `points` (others
-/// skipped), with the highest point in it. Throws std::invalid_argument when
-/// the resolution is not > 0 or no point is usable.
+/// skipped), with the mean of its points as its centroid
+/// (OccupiedVoxels::centroids) and its surface height: a wall sampled by a
+/// lidar sits where its points are, not at its voxels' mid-plane, and the
+/// ground at its points' mean height, not at the highest of their noise. The same result on
+/// any number of threads. Throws std::invalid_argument when the resolution
+/// is not > 0 or no point is usable.
 [[nodiscard]] OccupiedVoxels voxelise_points(std::span<const Eigen::Vector3f> points,
                                              double resolution_m);
 
