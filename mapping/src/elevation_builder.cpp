@@ -310,7 +310,7 @@ ElevationGrid build_elevation(const OccupiedVoxels& voxels, const ElevationBuild
     for (const std::size_t i : edges) grid.occupancy[i] = kOccupied;  // elevation kept
     for (const std::size_t k : level_edges) grid.more_levels[k].occupancy = kOccupied;
   }
-  if (p.centre_heights && std::isfinite(voxels.surface_z_m.front())) {
+  if (p.centre_heights && !voxels.heights_are_means && std::isfinite(voxels.surface_z_m.front())) {
     // On sloped ground a cell's highest point lies on its uphill edge, up
     // to half the cell's rise above its centre, where the grid (and the
     // terrain caster's surface) puts it: take that rise back where both

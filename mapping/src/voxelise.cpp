@@ -366,6 +366,7 @@ OccupiedVoxels PointVoxeliser::finish() {
   std::vector<PointEntry>().swap(s.merged);
   OccupiedVoxels voxels = from_entries(std::move(entries), s.resolution);
   voxels.centroids = std::make_shared<const raycast::VoxelCentroids>(std::move(centroids));
+  voxels.heights_are_means = true;
   return voxels;
 }
 

@@ -50,13 +50,13 @@ struct ElevationBuildParams {
   /// ramp over a passage: ElevationGrid::more_levels); off: the first level
   /// it reaches, the others cut out
   bool multi_level{true};
-  /// Where ground heights are surface heights (voxelised input, not an
-  /// OcTree's voxel tops): move each free cell with free neighbours on both
-  /// axes from its highest point to its centre, by half the rise the
-  /// neighbours give (a cell of a 15 degree slope at 0.1 m: 1.3 cm). A
-  /// cloud's mean over a sloped cell's top voxel lies above the centre too:
-  /// the small world sampled with 1-2 cm of noise reads 8-10 % closer
-  /// centred, without noise 3 % less close (TerrainCaster tests' rays).
+  /// Where ground heights are highest points (a mesh voxelised, not an
+  /// OcTree's voxel tops nor a cloud's mean heights): move each free cell
+  /// with free neighbours on both axes from its highest point to its
+  /// centre, by half the rise the neighbours give (a cell of a 15 degree
+  /// slope at 0.1 m: 1.3 cm). A cloud's mean heights are left: centred too,
+  /// a lidar survey of the paper world read p95 |dz| 0.029 m against the
+  /// map from its mesh, 0.023 m left (bench/survey/README.md).
   bool centre_heights{true};
 };
 

@@ -38,6 +38,10 @@ struct OccupiedVoxels {
   double resolution_m{0.1};
   std::vector<std::uint64_t> keys;  ///< pack(kx, ky, kz), ascending
   std::vector<float> surface_z_m;   ///< m, same order as `keys`
+  /// Whether `surface_z_m` are the mean heights of points (a cloud), which
+  /// on a slope are already near a cell's centre height, not its uphill
+  /// edge's (ElevationBuildParams::centre_heights leaves them).
+  bool heights_are_means{false};
   /// Where the surface lies inside the voxels, when the source knew: a
   /// mesh's surface_centroids, a point cloud's mean point per voxel; null
   /// otherwise (voxels read back from an OcTree).
