@@ -236,6 +236,33 @@ add_test(NAME cli.levels_trials_summary
           ${out}/levels_trials/summary.json "summary.global 2d.converged_within=1.0"
           "summary.global 2d.false_confidence=0.0")
 set_tests_properties(cli.levels_trials_summary PROPERTIES DEPENDS cli.levels_trials_smoke)
+# A survey's point cloud (bench/survey/): the built-in world's lidar scans
+# at their true poses, one PCD, a map built from it that keeps where its
+# points lie in each voxel (seeded 3 m ahead of the start: a lidar never
+# sees the ground under itself).
+add_test(NAME cli.survey_run
+  COMMAND ${cli} simulate --world builtin --route builtin --sensors 3d --seed 3
+          --out ${out}/survey/run)
+add_test(NAME cli.survey_cloud
+  COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/survey/survey_cloud.py
+          ${out}/survey/cloud.pcd ${out}/survey/run --every 20)
+set_tests_properties(cli.survey_cloud PROPERTIES DEPENDS cli.survey_run)
+add_test(NAME cli.survey_map
+  COMMAND ${cli} map build --input ${out}/survey/cloud.pcd --seed -4,-10
+          --out ${out}/survey/map.yaml)
+set_tests_properties(cli.survey_map PROPERTIES DEPENDS cli.survey_cloud)
+add_test(NAME cli.survey_map_info COMMAND ${cli} map info ${out}/survey/map.yaml)
+set_tests_properties(cli.survey_map_info PROPERTIES DEPENDS cli.survey_map
+  PASS_REGULAR_EXPRESSION "centroids +[1-9][0-9]+ voxels")
+# A run folder that is not there: its name and a non-zero exit.
+set(survey_absent ${PROJECT_SOURCE_DIR}/bench/survey/survey_cloud.py ${out}/survey/none.pcd
+    ${out}/survey/absent_run)
+add_test(NAME cli.error.survey_cloud_no_run COMMAND ${Python_EXECUTABLE} ${survey_absent})
+set_tests_properties(cli.error.survey_cloud_no_run PROPERTIES
+  PASS_REGULAR_EXPRESSION "absent_run: .*ground_truth.tum")
+add_test(NAME cli.exit.survey_cloud_no_run
+  COMMAND ${CMAKE_COMMAND} -DCMD=${Python_EXECUTABLE} "-DARGS=${survey_absent}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 # Smokes of the kidnap and global-localization trial scripts (bench/kidnap/).
 if(TARGET _incline)
   add_test(NAME cli.kidnap_trials_smoke

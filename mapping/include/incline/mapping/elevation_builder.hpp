@@ -56,7 +56,7 @@ struct ElevationBuildParams {
   /// centre, by half the rise the neighbours give (a cell of a 15 degree
   /// slope at 0.1 m: 1.3 cm). A cloud's mean heights are left: centred too,
   /// a lidar survey of the paper world read p95 |dz| 0.029 m against the
-  /// map from its mesh, 0.023 m left (bench/survey/README.md).
+  /// map from its mesh, 0.023 m left (bench/reports/2026-12-23-survey-maps/).
   bool centre_heights{true};
 };
 
