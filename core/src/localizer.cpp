@@ -90,6 +90,26 @@ InputResult rejected(std::string reason) {
 
 }  // namespace
 
+std::size_t initial_particles(const LocalizerParams& p) {
+  if (p.init_particles > 0) return p.init_particles;
+  // The likelihood's peak narrows as 1 / sqrt(readings counted): 5 cm and
+  // 0.02 rad at a 3D lidar's 300, wider for a laser's 100.
+  constexpr double kReference = 300.0;
+  double counted = 0.0;
+  for (const SourceParams& s : p.sources) {
+    counted = std::max(counted, s.effective_readings > 0.0 ? s.effective_readings : kReference);
+  }
+  const double widen = counted > 0.0 ? std::sqrt(kReference / counted) : 1.0;
+  const auto cells = [&](double sigma, double cell) {
+    return std::ceil(2.0 * sigma / (cell * widen));
+  };
+  const double lattice =
+      cells(p.init_error_x, 0.05) * cells(p.init_error_y, 0.05) * cells(p.init_error_yaw, 0.02);
+  const std::size_t least = (p.reseed.min_particles + p.reseed.max_particles) / 2;
+  constexpr double kMost = 4000.0;
+  return std::max(least, static_cast<std::size_t>(std::min(lattice, kMost)));
+}
+
 namespace {
 
 /// Checks each key's value against its rule (localizer_keys.hpp).
@@ -164,7 +184,7 @@ Localizer::Localizer(LocalizerParams params, const RayCaster& caster, const Elev
 void Localizer::reset_global() {
   Rng rng(params_.seed, 0x9ULL << 60U);
   const Lattice lattice = global_candidates(ground_, params_.recovery, rng);
-  reset(Pose3{});
+  start_around(Pose3{}, (params_.reseed.min_particles + params_.reseed.max_particles) / 2);
   // Until the search, a spread over the ground keeps estimate() meaningful
   // (a centre of the map, a large covariance) rather than at the origin.
   for (std::size_t i = 0; i < particles_.size(); ++i) {
@@ -178,8 +198,12 @@ void Localizer::reset_global() {
   pending_since_.reset();
 }
 
-void Localizer::reset(const Pose3& pose) {
-  const std::size_t n = (params_.reseed.min_particles + params_.reseed.max_particles) / 2;
+void Localizer::reset(const Pose3& pose) { start_around(pose, initial_particles(params_)); }
+
+void Localizer::start_around(const Pose3& pose, std::size_t n) {
+  // More than the reseed keeps: trimmed at the second correction at the
+  // latest, not left to cost a wide draw's rays until the period's reseed.
+  wide_draw_ = n > params_.reseed.max_particles;
   particles_ = ParticleSet{};
   particles_.resize(n);
   const Rpy rpy = pose.rpy();
@@ -529,13 +553,14 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   if (!last_reseed_s_) {
     last_reseed_s_ = stamp_s;
   } else if (stamp_s - *last_reseed_s_ >= 1.0 / params_.reseed_rate_hz - kPeriodSlack_s ||
-             effective_fraction(particles_) < params_.reseed.ess_fraction) {
+             effective_fraction(particles_) < params_.reseed.ess_fraction || wide_draw_) {
     const auto t1 = Clock::now();
     const std::size_t count = adapted_count(particles_.size(), quality_, params_.reseed);
     renew_by_mode(count, reseed_events_++);
     for (Pose3& p : particles_.poses) settle(p);
     record(times_.reseed, t1);
     last_reseed_s_ = stamp_s;
+    wide_draw_ = false;
     result.reseeded = true;
   }
   if (params_.recovery.enabled || global_pending_) {

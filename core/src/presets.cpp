@@ -54,6 +54,7 @@ Preset paper_preset() {
   lp.reseed.min_particles = 60;
   lp.reseed.max_particles = 200;
   lp.reseed.particles_step = 30;
+  lp.init_particles = (lp.reseed.min_particles + lp.reseed.max_particles) / 2;  // upstream's start
   lp.reseed.low_quality_threshold = 0.25;
   lp.reseed.good_quality_threshold = 0.5;
   lp.predict_rate_hz = 100.0;

@@ -140,7 +140,8 @@ struct RunResult {
   std::vector<double> stamps_s;             ///< of each error
   std::vector<bool> confident;              ///< PoseEstimate::confident of each
   ParticleSet final_particles;
-  std::size_t min_count{1000000}, max_count{0};
+  std::size_t min_count{1000000}, max_count{0};  ///< after the second scan on
+  std::vector<std::size_t> counts;               ///< after each scan
   std::size_t recoveries{0};
   std::vector<double> recovery_stamps_s;  ///< of the corrections that searched
 };
@@ -217,8 +218,11 @@ RunResult drive(const raycast::OctreeRayCaster& filter_caster,
         EXPECT_GE(e.quality, 0.0);
         EXPECT_LE(e.quality, 1.0);
       }
-      out.min_count = std::min(out.min_count, loc.particles().size());
-      out.max_count = std::max(out.max_count, loc.particles().size());
+      out.counts.push_back(loc.particles().size());
+      if (out.counts.size() >= 2) {  // the first reseed trims a wide start's draw
+        out.min_count = std::min(out.min_count, loc.particles().size());
+        out.max_count = std::max(out.max_count, loc.particles().size());
+      }
     }
   }
   out.final_particles = loc.particles();
@@ -259,6 +263,39 @@ TEST_P(LocalizerBackend, ConvergesOnTheRampFromAnOffset) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, LocalizerBackend, ::testing::ValuesIn(backends()),
                          [](const auto& param_info) { return param_info.param; });
+
+// A start 0.3 m / 0.1 rad wide draws a particle per 5 cm x 5 cm x 0.02 rad
+// of its +-1 sigma box with a source of 300 effective readings, per 8.7 cm
+// x 8.7 cm x 0.035 rad with 100; the second correction's reseed brings the
+// count within [min, max]. A narrow start keeps (min + max) / 2, a set
+// count is taken as it is, a spread of metres stops at 4000.
+TEST(Localizer, AWideStartDrawsAParticlePerCellOfItsSpreadAndTheReseedTrims) {
+  LocalizerParams p = base_params();
+  p.init_error_x = p.init_error_y = 0.3;
+  p.init_error_yaw = 0.1;
+  EXPECT_EQ(initial_particles(p), 7U * 7U * 6U);  // both sources count 100
+  p.sources[1].effective_readings = 300.0;
+  EXPECT_EQ(initial_particles(p), 12U * 12U * 10U);
+  LocalizerParams narrow = base_params();
+  narrow.init_error_x = narrow.init_error_y = 0.1;
+  narrow.init_error_yaw = 0.05;
+  EXPECT_EQ(initial_particles(narrow), 130U);
+  LocalizerParams set = p;
+  set.init_particles = 500;
+  EXPECT_EQ(initial_particles(set), 500U);
+  LocalizerParams wide = p;
+  wide.init_error_x = wide.init_error_y = 10.0;
+  EXPECT_EQ(initial_particles(wide), 4000U);
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  EXPECT_EQ(Localizer(p, *caster, world().grid).particles().size(), 1440U);
+  const RunResult r = drive(*caster, *caster, base_params(), 3.0, /*with_cloud=*/false);
+  ASSERT_GE(r.counts.size(), 3U);
+  EXPECT_EQ(r.counts[0], 294U);  // drive() starts 0.3 m / 0.1 rad off
+  for (std::size_t i = 1; i < r.counts.size(); ++i) {
+    EXPECT_GE(r.counts[i], 60U) << i;
+    EXPECT_LE(r.counts[i], 200U) << i;
+  }
+}
 
 TEST(Localizer, LaserAndLidarWithImuConverge) {
   const auto caster = raycast::make_caster(backends().front(), *world().tree);

@@ -42,6 +42,7 @@ struct LocalizerParams {
   double init_error_x{0.1};           ///< std (m) of the initial x spread; upstream
   double init_error_y{0.1};           ///< std (m) of the initial y spread; upstream
   double init_error_yaw{0.05};        ///< std (rad) of the initial yaw spread; upstream
+  std::size_t init_particles{0};      ///< drawn at a reset; 0 = initial_particles' rule; measured
   MotionParams motion;                ///< `translation_noise`, `rotation_noise`, ...
   TerrainParams terrain;              ///< `slope_half_baseline`, `planar`, `interpolate_ground`
   BeamModelParams beam_model;         ///< `likelihood_floor`, `hit_threshold_sigmas`, ...
@@ -83,6 +84,19 @@ struct LocalizerParams {
   [[nodiscard]] const SourceParams* source(const std::string& name) const;
 };
 
+/// How many particles a reset around a pose draws: `init_particles`, or
+/// where that is 0 one per cell of the initial spread's +-1 sigma box, at
+/// least (min + max) / 2 and at most 4000. A cell is about the width of a
+/// correction's likelihood peak: 5 cm x 5 cm x 0.02 rad for the 300
+/// effective readings of a 3D lidar, sqrt(300 / n) times that for the
+/// largest source's n (a laser's 100: 8.7 cm x 8.7 cm x 0.035 rad). The
+/// second correction's reseed brings the count within [min, max]. A 0.3 m /
+/// 0.1 rad spread with a 3D lidar draws 1440: with the 130 of (min + max) /
+/// 2 none may land near the truth, and the filter settles on the best of
+/// the poor ones (from a steep hill's side, 0.41 m off at 5 s);
+/// bench/reports/2026-12-17-defaults/, "The first draw".
+[[nodiscard]] std::size_t initial_particles(const LocalizerParams& params);
+
 /// What the localizer did with one input.
 struct InputResult {
   bool accepted{true};
@@ -116,8 +130,8 @@ class Localizer {
   /// Throws std::invalid_argument for invalid parameters.
   Localizer(LocalizerParams params, const RayCaster& caster, const ElevationMap& ground);
 
-  /// Starts over around `pose` with the configured init errors:
-  /// (min + max) / 2 particles, as upstream.
+  /// Starts over around `pose` with the configured init errors,
+  /// initial_particles(params) of them.
   void reset(const Pose3& pose);
   /// Starts over knowing nothing (global localization): the particles are
   /// spread over the map's ground until every source has a scan (or 0.5 s
@@ -172,6 +186,8 @@ class Localizer {
   [[nodiscard]] std::size_t recovery_searches() const { return searches_; }
 
  private:
+  /// reset() with `count` particles.
+  void start_around(const Pose3& pose, std::size_t count);
   void predict_to_latest();
   InputResult correct(SourceBatch batch, double stamp_s, std::size_t source_index);
   /// The tilt search (LocalizerParams::tilt_search_step_rad): scores every 4th
@@ -286,6 +302,7 @@ class Localizer {
   std::vector<double> last_correct_s_;                    // per source, NaN = never
   std::vector<double> last_scan_s_;                       // per source, NaN = none yet
   std::optional<double> last_reseed_s_;
+  bool wide_draw_{false};  // a reset drew more than max_particles: the next reseed trims
   std::optional<double> last_slope_s_;  // when weigh_by_slope last weighed
   std::uint64_t predict_events_{0};
   std::uint64_t reseed_events_{0};

@@ -68,6 +68,7 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("init_error_x", p.init_error_x, kNonNegative);
   v.number("init_error_y", p.init_error_y, kNonNegative);
   v.number("init_error_yaw", p.init_error_yaw, kNonNegative);
+  v.count("init_particles", p.init_particles, 0, 1000000);
   v.number("translation_noise", p.motion.translation_noise, kNonNegative);
   v.number("rotation_noise", p.motion.rotation_noise, kNonNegative);
   v.number("heading_noise_per_m", p.motion.heading_noise_per_m, kNonNegative);
