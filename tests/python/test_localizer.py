@@ -8,7 +8,7 @@ import pytest
 
 import incline
 
-FLOOR_Z = -0.025  # the room's ground (conftest.room_points)
+FLOOR_Z = -0.05  # the room's ground: its floor points' mean height (conftest.room_points)
 LASER_MOUNT = np.array([0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 1.0])  # x y z qx qy qz qw
 BEAMS = 360
 ANGLE_MIN = -math.pi
@@ -105,8 +105,10 @@ def test_poses_as_matrix_or_quaternion_are_the_same(room):
     m = np.eye(4)
     m[:2, :2] = [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
     m[:3, 3] = [0.2, 0.1, FLOOR_Z]
+    m0 = np.eye(4)
+    m0[2, 3] = FLOOR_Z  # the same start as pose_xyyaw's: the same motion in z
     a.add_odometry(0.0, pose_xyyaw(0.0, 0.0, 0.0))
-    b.add_odometry(0.0, np.eye(4))
+    b.add_odometry(0.0, m0)
     a.add_odometry(0.5, pose_xyyaw(0.2, 0.1, yaw))
     b.add_odometry(0.5, m)
     np.testing.assert_allclose(a.particles, b.particles, atol=1e-9)
