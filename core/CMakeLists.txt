@@ -3,6 +3,7 @@ incline_add_module(core
   src/beam_pattern.cpp
   src/pose.cpp
   src/motion_model.cpp
+  src/odometry_scale.cpp
   src/terrain.cpp
   src/beam_model.cpp
   src/correction.cpp

@@ -172,7 +172,11 @@ const SourceParams* LocalizerParams::source(const std::string& name) const {
 }
 
 Localizer::Localizer(LocalizerParams params, const RayCaster& caster, const ElevationMap& ground)
-    : params_(std::move(params)), caster_(caster), ground_(ground), corrector_(params_.beam_model) {
+    : params_(std::move(params)),
+      caster_(caster),
+      ground_(ground),
+      corrector_(params_.beam_model),
+      odom_scale_(params_.odom_calibration) {
   params_.validate();
   if (params_.init == LocalizerParams::Init::kGlobal) {
     reset_global();
@@ -237,6 +241,7 @@ void Localizer::start_around(const Pose3& pose, std::size_t n) {
   global_pending_ = false;
   pending_since_.reset();
   incumbent_.reset();
+  calibrated_at_.reset();
   // Odometry stays: the next step is measured from where it was.
   if (!odometry_.empty()) {
     predicted_odom_ = odometry_.back().odom_to_base;
@@ -388,8 +393,10 @@ InputResult Localizer::add_odometry(const Odometry& odometry) {
 void Localizer::predict_to_latest() {
   const Odometry& latest = odometry_.back();
   const auto t0 = Clock::now();
-  // Eq. (3): u = odom2bf(t-1)^-1 * odom2bf(t), applied in each particle's frame (Eq. 4).
-  const Pose3 delta = predicted_odom_->inverse() * latest.odom_to_base;
+  // Eq. (3): u = odom2bf(t-1)^-1 * odom2bf(t), applied in each particle's frame (Eq. 4),
+  // its translation by the calibrated scale.
+  const Pose3 raw = predicted_odom_->inverse() * latest.odom_to_base;
+  const Pose3 delta(odom_scale_.scale() * raw.translation(), raw.rotation());
   const std::uint64_t event = predict_events_++;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     Rng rng(params_.seed, (0x3ULL << 60U) ^ (event << 24U) ^ i);
@@ -588,12 +595,31 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
       result.recovered = true;
     }
     hold_estimate();
+    calibrated_at_.reset();
     return result;
   }
   // After the reseed: the candidates meet the next scan before any reseed.
   result.recovered = maybe_recover(source_index, stamp_s, batch.readings.ranges_m.size());
   hold_estimate();
+  calibrate_odometry(result.recovered);
   return result;
+}
+
+void Localizer::calibrate_odometry(bool recovered) {
+  if (!odom_scale_.enabled() || !predicted_odom_) return;
+  const PoseEstimate now = estimate();
+  if (recovered || !now.confident) {
+    calibrated_at_.reset();
+    return;
+  }
+  if (calibrated_at_) {
+    // Forward travel of each in its base frame at the step's start.
+    const double estimate_m = (calibrated_at_->first.inverse() * now.pose).translation().x();
+    const double odometry_m =
+        (calibrated_at_->second.inverse() * *predicted_odom_).translation().x();
+    (void)odom_scale_.add(estimate_m, odometry_m);
+  }
+  calibrated_at_.emplace(now.pose, *predicted_odom_);
 }
 
 std::optional<std::size_t> Localizer::incumbent_mode(const std::vector<Mode>& all) const {

@@ -48,7 +48,8 @@ Preset paper_preset() {
   // stated one (upstream's init_error^2 is its bug B4).
   lp.motion.translation_noise = 0.1;
   lp.motion.rotation_noise = 0.1;
-  lp.reseed.ess_fraction = 0.0;  // the fixed 3 s period only
+  lp.odom_calibration.memory_m = 0.0;  // upstream uses the odometry as it reads
+  lp.reseed.ess_fraction = 0.0;        // the fixed 3 s period only
   lp.reseed.percentage_losers = 0.9;
   lp.reseed.percentage_winners = 0.03;
   lp.reseed.min_particles = 60;

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -392,6 +393,71 @@ TEST(Localizer, TheSlopeUnderTheRobotPlacesItWhenTheScansSeeOnlySky) {
   }
   EXPECT_GT(off, 0.3);
   EXPECT_LT(on, 0.15);
+}
+
+/// Flat ground along a corridor, x in [-2, 45] m, |y| <= 1.4 m.
+class CorridorGround final : public ElevationMap {
+ public:
+  [[nodiscard]] GroundHeight ground_at(double x, double y) const override {
+    if (x < -2.0 || x > 45.0 || std::abs(y) > 1.4) return {GroundStatus::kOffMap, std::nanf("")};
+    return {GroundStatus::kTraversable, 0.0F};
+  }
+};
+
+/// A corridor 3 m wide and 47 m long, pillars along its first 12 m, plain
+/// walls after: past them the laser cannot tell where along it it is.
+octomap::OcTree corridor_tree() {
+  octomap::OcTree tree(0.1);
+  raycast::add_box(tree, {-2.2, 1.5, 0.0}, {45.2, 1.7, 1.0});
+  raycast::add_box(tree, {-2.2, -1.7, 0.0}, {45.2, -1.5, 1.0});
+  raycast::add_box(tree, {-2.2, -1.7, 0.0}, {-2.0, 1.7, 1.0});
+  raycast::add_box(tree, {45.0, -1.7, 0.0}, {45.2, 1.7, 1.0});
+  for (double x = 1.0; x < 12.0; x += 2.0) {
+    raycast::add_box(tree, {x, 1.2, 0.0}, {x + 0.3, 1.5, 1.0});
+    raycast::add_box(tree, {x + 1.0, -1.5, 0.0}, {x + 1.3, -1.2, 1.0});
+  }
+  raycast::finish_tree(tree);
+  return tree;
+}
+
+// Odometry 8 % long: along the pillars the scans hold the track and the
+// calibration learns the scale, so along the plain walls the track runs
+// ahead by the scale's remaining error, not the odometry's.
+TEST(Localizer, TheOdometrysScaleLearnedAlongFeaturesHoldsTheTrackWhereThereAreNone) {
+  const octomap::OcTree tree = corridor_tree();
+  const auto caster = raycast::make_caster(backends().front(), tree);
+  const CorridorGround ground;
+  const auto run = [&](double memory_m) {
+    LocalizerParams p = base_params(4);
+    p.sources.pop_back();  // the laser alone
+    p.odom_calibration.memory_m = memory_m;
+    p.init_pose = Pose3::from_xyz_rpy(0.0, 0.0, 0, 0, 0, 0);
+    Localizer loc(p, *caster, ground);
+    Rng noise(11);
+    Pose3 truth = p.init_pose, odom;
+    double worst_ahead = 0.0;
+    for (int k = 0; k <= 3000; ++k) {  // 30 s at 1 m/s
+      const double t = k * 0.01;
+      if (k > 0) {
+        truth = truth * Pose3::from_xyz_rpy(0.01, 0, 0, 0, 0, 0);
+        odom = odom * Pose3::from_xyz_rpy(1.08 * 0.01, 0, 0, 0, 0, 0);
+      }
+      EXPECT_TRUE(loc.add_odometry({t, odom}).accepted);
+      if (k % 10 == 5) {
+        const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+        EXPECT_TRUE(r.accepted) << r.reason;
+        worst_ahead = std::max(worst_ahead, loc.estimate().pose.x() - truth.x());
+      }
+    }
+    return std::pair{worst_ahead, loc.odometry_scale().scale()};
+  };
+  const auto [plain, plain_scale] = run(0.0);
+  const auto [calibrated, scale] = run(30.0);
+  EXPECT_EQ(plain_scale, 1.0);
+  EXPECT_LT(scale, 0.97);  // toward 1 / 1.08 = 0.926
+  EXPECT_GT(scale, 0.9);
+  EXPECT_GT(plain, 0.8);  // 8 % of the 18 m past the pillars, less what the filter's spread hides
+  EXPECT_LT(calibrated, 0.5 * plain);
 }
 
 // A healthy run (from the usual 0.3 m / 0.1 rad offset, laser and lidar)

@@ -38,7 +38,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor,"
-         "modes,return_quality,confident\n";
+         "modes,return_quality,confident,odometry_scale\n";
   out.precision(6);
   out << std::fixed;
   for (const Step& s : r.steps) {
@@ -46,7 +46,8 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
     out << s.stamp_s << ',' << s.pose.x() << ',' << s.pose.y() << ',' << s.pose.z() << ','
         << a.roll_rad << ',' << a.pitch_rad << ',' << a.yaw_rad << ',' << s.quality << ','
         << s.covariance_trace << ',' << s.particles << ',' << s.rays << ',' << s.correct_ms << ','
-        << s.sensor << ',' << s.modes << ',' << s.return_quality << ',' << int{s.confident} << '\n';
+        << s.sensor << ',' << s.modes << ',' << s.return_quality << ',' << int{s.confident} << ','
+        << s.odometry_scale << '\n';
   }
 }
 
@@ -346,6 +347,7 @@ json replay_json(const Replay& r) {
           {"recover_ms_mean", r.timings.recover.mean_ms()},
           {"first_search_ms", r.recover_ms.empty() ? json() : json(r.recover_ms.front())},
           {"final_modes", modes_json(r.final_modes)},
+          {"odometry_scale", r.odometry_scale},
           {"rejected_inputs", r.rejected},
           {"rejections", r.rejections},
           {"ignored_sensors", r.ignored_sensors}};

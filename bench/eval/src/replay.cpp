@@ -67,7 +67,7 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
                              loc.particles().size(), loc.last_correction_rays(),
                              1e3 * loc.timings().correct.last_s, spec.name, modes.size(),
-                             e.return_quality, e.confident});
+                             e.return_quality, e.confident, loc.odometry_scale().scale()});
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
@@ -87,6 +87,7 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
   out.timings = loc.timings();
   out.recovery_searches = loc.recovery_searches();
   out.final_modes = loc.modes();
+  out.odometry_scale = loc.odometry_scale().scale();
   if (progress) progress(1.0);
   return out;
 }

@@ -17,6 +17,7 @@
 #include "incline/core/elevation_map.hpp"
 #include "incline/core/estimate.hpp"
 #include "incline/core/motion_model.hpp"
+#include "incline/core/odometry_scale.hpp"
 #include "incline/core/particles.hpp"
 #include "incline/core/ray_caster.hpp"
 #include "incline/core/recovery.hpp"
@@ -38,12 +39,14 @@ struct LocalizerParams {
     kGlobal,  ///< `global`: nowhere known; the first scans are searched for over the map
   };
   Init init{Init::kPose};
-  Pose3 init_pose;                    ///< `init_pose` {x, y, z, roll, pitch, yaw}; m, rad
-  double init_error_x{0.1};           ///< std (m) of the initial x spread; upstream
-  double init_error_y{0.1};           ///< std (m) of the initial y spread; upstream
-  double init_error_yaw{0.05};        ///< std (rad) of the initial yaw spread; upstream
-  std::size_t init_particles{0};      ///< drawn at a reset; 0 = initial_particles' rule; measured
-  MotionParams motion;                ///< `translation_noise`, `rotation_noise`, ...
+  Pose3 init_pose;                ///< `init_pose` {x, y, z, roll, pitch, yaw}; m, rad
+  double init_error_x{0.1};       ///< std (m) of the initial x spread; upstream
+  double init_error_y{0.1};       ///< std (m) of the initial y spread; upstream
+  double init_error_yaw{0.05};    ///< std (rad) of the initial yaw spread; upstream
+  std::size_t init_particles{0};  ///< drawn at a reset; 0 = initial_particles' rule; measured
+  MotionParams motion;            ///< `translation_noise`, `rotation_noise`, ...
+  /// `odom_calibration`, `odom_calibration_prior`
+  OdometryScaleParams odom_calibration;
   TerrainParams terrain;              ///< `slope_half_baseline`, `planar`, `interpolate_ground`
   BeamModelParams beam_model;         ///< `likelihood_floor`, `hit_threshold_sigmas`, ...
   std::vector<SourceParams> sources;  ///< `correction_sources`
@@ -184,6 +187,9 @@ class Localizer {
   /// Searches since construction or `reset`, whether or not they replaced
   /// the particles.
   [[nodiscard]] std::size_t recovery_searches() const { return searches_; }
+  /// The odometry's distance scale as calibrated so far (odometry_scale.hpp,
+  /// `odom_calibration`; 1 when off). A reset keeps it: it is the wheels'.
+  [[nodiscard]] const OdometryScale& odometry_scale() const { return odom_scale_; }
 
  private:
   /// reset() with `count` particles.
@@ -277,6 +283,10 @@ class Localizer {
   [[nodiscard]] std::optional<std::size_t> incumbent_mode(const std::vector<Mode>& all) const;
   /// After a correction: follows the incumbent, or ends its hold.
   void hold_estimate();
+  /// After a correction: the step since the previous confident estimate
+  /// goes into the odometry's scale (`recovered`: the estimate jumped, the
+  /// step is not travel).
+  void calibrate_odometry(bool recovered);
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
 
@@ -294,6 +304,9 @@ class Localizer {
   std::deque<Odometry> odometry_;        // recent odometry, oldest first
   std::optional<Odometry> jumped_;       // the latest sample rejected as a jump
   std::optional<Pose3> predicted_odom_;  // odometry pose the particles are at
+  OdometryScale odom_scale_;
+  // The last confident estimate and the odometry pose then (calibrate_odometry).
+  std::optional<std::pair<Pose3, Pose3>> calibrated_at_;
   double predicted_stamp_s_{0.0};
   double stamp_s_{0.0};
   std::optional<Inclination> inclination_;                // the window's mean, newest stamp

@@ -74,6 +74,8 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("heading_noise_per_m", p.motion.heading_noise_per_m, kNonNegative);
   v.number("odom_scale_error", p.motion.odom_scale_error, kNonNegative);
   v.number("odom_scale_walk", p.motion.odom_scale_walk, kNonNegative);
+  v.number("odom_calibration", p.odom_calibration.memory_m, kNonNegative);
+  v.number("odom_calibration_prior", p.odom_calibration.prior_m, kPositive);
   v.number("slope_half_baseline", p.terrain.slope_half_baseline_m, kPositive);
   v.flag("planar", p.terrain.planar);
   v.flag("interpolate_ground", p.terrain.interpolate);

@@ -28,6 +28,7 @@ struct Step {
   std::size_t modes{1};        ///< Localizer::modes, the hypotheses kept
   double return_quality{0.0};  ///< PoseEstimate::return_quality
   bool confident{false};       ///< PoseEstimate::confident
+  double odometry_scale{1.0};  ///< Localizer::odometry_scale, as calibrated so far
 };
 
 /// What a replay produced.
@@ -41,6 +42,7 @@ struct Replay {
   std::size_t recovery_searches{0};  ///< Localizer::recovery_searches
   std::vector<double> recover_ms;    ///< every recovery or global search, in order
   std::vector<Mode> final_modes;     ///< the hypotheses at the end
+  double odometry_scale{1.0};        ///< the calibrated odometry scale at the end
   double wall_s{0.0};                ///< replay time, excluding loading the scans' files
   double duration_s{0.0};            ///< the run's span of odometry time
   std::size_t rejected{0};
