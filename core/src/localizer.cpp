@@ -92,17 +92,7 @@ InputResult rejected(std::string reason) {
 
 std::size_t initial_particles(const LocalizerParams& p) {
   if (p.init_particles > 0) return p.init_particles;
-  // The likelihood's peak narrows as 1 / sqrt(readings counted): 5 cm and
-  // 0.02 rad at a 3D lidar's 300, wider for a laser's 100.
-  constexpr double kReference = 300.0;
-  double counted = 0.0;
-  for (const SourceParams& s : p.sources) {
-    counted = std::max(counted, s.effective_readings > 0.0 ? s.effective_readings : kReference);
-  }
-  const double widen = counted > 0.0 ? std::sqrt(kReference / counted) : 1.0;
-  const auto cells = [&](double sigma, double cell) {
-    return std::ceil(2.0 * sigma / (cell * widen));
-  };
+  const auto cells = [](double sigma, double cell) { return std::ceil(2.0 * sigma / cell); };
   const double lattice =
       cells(p.init_error_x, 0.05) * cells(p.init_error_y, 0.05) * cells(p.init_error_yaw, 0.02);
   const std::size_t least = (p.reseed.min_particles + p.reseed.max_particles) / 2;

@@ -266,17 +266,17 @@ INSTANTIATE_TEST_SUITE_P(Backends, LocalizerBackend, ::testing::ValuesIn(backend
                          [](const auto& param_info) { return param_info.param; });
 
 // A start 0.3 m / 0.1 rad wide draws a particle per 5 cm x 5 cm x 0.02 rad
-// of its +-1 sigma box with a source of 300 effective readings, per 8.7 cm
-// x 8.7 cm x 0.035 rad with 100; the second correction's reseed brings the
-// count within [min, max]. A narrow start keeps (min + max) / 2, a set
-// count is taken as it is, a spread of metres stops at 4000.
+// of its +-1 sigma box, whatever the sources; the second correction's
+// reseed brings the count within [min, max]. A narrow start keeps (min +
+// max) / 2, a set count is taken as it is, a spread of metres stops at 4000.
 TEST(Localizer, AWideStartDrawsAParticlePerCellOfItsSpreadAndTheReseedTrims) {
   LocalizerParams p = base_params();
   p.init_error_x = p.init_error_y = 0.3;
   p.init_error_yaw = 0.1;
-  EXPECT_EQ(initial_particles(p), 7U * 7U * 6U);  // both sources count 100
-  p.sources[1].effective_readings = 300.0;
   EXPECT_EQ(initial_particles(p), 12U * 12U * 10U);
+  LocalizerParams short_y = p;
+  short_y.init_error_y = 0.1;
+  EXPECT_EQ(initial_particles(short_y), 12U * 4U * 10U);
   LocalizerParams narrow = base_params();
   narrow.init_error_x = narrow.init_error_y = 0.1;
   narrow.init_error_yaw = 0.05;
@@ -291,7 +291,7 @@ TEST(Localizer, AWideStartDrawsAParticlePerCellOfItsSpreadAndTheReseedTrims) {
   EXPECT_EQ(Localizer(p, *caster, world().grid).particles().size(), 1440U);
   const RunResult r = drive(*caster, *caster, base_params(), 3.0, /*with_cloud=*/false);
   ASSERT_GE(r.counts.size(), 3U);
-  EXPECT_EQ(r.counts[0], 294U);  // drive() starts 0.3 m / 0.1 rad off
+  EXPECT_EQ(r.counts[0], 1440U);  // drive() starts 0.3 m / 0.1 rad off
   for (std::size_t i = 1; i < r.counts.size(); ++i) {
     EXPECT_GE(r.counts[i], 60U) << i;
     EXPECT_LE(r.counts[i], 200U) << i;

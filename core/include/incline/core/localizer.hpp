@@ -89,14 +89,13 @@ struct LocalizerParams {
 
 /// How many particles a reset around a pose draws: `init_particles`, or
 /// where that is 0 one per cell of the initial spread's +-1 sigma box, at
-/// least (min + max) / 2 and at most 4000. A cell is about the width of a
-/// correction's likelihood peak: 5 cm x 5 cm x 0.02 rad for the 300
-/// effective readings of a 3D lidar, sqrt(300 / n) times that for the
-/// largest source's n (a laser's 100: 8.7 cm x 8.7 cm x 0.035 rad). The
-/// second correction's reseed brings the count within [min, max]. A 0.3 m /
-/// 0.1 rad spread with a 3D lidar draws 1440: with the 130 of (min + max) /
-/// 2 none may land near the truth, and the filter settles on the best of
-/// the poor ones (from a steep hill's side, 0.41 m off at 5 s);
+/// least (min + max) / 2 and at most 4000. A cell, 5 cm x 5 cm x 0.02 rad,
+/// is about the width of a correction's likelihood peak. The second
+/// correction's reseed brings the count within [min, max]. A 0.3 m / 0.1
+/// rad spread draws 1440: with the 130 of (min + max) / 2 none may land
+/// near the truth, and the filter settles on the best of the poor ones
+/// (from a steep hill's side, 0.41 m off at 5 s with a 3D lidar, 0.42 m
+/// with the laser and the 294 of cells widened for its fewer readings);
 /// bench/reports/2026-12-17-defaults/, "The first draw".
 [[nodiscard]] std::size_t initial_particles(const LocalizerParams& params);
 
