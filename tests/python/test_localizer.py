@@ -39,14 +39,15 @@ def scan_from(caster, x, y, yaw):
     return np.where(statuses == incline.RayStatus.HIT, ranges, np.inf)
 
 
-def drive(room, loc, seconds=6.0):
-    """Drives along y = -0.2 from x = -1.5 at 0.5 m/s; returns the true end pose."""
+def drive(room, loc, seconds=6.0, odometry_scale=1.0):
+    """Drives along y = -0.2 from x = -1.5 at 0.5 m/s; returns the true end
+    pose. The odometry reads ``odometry_scale`` times the distance."""
     sensor = incline.RayCaster(room, threads=1)
     x = y = yaw = 0.0
     for k in range(int(seconds * 50) + 1):
         t = k / 50.0
         x, y, yaw = -1.5 + 0.5 * t, -0.2, 0.0
-        assert loc.add_odometry(t, pose_xyyaw(x, y, yaw))
+        assert loc.add_odometry(t, pose_xyyaw(-1.5 + odometry_scale * 0.5 * t, y, yaw))
         if k % 5 == 0:
             loc.add_inclination(t, 0.0, 0.0)
             loc.add_scan(t, "laser", scan_from(sensor, x, y, yaw), ANGLE_MIN, ANGLE_INC,
@@ -76,6 +77,20 @@ def test_converges_from_an_offset_start(room):
     assert loc.backend == "embree"
 
 
+def test_the_odometrys_scale_is_calibrated_from_the_scans(room):
+    # Odometry 10 % long in the room, whose walls hold the track: the filter
+    # learns the scale (toward 1 / 1.1 = 0.91); with the calibration off it
+    # reads 1.
+    loc = incline.Localizer(room, config(odom_calibration_prior=1.0))
+    x, y, _ = drive(room, loc, odometry_scale=1.1)
+    assert 0.88 < loc.odometry_scale < 0.95
+    pose, _, _ = loc.estimate()
+    assert math.hypot(pose[0, 3] - x, pose[1, 3] - y) < 0.08
+    off = incline.Localizer(room, config(odom_calibration=0.0))
+    drive(room, off, odometry_scale=1.1)
+    assert off.odometry_scale == 1.0
+
+
 def test_same_seed_same_particles_on_one_thread_or_two(room):
     runs = []
     for threads in (1, 2):
@@ -94,7 +109,7 @@ def test_config_from_a_yaml_file_and_overrides(room, tmp_path):
                     "correction_sources:\n  laser: {type: laser}\n")
     loc = incline.Localizer(room, path, backend="octomap")
     assert loc.backend == "octomap"
-    assert loc.weights.shape == (50,)  # (min + max) / 2
+    assert loc.weights.shape == (80,)  # a cell of the default spread each: 4 x 4 x 5 > (min + max) / 2
     assert "max_particles: 80" in loc.config_yaml()
 
 

@@ -90,6 +90,12 @@ class Localizer:
         """Searches (kidnap recovery, global) that replaced the particles."""
         return self._impl.recoveries
 
+    @property
+    def odometry_scale(self):
+        """The factor the odometry's distances are multiplied by, as the
+        filter has calibrated it so far (``odom_calibration``; 1 when off)."""
+        return self._impl.odometry_scale
+
     def add_odometry(self, t, pose):
         """Odometry: the pose of the base in the odom frame at time ``t``."""
         return self._impl.add_odometry(t, pose)

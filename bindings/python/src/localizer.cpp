@@ -113,6 +113,11 @@ void bind_localizer(py::module_& m) {
                                const std::lock_guard<std::mutex> lock(h.busy);
                                return h.filter->recoveries();
                              })
+      .def_property_readonly("odometry_scale",
+                             [](LocalizerHandle& h) {
+                               const std::lock_guard<std::mutex> lock(h.busy);
+                               return h.filter->odometry_scale().scale();
+                             })
       .def(
           "add_odometry",
           [](LocalizerHandle& h, double t, const py::object& pose) {
