@@ -35,12 +35,11 @@ struct OdometryScaleParams {
 /// a prior at 1, with exponential forgetting by distance. Where the scans
 /// cannot see along the track the estimate travels as the scaled odometry
 /// does, so the ratio holds its value there: only the stretches the scans
-/// do constrain move it. Steps are signed forward
-/// distances in the base frame at the step's start: driving backwards
-/// counts as travel too.
+/// do constrain move it. Steps are signed forward distances in the base
+/// frame at the step's start: driving backwards counts as travel too.
 class OdometryScale {
  public:
-  OdometryScale() = default;
+  OdometryScale() : OdometryScale(OdometryScaleParams{}) {}
   explicit OdometryScale(const OdometryScaleParams& params)
       : params_(params), estimate_sum_(params.prior_m), odometry_sum_(params.prior_m) {}
 
@@ -51,15 +50,13 @@ class OdometryScale {
   bool add(double estimate_m, double odometry_m);
   /// The factor the odometry's translation is multiplied by (1 when off).
   [[nodiscard]] double scale() const;
-  /// Metres of travel the ratio holds (after forgetting), what is left of the prior included.
-  [[nodiscard]] double weight_m() const { return odometry_sum_; }
   [[nodiscard]] std::size_t steps() const { return steps_; }
   [[nodiscard]] bool enabled() const { return params_.memory_m > 0.0; }
 
  private:
   OdometryScaleParams params_;
-  double estimate_sum_{0.0};  // signed by the odometry step's direction
-  double odometry_sum_{0.0};
+  double estimate_sum_;  // signed by the odometry step's direction; starts at the prior
+  double odometry_sum_;
   std::size_t steps_{0};
 };
 
