@@ -27,6 +27,7 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
   log_weight_.resize(n);
   for (std::size_t i = 0; i < n; ++i) log_weight_[i] = std::log(particles.weights[i]);
   std::size_t return_hits_all = 0;  // over particles and sources
+  return_hits_.assign(n, 0);
 
   for (const SourceBatch& batch : batches) {
     const std::size_t beams = batch.readings.ranges_m.size();
@@ -74,6 +75,7 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
       log_weight_[i] += scale * sum;
       particles.hits[i] += static_cast<float>(hits);
       return_hits_all += return_hits;
+      return_hits_[i] += return_hits;
       particles.possible_hits[i] += static_cast<float>(beams);
     }
     stats.rays += n * beams;
@@ -83,6 +85,9 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
   if (stats.returns > 0 && n > 0) {  // every particle scored the same returns
     stats.return_quality = static_cast<double>(return_hits_all) /
                            (static_cast<double>(n) * static_cast<double>(stats.returns));
+    stats.best_return_fraction =
+        static_cast<double>(*std::max_element(return_hits_.begin(), return_hits_.end())) /
+        static_cast<double>(stats.returns);
   }
   return stats;
 }

@@ -215,8 +215,10 @@ void Localizer::start_around(const Pose3& pose, std::size_t n) {
   times_ = PhaseTimes{};
   quality_ = 0.0;
   return_quality_ = 0.0;
+  scan_match_ = 0.0;
   returns_ = 0;
   last_correct_s_.assign(params_.sources.size(), kNaN);
+  matched_s_.assign(params_.sources.size(), kNaN);
   last_scan_s_.assign(params_.sources.size(), kNaN);
   last_reseed_s_.reset();
   last_slope_s_.reset();
@@ -536,12 +538,21 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   }
   const auto t0 = Clock::now();
   if (params_.tilt_search_step_rad > 0.0 && inclination_) search_tilt(batch);
+  if (params_.min_scan_match > 0.0) held_weights_ = particles_.weights;
   const CorrectionStats stats =
       corrector_.correct(particles_, std::span<const SourceBatch>(&batch, 1), caster_);
+  if (params_.min_scan_match > 0.0 && stats.returns > 0 &&
+      stats.best_return_fraction < params_.min_scan_match &&
+      another_source_matches(source_index, stamp_s)) {
+    particles_.weights = held_weights_;
+    ++unmatched_scans_;
+  }
+  matched_s_[source_index] = stats.best_return_fraction >= params_.min_scan_match ? stamp_s : kNaN;
   weigh_by_slope(stamp_s);
   record(times_.correct, t0);
   quality_ = stats.quality;
   return_quality_ = stats.return_quality;
+  scan_match_ = stats.best_return_fraction;
   returns_ = stats.returns;
   last_rays_ = stats.rays;
   last_correct_s_[source_index] = stamp_s;
@@ -593,6 +604,13 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
   hold_estimate();
   calibrate_odometry(result.recovered);
   return result;
+}
+
+bool Localizer::another_source_matches(std::size_t source_index, double stamp_s) const {
+  for (std::size_t j = 0; j < matched_s_.size(); ++j) {
+    if (j != source_index && stamp_s - matched_s_[j] <= params_.max_input_age_s) return true;
+  }
+  return false;
 }
 
 void Localizer::calibrate_odometry(bool recovered) {
@@ -1072,6 +1090,7 @@ PoseEstimate Localizer::estimate(const std::vector<Mode>& all) const {
   PoseEstimate e = all.empty() ? PoseEstimate{} : all[reported].estimate;
   e.quality = quality_;
   e.return_quality = return_quality_;
+  e.scan_match = scan_match_;
   const double good = params_.reseed.good_quality_threshold;
   e.confident = !all.empty() && !incumbent_ && all[reported].weight >= kConfidentWeight &&
                 quality_ > good && return_quality_ > good &&

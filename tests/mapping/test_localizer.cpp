@@ -460,6 +460,56 @@ TEST(Localizer, TheOdometrysScaleLearnedAlongFeaturesHoldsTheTrackWhereThereAreN
   EXPECT_LT(calibrated, 0.5 * plain);
 }
 
+// min_scan_match: a laser scan whose returns are mostly a thing the map
+// does not have (70 % of them 0.3 m short: a person at the robot) is left
+// out of the weights while the lidar, corrected 0.05 s before, matched; the
+// same scan with the laser alone, or with the key at 0, still weighs the
+// particles by the 30 % that match. Its statistics are recorded either way.
+TEST(Localizer, AScanThatNoParticleExplainsIsLeftOutWhileAnotherSourceMatches) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const Pose3 truth = settle_on_terrain(Pose3::from_xyz_rpy(-3.0, 0.5, 0, 0, 0, 0.1), world().grid,
+                                        {}, std::nullopt);
+  struct Outcome {
+    bool weights_held{false};
+    double scan_match{0.0};
+    double quality{0.0};
+  };
+  const auto run = [&](double min_match, bool with_lidar) {
+    LocalizerParams p = base_params(4);
+    if (!with_lidar) p.sources.pop_back();
+    p.min_scan_match = min_match;
+    p.recovery.enabled = false;
+    p.reseed.ess_fraction = 0.0;
+    p.reseed_rate_hz = 0.01;  // no reseed in the 0.2 s
+    p.init_pose = truth;
+    Localizer loc(p, *caster, world().grid);
+    Rng noise(3);
+    EXPECT_TRUE(loc.add_odometry({0.0, Pose3{}}).accepted);
+    EXPECT_TRUE(loc.add_odometry({0.2, Pose3{}}).accepted);
+    if (with_lidar) {
+      EXPECT_TRUE(loc.add_cloud(lidar_cloud(*caster, truth, 0.10, noise), kLidarMount).corrected);
+      EXPECT_GE(loc.estimate().scan_match, 0.8);
+    }
+    Scan2D scan = laser_scan(*caster, truth, 0.15, noise);
+    std::size_t returns = 0;
+    for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+      if (!std::isfinite(scan.ranges_m[i])) continue;
+      if (returns++ % 10 < 7) scan.ranges_m[i] -= 0.3F;
+    }
+    const std::vector<double> before = loc.particles().weights;
+    EXPECT_TRUE(loc.add_scan(scan, kLaserMount).corrected);
+    const PoseEstimate e = loc.estimate();
+    return Outcome{loc.particles().weights == before, e.scan_match, e.quality};
+  };
+  const Outcome gated = run(0.4, true);
+  EXPECT_TRUE(gated.weights_held);
+  EXPECT_LT(gated.scan_match, 0.4);
+  EXPECT_GT(gated.scan_match, 0.2);  // the 30 % that match
+  EXPECT_LT(gated.quality, 0.5);     // what the recovery watches still sees the scan
+  EXPECT_FALSE(run(0.0, true).weights_held);
+  EXPECT_FALSE(run(0.4, false).weights_held);
+}
+
 // A healthy run (from the usual 0.3 m / 0.1 rad offset, laser and lidar)
 // never starts a recovery: the quality never stays below its threshold.
 TEST(Localizer, HealthyRunNeverRecovers) {

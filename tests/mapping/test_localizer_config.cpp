@@ -34,7 +34,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
       "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n"
-      "slope_sigma: 0.03\nodom_calibration: 12\nodom_calibration_prior: 2\n"
+      "slope_sigma: 0.03\nodom_calibration: 12\nodom_calibration_prior: 2\nmin_scan_match: 0.4\n"
       "interpolate_ground: false\nincidence_position_sigma: 0.01\nincidence_tilt_sigma: 0.002\n" +
           kSources,
       "cfg.yaml");
@@ -53,6 +53,8 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.slope_sigma_rad, 0.03);
   EXPECT_DOUBLE_EQ(p.odom_calibration.memory_m, 12.0);
   EXPECT_DOUBLE_EQ(p.odom_calibration.prior_m, 2.0);
+  EXPECT_DOUBLE_EQ(p.min_scan_match, 0.4);
+  EXPECT_EQ(LocalizerParams{}.min_scan_match, 0.0);
   EXPECT_TRUE(p.terrain.planar);
   EXPECT_FALSE(p.terrain.interpolate);
   EXPECT_TRUE(LocalizerParams{}.terrain.interpolate);
@@ -110,6 +112,7 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
   expect_error(kSources + "odom_calibration: -1\n",
                "'odom_calibration' must be a finite number >= 0");
   expect_error(kSources + "odom_calibration_prior: 0\n", "'odom_calibration_prior' must be > 0");
+  expect_error(kSources + "min_scan_match: 1.5\n", "'min_scan_match' must be in [0, 1]");
   expect_error("seed: 1\n", "'correction_sources' must name at least one source");
   // A map or a list as a key (YAML's `? key`): yaml-cpp's own bad
   // conversion escaped, naming no file (the config fuzz target found it).

@@ -38,7 +38,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor,"
-         "modes,return_quality,confident,odometry_scale\n";
+         "modes,return_quality,confident,odometry_scale,scan_match\n";
   out.precision(6);
   out << std::fixed;
   for (const Step& s : r.steps) {
@@ -47,7 +47,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
         << a.roll_rad << ',' << a.pitch_rad << ',' << a.yaw_rad << ',' << s.quality << ','
         << s.covariance_trace << ',' << s.particles << ',' << s.rays << ',' << s.correct_ms << ','
         << s.sensor << ',' << s.modes << ',' << s.return_quality << ',' << int{s.confident} << ','
-        << s.odometry_scale << '\n';
+        << s.odometry_scale << ',' << s.scan_match << '\n';
   }
 }
 

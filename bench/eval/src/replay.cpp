@@ -67,7 +67,8 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
         out.steps.push_back({loc.stamp_s(), e.pose, e.quality, e.covariance.trace(),
                              loc.particles().size(), loc.last_correction_rays(),
                              1e3 * loc.timings().correct.last_s, spec.name, modes.size(),
-                             e.return_quality, e.confident, loc.odometry_scale().scale()});
+                             e.return_quality, e.confident, loc.odometry_scale().scale(),
+                             e.scan_match});
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);

@@ -33,6 +33,10 @@ struct CorrectionStats {
   /// Eq. (9) over those readings alone: the mean over particles of the
   /// returns that matched / returns; 0 when there are none.
   double return_quality{0.0};
+  /// The largest, over particles, of the returns that matched / returns:
+  /// how well the best place among the particles explains the scan; 0 when
+  /// there are no returns.
+  double best_return_fraction{0.0};
 };
 
 /// Runs corrections; keeps the per-reading scratch between calls so that a
@@ -58,6 +62,7 @@ class Corrector {
   std::vector<std::uint8_t> returned_;  // per reading of a batch: 1 = a finite range
   std::vector<SensorFrame> frames_;
   std::vector<double> log_weight_;
+  std::vector<std::size_t> return_hits_;  // per particle, over the sources
 };
 
 /// Eq. (9): the mean over particles (with possible hits) of hits /

@@ -22,6 +22,9 @@ struct PoseEstimate {
   /// "no return" the map agrees with says little about where: in the open
   /// every place agrees with it); 0 when it had none
   double return_quality{0.0};
+  /// The largest fraction of the last correction's returns that one
+  /// particle matched (CorrectionStats::best_return_fraction)
+  double scan_match{0.0};
   /// The filter's claim that the estimate can be trusted (Localizer::
   /// estimate): quality and return quality above `good_quality_threshold`
   /// on at least `recovery_min_readings` returns, and the reported mode

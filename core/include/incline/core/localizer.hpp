@@ -65,6 +65,16 @@ struct LocalizerParams {
   double inclination_window_s{0.0};
   /// rad, step of the tilt search (README, "The localizer"; needs inclination; 0 = off); measured
   double tilt_search_step_rad{0.005};
+  /// `min_scan_match`: a scan whose best particle matches fewer than this
+  /// fraction of its returns (PoseEstimate::scan_match) leaves the weights
+  /// as they were while another source matched its own within
+  /// max_input_age (its quality still counts for the reseed and the
+  /// recovery); for a sensor that sees what the map lacks (a person at the
+  /// laser, a 2D laser grazing a hill). 0 = off; measured: at 0.4 no net
+  /// gain on the paper world (2D + 3D: the largest max fell on 4 seeds and
+  /// rose on 2 others; bench/reports/2026-12-17-defaults/, "Scans no
+  /// particle explains")
+  double min_scan_match{0.0};
   /// rad, `slope_sigma`: the inclination weighs each particle by how well
   /// the map's ground slope under it (terrain.hpp, attitude_from_map)
   /// explains the measured roll and pitch, a Gaussian of this std capped at
@@ -286,6 +296,9 @@ class Localizer {
   /// goes into the odometry's scale (`recovered`: the estimate jumped, the
   /// step is not travel).
   void calibrate_odometry(bool recovered);
+  /// Whether a source other than `source_index` matched its last scan
+  /// (min_scan_match) within max_input_age of `stamp_s`.
+  [[nodiscard]] bool another_source_matches(std::size_t source_index, double stamp_s) const;
   [[nodiscard]] std::optional<Pose3> odometry_at(double stamp_s) const;
   const SourceParams& checked_source(const std::string& name, SourceParams::Type type) const;
 
@@ -296,7 +309,10 @@ class Localizer {
   ParticleSet particles_;
   PhaseTimes times_;
   double quality_{0.0};
-  double return_quality_{0.0};  // of the last correction (CorrectionStats)
+  double return_quality_{0.0};
+  double scan_match_{0.0};  // of the last correction (CorrectionStats::best_return_fraction)
+  std::vector<double> held_weights_;  // before a correction that min_scan_match may undo
+  std::size_t unmatched_scans_{0};    // of the last correction (CorrectionStats)
   std::size_t returns_{0};
   std::size_t last_rays_{0};
 
@@ -312,7 +328,10 @@ class Localizer {
   std::deque<Inclination> inclinations_;                  // the samples in the window
   Eigen::Vector2d tilt_offset_{Eigen::Vector2d::Zero()};  // found for inclination_
   std::vector<double> last_correct_s_;                    // per source, NaN = never
-  std::vector<double> last_scan_s_;                       // per source, NaN = none yet
+  // Per source, the stamp of its last correction that min_scan_match let
+  // through on its own (NaN: none, or the last did not match).
+  std::vector<double> matched_s_;
+  std::vector<double> last_scan_s_;  // per source, NaN = none yet
   std::optional<double> last_reseed_s_;
   bool wide_draw_{false};  // a reset drew more than max_particles: the next reseed trims
   std::optional<double> last_slope_s_;  // when weigh_by_slope last weighed

@@ -116,6 +116,7 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("reseed_rate", p.reseed_rate_hz, kPositiveRate);
   v.number("max_input_age", p.max_input_age_s, kPositiveRate);
   v.number("max_odometry_speed", p.max_odometry_speed_mps, kPositiveRate);
+  v.number("min_scan_match", p.min_scan_match, kFraction);
   v.number("inclination_window", p.inclination_window_s, kNonNegative);
   v.number("tilt_search_step", p.tilt_search_step_rad,
            Rule{0.0, 0.1, false, false, "must be in [0, 0.1] rad"});

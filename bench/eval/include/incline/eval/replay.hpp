@@ -29,6 +29,7 @@ struct Step {
   double return_quality{0.0};  ///< PoseEstimate::return_quality
   bool confident{false};       ///< PoseEstimate::confident
   double odometry_scale{1.0};  ///< Localizer::odometry_scale, as calibrated so far
+  double scan_match{0.0};      ///< PoseEstimate::scan_match
 };
 
 /// What a replay produced.
