@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace incline {
 
@@ -26,8 +27,7 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
   std::fill(particles.possible_hits.begin(), particles.possible_hits.end(), 0.0F);
   log_weight_.resize(n);
   for (std::size_t i = 0; i < n; ++i) log_weight_[i] = std::log(particles.weights[i]);
-  std::size_t return_hits_all = 0;  // over particles and sources
-  return_hits_.assign(n, 0);
+  return_hits_.assign(n, 0);  // per particle, over the sources
 
   for (const SourceBatch& batch : batches) {
     const std::size_t beams = batch.readings.ranges_m.size();
@@ -74,7 +74,6 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
       }
       log_weight_[i] += scale * sum;
       particles.hits[i] += static_cast<float>(hits);
-      return_hits_all += return_hits;
       return_hits_[i] += return_hits;
       particles.possible_hits[i] += static_cast<float>(beams);
     }
@@ -83,6 +82,8 @@ CorrectionStats Corrector::correct(ParticleSet& particles, std::span<const Sourc
   particles.set_log_weights(log_weight_);  // every weight underflowed: uniform
   stats.quality = quality(particles);
   if (stats.returns > 0 && n > 0) {  // every particle scored the same returns
+    const std::size_t return_hits_all =
+        std::accumulate(return_hits_.begin(), return_hits_.end(), std::size_t{0});
     stats.return_quality = static_cast<double>(return_hits_all) /
                            (static_cast<double>(n) * static_cast<double>(stats.returns));
     stats.best_return_fraction =

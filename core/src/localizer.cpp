@@ -545,7 +545,6 @@ InputResult Localizer::correct(SourceBatch batch, double stamp_s, std::size_t so
       stats.best_return_fraction < params_.min_scan_match &&
       another_source_matches(source_index, stamp_s)) {
     particles_.weights = held_weights_;
-    ++unmatched_scans_;
   }
   matched_s_[source_index] = stats.best_return_fraction >= params_.min_scan_match ? stamp_s : kNaN;
   weigh_by_slope(stamp_s);

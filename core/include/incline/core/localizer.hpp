@@ -309,10 +309,9 @@ class Localizer {
   ParticleSet particles_;
   PhaseTimes times_;
   double quality_{0.0};
-  double return_quality_{0.0};
-  double scan_match_{0.0};  // of the last correction (CorrectionStats::best_return_fraction)
+  double return_quality_{0.0};  // of the last correction (CorrectionStats)
+  double scan_match_{0.0};      // of the last correction (CorrectionStats::best_return_fraction)
   std::vector<double> held_weights_;  // before a correction that min_scan_match may undo
-  std::size_t unmatched_scans_{0};    // of the last correction (CorrectionStats)
   std::size_t returns_{0};
   std::size_t last_rays_{0};
 
