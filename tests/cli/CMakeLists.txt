@@ -339,7 +339,8 @@ incline_cli_error(evaluate_missing_world "missing\\.obj: file not found"
                   evaluate --world ${out}/missing.obj)
 incline_cli_error(evaluate_bad_offset "init-offset"
                   evaluate --world ${out}/yard.obj --init-offset 1,2)
-incline_cli_error(simulate_route_off_world "the route leaves the world"
+# The yard's wall stands between the route and the world's edge.
+incline_cli_error(simulate_route_through_wall "the route runs into something solid at \\(5.0"
                   simulate --world ${out}/yard.obj --route ${out}/far_route.csv --out ${out}/far)
 file(WRITE ${out}/far_route.csv "x,y\n-3,-3\n40,-3\n")
 

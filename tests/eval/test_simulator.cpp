@@ -197,9 +197,34 @@ TEST(Simulator, OdometryErrorOptionScalesTheDrift) {
 }
 
 TEST(Simulator, RouteOffTheWorldIsAnError) {
+  TriangleMesh open_floor;  // no walls: the route drives off the edge
+  open_floor.add_box({-10, -10, -0.5F}, {10, 10, 0});
+  try {
+    const Simulation sim(open_floor, {{30.0, 0.0}}, {0.0, 0.0, 0.0});
+    FAIL() << "a route off the world was driven";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the route leaves the world at (10.0"), std::string::npos)
+        << e.what();
+  }
   const TriangleMesh world = testing::small_world();
-  EXPECT_THROW(Simulation(world, {{30.0, 0.0}}, {0.0, 0.0, 0.0}), std::invalid_argument);
   EXPECT_THROW(Simulation(world, {}, {0.0, 0.0, 0.0}), std::invalid_argument);
+}
+
+// A route whose leg crosses the 1 m box at x 2..3.5, y -5..-4 is refused,
+// naming where and which waypoint; beside the box, and sideways over the
+// ramp's 0.25 m edge (a step the wheels climb), it drives.
+TEST(Simulator, RouteThroughAWallIsAnError) {
+  const TriangleMesh world = testing::small_world();
+  try {
+    const Simulation sim(world, {{5.0, -4.5}}, {0.0, -4.5, 0.0}, noiseless());
+    FAIL() << "a route through the box was driven";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("runs into something solid at (2.00, -4.50)"), std::string::npos) << what;
+    EXPECT_NE(what.find("waypoint (5.00, -4.50)"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(Simulation(world, {{5.0, -6.0}}, {0.0, -6.0, 0.0}, noiseless()));
+  EXPECT_NO_THROW(Simulation(world, {{2.0, 3.0}}, {2.0, -3.0, 1.5707963}, noiseless()));
 }
 
 // A kidnap moves the truth by its offset at its time and turns it; the

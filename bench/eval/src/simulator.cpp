@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,9 @@ namespace incline::eval {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+/// Where the body is checked against walls: above the highest step the
+/// wheels climb between two truth steps (on_ground's 0.5 m).
+constexpr double kBodyHeight_m = 0.6;
 
 }  // namespace
 
@@ -46,6 +50,22 @@ struct Simulation::Impl {
     (void)x, (void)y, (void)from_z;
 #endif
     return std::nullopt;
+  }
+
+  /// Whether the straight segment from `a` to `b` meets a surface.
+  [[nodiscard]] bool blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+#ifdef INCLINE_HAVE_EMBREE
+    const Eigen::Vector3d d = b - a;
+    const double length = d.norm();
+    if (!(length > 0.0)) return false;
+    const Ray ray{a.cast<float>(), (d / length).cast<float>(), static_cast<float>(length)};
+    RayResult r;
+    caster.cast({&ray, 1}, {&r, 1});
+    return r.status == RayStatus::kHit;
+#else
+    (void)a, (void)b;
+    return false;
+#endif
   }
 
   /// The pose of a robot at (x, y, yaw) standing on the surface near z_hint.
@@ -203,7 +223,18 @@ Simulation::Simulation(const TriangleMesh& world, const std::vector<Eigen::Vecto
     y += dx * std::sin(yaw);
     yaw = wrap_angle(yaw + w * p.step_s);
     const double z_prev = truth.z();
+    const Eigen::Vector3d body_prev = truth.translation() + Eigen::Vector3d(0, 0, kBodyHeight_m);
     truth = impl_->on_ground(x, y, yaw, z_prev);
+    // The body does not pass through walls: the ground search alone would
+    // carry the robot through a thin one (onto whatever lies under it).
+    if (impl_->blocked(body_prev, truth.translation() + Eigen::Vector3d(0, 0, kBodyHeight_m))) {
+      std::ostringstream what;
+      what << std::fixed << std::setprecision(2) << "the route runs into something solid at (" << x
+           << ", " << y << "), " << kBodyHeight_m
+           << " m above the ground, on its way to the waypoint (" << route[next].x() << ", "
+           << route[next].y() << ")";
+      throw std::invalid_argument(what.str());
+    }
     // Wheels travel along the surface; the odometry drifts.
     const double ds = std::hypot(dx, truth.z() - z_prev) * (1.0 + drift_.x());
     const double dyaw = w * p.step_s * (1.0 + drift_.y()) + drift_.z() * ds;

@@ -75,7 +75,8 @@ struct SimulationParams {
 class Simulation final : public ScanSource {
  public:
   /// Drives from `start` (x, y, yaw) through `route`. Throws
-  /// std::invalid_argument when the route leaves the world or never ends,
+  /// std::invalid_argument when the route leaves the world, runs into a
+  /// wall (anything solid 0.6 m above the ground) or never ends,
   /// or a kidnap is not finite or lands off the world.
   Simulation(const TriangleMesh& world, const std::vector<Eigen::Vector2d>& route,
              const Eigen::Vector3d& start, const SimulationParams& params = {});
