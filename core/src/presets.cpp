@@ -11,10 +11,12 @@ Preset default_preset() {
   p.summary = "incline's measured defaults (bench/reports/parameter-defaults.md)";
   p.laser.type = SourceParams::Type::kLaser;
   p.cloud.type = SourceParams::Type::kPointCloud;
-  // A cloud has ~30x a laser's readings: it may count as more, and its far
-  // ground returns (grazing, 2-5 degrees) are cut at 20 m.
+  // A cloud has ~30x a laser's readings: it may count as more. It is cast
+  // to the laser's 30 m: the 20 m cut of 2026-12-14 (far ground returns at
+  // grazing incidence) lost a robot along a long wall, and the incidence-
+  // aware sigma now weighs those returns (bench/reports/2026-12-17-defaults,
+  // "Routes away from the house").
   p.cloud.effective_readings = 300.0;
-  p.cloud.max_perception_distance = 20.0;
   // Half a VLP-16's scan: as accurate as the whole one on the paper world
   // and the demo, 22 % less time per correction; a denser lidar costs the same.
   p.cloud.max_readings = 15000;
@@ -74,9 +76,9 @@ Preset paper_preset() {
 
 /// Large, open outdoor worlds with a long-range lidar: the default, with
 /// the cloud cast to 100 m and counted as 600 effective readings. Far from
-/// buildings a 20 m cut leaves only smooth ground, which holds no heading:
+/// buildings a short cut leaves only smooth ground, which holds no heading:
 /// on a 250 m generated world's open 400 m route (2D + helios-32, seed 4)
-/// the default lost the robot (44 m mean), 50 m too (19 m), 100 m read
+/// 20 m (the default then) lost the robot (44 m mean), 50 m too (19 m), 100 m read
 /// 0.108 / 0.540 m and 100 m with 600 readings 0.078 / 0.292 m. On the
 /// small worlds, where 20 m reaches the walls, 100 m costs 16 % more time
 /// and raised the demo's max from 0.088 to 0.111 m. The cloud keeps one

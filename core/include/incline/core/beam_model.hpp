@@ -18,7 +18,7 @@ namespace incline {
 /// its unit and where its default comes from (reasons and measurements:
 /// bench/reports/parameter-defaults.md, by key). These are a laser's
 /// defaults; the `default` preset (presets.hpp) gives a point cloud 300
-/// effective readings and 20 m of cast range.
+/// effective readings and a cap of 15,000 readings a scan.
 struct SourceParams {
   enum class Type { kLaser, kPointCloud };
   std::string name;  ///< as named in the inputs
