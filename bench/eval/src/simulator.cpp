@@ -37,35 +37,33 @@ struct Simulation::Impl {
   BeamPattern laser_pattern{beam_pattern("hokuyo-ut")};
   BeamPattern lidar_pattern;  ///< SimulationParams::lidar_pattern, set by the constructor
 
-  /// The ground height under (x, y), searched downward from `from_z`.
-  [[nodiscard]] std::optional<double> ground(double x, double y, double from_z) const {
+  /// The range to the first surface along `dir` (unit) from `origin`
+  /// within `max_range`, or nothing.
+  [[nodiscard]] std::optional<double> first_hit(const Eigen::Vector3d& origin,
+                                                const Eigen::Vector3d& dir,
+                                                double max_range) const {
 #ifdef INCLINE_HAVE_EMBREE
-    const Ray ray{
-        Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(from_z)),
-        Eigen::Vector3f(0.0F, 0.0F, -1.0F), 200.0F};
+    const Ray ray{origin.cast<float>(), dir.cast<float>(), static_cast<float>(max_range)};
     RayResult r;
     caster.cast({&ray, 1}, {&r, 1});
-    if (r.status == RayStatus::kHit) return from_z - static_cast<double>(r.range_m);
+    if (r.status == RayStatus::kHit) return static_cast<double>(r.range_m);
 #else
-    (void)x, (void)y, (void)from_z;
+    (void)origin, (void)dir, (void)max_range;
 #endif
     return std::nullopt;
   }
 
+  /// The ground height under (x, y), searched downward from `from_z`.
+  [[nodiscard]] std::optional<double> ground(double x, double y, double from_z) const {
+    const auto range = first_hit({x, y, from_z}, -Eigen::Vector3d::UnitZ(), 200.0);
+    if (!range) return std::nullopt;
+    return from_z - *range;
+  }
+
   /// Whether the straight segment from `a` to `b` meets a surface.
   [[nodiscard]] bool blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-#ifdef INCLINE_HAVE_EMBREE
-    const Eigen::Vector3d d = b - a;
-    const double length = d.norm();
-    if (!(length > 0.0)) return false;
-    const Ray ray{a.cast<float>(), (d / length).cast<float>(), static_cast<float>(length)};
-    RayResult r;
-    caster.cast({&ray, 1}, {&r, 1});
-    return r.status == RayStatus::kHit;
-#else
-    (void)a, (void)b;
-    return false;
-#endif
+    const double length = (b - a).norm();
+    return length > 0.0 && first_hit(a, (b - a) / length, length).has_value();
   }
 
   /// The pose of a robot at (x, y, yaw) standing on the surface near z_hint.
