@@ -4,6 +4,7 @@ incline_add_module(core
   src/pose.cpp
   src/motion_model.cpp
   src/odometry_scale.cpp
+  src/odometry_heading.cpp
   src/terrain.cpp
   src/beam_model.cpp
   src/correction.cpp

@@ -24,7 +24,7 @@ endfunction()
 incline_add_test(test_core LINK incline::core SOURCES
   core/test_beam_pattern.cpp core/test_random.cpp core/test_pose.cpp core/test_motion_model.cpp
   core/test_resampling.cpp core/test_beam_model.cpp core/test_presets.cpp
-  core/test_recovery.cpp core/test_odometry_scale.cpp)
+  core/test_recovery.cpp core/test_odometry_scale.cpp core/test_odometry_heading.cpp)
 # OctoMap directly: the casters' tests lay out their OcTrees in code.
 incline_add_test(test_raycast LINK incline::raycast incline::octomap SOURCES
   raycast/test_conformance.cpp raycast/test_voxel_grid.cpp raycast/test_agreement.cpp

@@ -166,7 +166,8 @@ Localizer::Localizer(LocalizerParams params, const RayCaster& caster, const Elev
       caster_(caster),
       ground_(ground),
       corrector_(params_.beam_model),
-      odom_scale_(params_.odom_calibration) {
+      odom_scale_(params_.odom_calibration),
+      odom_heading_(params_.odom_heading_calibration) {
   params_.validate();
   if (params_.init == LocalizerParams::Init::kGlobal) {
     reset_global();
@@ -386,9 +387,14 @@ void Localizer::predict_to_latest() {
   const Odometry& latest = odometry_.back();
   const auto t0 = Clock::now();
   // Eq. (3): u = odom2bf(t-1)^-1 * odom2bf(t), applied in each particle's frame (Eq. 4),
-  // its translation by the calibrated scale.
+  // its translation by the calibrated scale, its yaw by the calibrated turn
+  // scale and drift (about the base's z at the step's start).
   const Pose3 raw = predicted_odom_->inverse() * latest.odom_to_base;
-  const Pose3 delta(odom_scale_.scale() * raw.translation(), raw.rotation());
+  const double raw_yaw = raw.yaw();
+  const double yaw_fix = odom_heading_.corrected_yaw(raw_yaw, raw.translation().x()) - raw_yaw;
+  const Pose3 delta(
+      odom_scale_.scale() * raw.translation(),
+      Eigen::Quaterniond(Eigen::AngleAxisd(yaw_fix, Eigen::Vector3d::UnitZ())) * raw.rotation());
   const std::uint64_t event = predict_events_++;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     Rng rng(params_.seed, (0x3ULL << 60U) ^ (event << 24U) ^ i);
@@ -613,7 +619,7 @@ bool Localizer::another_source_matches(std::size_t source_index, double stamp_s)
 }
 
 void Localizer::calibrate_odometry(bool recovered) {
-  if (!odom_scale_.enabled() || !predicted_odom_) return;
+  if ((!odom_scale_.enabled() && !odom_heading_.enabled()) || !predicted_odom_) return;
   const PoseEstimate now = estimate();
   if (recovered || !now.confident) {
     calibrated_at_.reset();
@@ -621,10 +627,11 @@ void Localizer::calibrate_odometry(bool recovered) {
   }
   if (calibrated_at_) {
     // Forward travel of each in its base frame at the step's start.
-    const double estimate_m = (calibrated_at_->first.inverse() * now.pose).translation().x();
-    const double odometry_m =
-        (calibrated_at_->second.inverse() * *predicted_odom_).translation().x();
-    (void)odom_scale_.add(estimate_m, odometry_m);
+    const Pose3 estimate_step = calibrated_at_->first.inverse() * now.pose;
+    const Pose3 odometry_step = calibrated_at_->second.inverse() * *predicted_odom_;
+    (void)odom_scale_.add(estimate_step.translation().x(), odometry_step.translation().x());
+    (void)odom_heading_.add(estimate_step.yaw(), odometry_step.yaw(),
+                            odometry_step.translation().x());
   }
   calibrated_at_.emplace(now.pose, *predicted_odom_);
 }

@@ -86,6 +86,15 @@ TEST(Presets, OutdoorCastsTheCloudFartherAndChangesNothingElse) {
   EXPECT_TRUE(std::isinf(near.ranges_m[0]));  // beyond the cut: "no return"
 }
 
+// Upstream uses the odometry as it reads; the default calibrates its scale
+// and its heading.
+TEST(Presets, ThePaperUsesTheOdometryAsItReads) {
+  EXPECT_EQ(preset("paper").params.odom_calibration.memory_m, 0.0);
+  EXPECT_EQ(preset("paper").params.odom_heading_calibration.memory_m, 0.0);
+  EXPECT_GT(preset("default").params.odom_calibration.memory_m, 0.0);
+  EXPECT_GT(preset("default").params.odom_heading_calibration.memory_m, 0.0);
+}
+
 TEST(Presets, AnUnknownNameIsAnErrorListingTheKnownOnes) {
   try {
     (void)preset("fastest");

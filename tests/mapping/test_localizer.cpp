@@ -460,6 +460,67 @@ TEST(Localizer, TheOdometrysScaleLearnedAlongFeaturesHoldsTheTrackWhereThereAreN
   EXPECT_LT(calibrated, 0.5 * plain);
 }
 
+/// Flat ground over a 120 m x 60 m yard, x in [-10, 110] m, |y| <= 30 m.
+class YardGround final : public ElevationMap {
+ public:
+  [[nodiscard]] GroundHeight ground_at(double x, double y) const override {
+    if (x < -10.0 || x > 110.0 || std::abs(y) > 30.0) {
+      return {GroundStatus::kOffMap, std::nanf("")};
+    }
+    return {GroundStatus::kTraversable, 0.0F};
+  }
+};
+
+// Odometry whose heading drifts 0.01 rad (0.6 deg) per metre, a robot that
+// drives straight along a row of pillars for 30 m, then 20 m onto open
+// ground where its 10 m laser sees nothing. Along the pillars the scans hold
+// the heading and the calibration learns the drift, so on the open ground
+// the track bends away by what is left of it, not by the odometry's arc.
+TEST(Localizer, TheOdometrysHeadingDriftLearnedAlongFeaturesHoldsTheTrackWhereThereAreNone) {
+  octomap::OcTree tree(0.1);
+  for (double x = 0.0; x < 30.0; x += 2.0) {
+    raycast::add_box(tree, {x, 2.0, 0.0}, {x + 0.3, 2.3, 1.0});
+    raycast::add_box(tree, {x + 1.0, -2.3, 0.0}, {x + 1.3, -2.0, 1.0});
+  }
+  raycast::finish_tree(tree);
+  const auto caster = raycast::make_caster(backends().front(), tree);
+  const YardGround ground;
+  const auto run = [&](double memory_m) {
+    LocalizerParams p = base_params(4);
+    p.sources.pop_back();  // the laser alone
+    p.odom_heading_calibration.memory_m = memory_m;
+    // The cloud's own heading walk kept small, so that the arc is what is measured.
+    p.motion.heading_noise_per_m = 0.005;
+    p.init_pose = Pose3::from_xyz_rpy(0.0, 0.0, 0, 0, 0, 0);
+    Localizer loc(p, *caster, ground);
+    Rng noise(13);
+    Pose3 truth = p.init_pose, odom;
+    for (int k = 0; k <= 5000; ++k) {  // 50 s at 1 m/s
+      const double t = k * 0.01;
+      if (k > 0) {
+        truth = truth * Pose3::from_xyz_rpy(0.01, 0, 0, 0, 0, 0);
+        odom = odom * Pose3::from_xyz_rpy(0.01, 0, 0, 0, 0, 0.01 * 0.01);
+      }
+      EXPECT_TRUE(loc.add_odometry({t, odom}).accepted);
+      if (k % 10 == 5) {
+        const InputResult r = loc.add_scan(laser_scan(*caster, truth, t, noise), kLaserMount);
+        EXPECT_TRUE(r.accepted) << r.reason;
+      }
+    }
+    return std::pair{std::abs(loc.estimate().pose.y() - truth.y()),
+                     loc.odometry_heading().drift_rad_per_m()};
+  };
+  const auto [plain, plain_drift] = run(0.0);
+  const auto [calibrated, drift] = run(30.0);
+  EXPECT_EQ(plain_drift, 0.0);
+  EXPECT_LT(drift, -0.006);  // toward -0.01
+  EXPECT_GT(drift, -0.013);
+  // Uncalibrated: 0.01 rad/m over the last 10 m blind (behind the pillars' last 10 m, some
+  // still seen) is 0.5 m at least; what the calibration leaves is a fraction of it.
+  EXPECT_GT(plain, 0.4) << calibrated;
+  EXPECT_LT(calibrated, 0.5 * plain) << plain;
+}
+
 // min_scan_match: a laser scan whose returns are mostly a thing the map
 // does not have (70 % of them 0.3 m short: a person at the robot) is left
 // out of the weights while the lidar, corrected 0.05 s before, matched; the

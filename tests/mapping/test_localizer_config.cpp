@@ -35,6 +35,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
       "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n"
       "slope_sigma: 0.03\nodom_calibration: 12\nodom_calibration_prior: 2\nmin_scan_match: 0.4\n"
+      "odom_heading_calibration: 40\nodom_heading_calibration_prior: 3\n"
       "interpolate_ground: false\nincidence_position_sigma: 0.01\nincidence_tilt_sigma: 0.002\n" +
           kSources,
       "cfg.yaml");
@@ -53,6 +54,8 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.slope_sigma_rad, 0.03);
   EXPECT_DOUBLE_EQ(p.odom_calibration.memory_m, 12.0);
   EXPECT_DOUBLE_EQ(p.odom_calibration.prior_m, 2.0);
+  EXPECT_DOUBLE_EQ(p.odom_heading_calibration.memory_m, 40.0);
+  EXPECT_DOUBLE_EQ(p.odom_heading_calibration.prior_m, 3.0);
   EXPECT_DOUBLE_EQ(p.min_scan_match, 0.4);
   EXPECT_EQ(LocalizerParams{}.min_scan_match, 0.0);
   EXPECT_TRUE(p.terrain.planar);
@@ -112,6 +115,10 @@ TEST(LocalizerConfig, ErrorsNameTheFileAndTheKey) {
   expect_error(kSources + "odom_calibration: -1\n",
                "'odom_calibration' must be a finite number >= 0");
   expect_error(kSources + "odom_calibration_prior: 0\n", "'odom_calibration_prior' must be > 0");
+  expect_error(kSources + "odom_heading_calibration: -1\n",
+               "'odom_heading_calibration' must be a finite number >= 0");
+  expect_error(kSources + "odom_heading_calibration_prior: .nan\n",
+               "'odom_heading_calibration_prior' must be");
   expect_error(kSources + "min_scan_match: 1.5\n", "'min_scan_match' must be in [0, 1]");
   expect_error("seed: 1\n", "'correction_sources' must name at least one source");
   // A map or a list as a key (YAML's `? key`): yaml-cpp's own bad

@@ -39,15 +39,19 @@ def scan_from(caster, x, y, yaw):
     return np.where(statuses == incline.RayStatus.HIT, ranges, np.inf)
 
 
-def drive(room, loc, seconds=6.0, odometry_scale=1.0):
+def drive(room, loc, seconds=6.0, odometry_scale=1.0, odometry_drift=0.0):
     """Drives along y = -0.2 from x = -1.5 at 0.5 m/s; returns the true end
-    pose. The odometry reads ``odometry_scale`` times the distance."""
+    pose. The odometry reads ``odometry_scale`` times the distance and turns
+    ``odometry_drift`` rad per metre (an arc)."""
     sensor = incline.RayCaster(room, threads=1)
     x = y = yaw = 0.0
     for k in range(int(seconds * 50) + 1):
         t = k / 50.0
         x, y, yaw = -1.5 + 0.5 * t, -0.2, 0.0
-        assert loc.add_odometry(t, pose_xyyaw(-1.5 + odometry_scale * 0.5 * t, y, yaw))
+        s = odometry_scale * 0.5 * t  # the odometry's distance
+        c = odometry_drift
+        ox, oy = (math.sin(c * s) / c, (1.0 - math.cos(c * s)) / c) if c else (s, 0.0)
+        assert loc.add_odometry(t, pose_xyyaw(-1.5 + ox, y + oy, c * s))
         if k % 5 == 0:
             loc.add_inclination(t, 0.0, 0.0)
             loc.add_scan(t, "laser", scan_from(sensor, x, y, yaw), ANGLE_MIN, ANGLE_INC,
@@ -89,6 +93,22 @@ def test_the_odometrys_scale_is_calibrated_from_the_scans(room):
     off = incline.Localizer(room, config(odom_calibration=0.0))
     drive(room, off, odometry_scale=1.1)
     assert off.odometry_scale == 1.0
+
+
+def test_the_odometrys_heading_drift_is_calibrated_from_the_scans(room):
+    # Odometry that bends 0.03 rad per metre in the room, whose walls hold
+    # the heading: the filter learns the drift (toward -0.03); off, it reads
+    # (1, 0).
+    loc = incline.Localizer(room, config(odom_heading_calibration_prior=1.0))
+    x, y, _ = drive(room, loc, odometry_drift=0.03)
+    turn_scale, drift = loc.odometry_heading
+    assert -0.035 <= drift < -0.012
+    assert turn_scale == pytest.approx(1.0, abs=0.05)  # it did not turn
+    pose, _, _ = loc.estimate()
+    assert math.hypot(pose[0, 3] - x, pose[1, 3] - y) < 0.08
+    off = incline.Localizer(room, config(odom_heading_calibration=0.0))
+    drive(room, off, odometry_drift=0.03)
+    assert off.odometry_heading == (1.0, 0.0)
 
 
 def test_same_seed_same_particles_on_one_thread_or_two(room):

@@ -38,7 +38,7 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << "t,x,y,z,roll,pitch,yaw,quality,covariance_trace,particles,rays,correct_ms,sensor,"
-         "modes,return_quality,confident,odometry_scale,scan_match\n";
+         "modes,return_quality,confident,odometry_scale,scan_match,turn_scale,heading_drift\n";
   out.precision(6);
   out << std::fixed;
   for (const Step& s : r.steps) {
@@ -47,7 +47,8 @@ void write_steps_csv(const Replay& r, const fs::path& path) {
         << a.roll_rad << ',' << a.pitch_rad << ',' << a.yaw_rad << ',' << s.quality << ','
         << s.covariance_trace << ',' << s.particles << ',' << s.rays << ',' << s.correct_ms << ','
         << s.sensor << ',' << s.modes << ',' << s.return_quality << ',' << int{s.confident} << ','
-        << s.odometry_scale << ',' << s.scan_match << '\n';
+        << s.odometry_scale << ',' << s.scan_match << ',' << s.turn_scale << ','
+        << s.heading_drift_rad_per_m << '\n';
   }
 }
 
@@ -348,6 +349,8 @@ json replay_json(const Replay& r) {
           {"first_search_ms", r.recover_ms.empty() ? json() : json(r.recover_ms.front())},
           {"final_modes", modes_json(r.final_modes)},
           {"odometry_scale", r.odometry_scale},
+          {"turn_scale", r.turn_scale},
+          {"heading_drift_rad_per_m", r.heading_drift_rad_per_m},
           {"rejected_inputs", r.rejected},
           {"rejections", r.rejections},
           {"ignored_sensors", r.ignored_sensors}};
@@ -546,6 +549,12 @@ json evaluate(const EvaluateOptions& o, const EvaluateCallbacks& callbacks, Outc
   const json m = metrics_json(r.metrics);
   for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
   if (parse_auto_route(o.route)) j["route_covered_m"] = route.covered_m;
+  // The odometry's error this run drew (Simulation::drift), to compare with
+  // the calibration's: the odometry reads 1 + distance times the true wheel
+  // travel, turns 1 + turn times the true turn, plus the drift per metre.
+  j["simulated_odometry_error"] = {{"distance", sim.drift().x()},
+                                   {"turn", sim.drift().y()},
+                                   {"heading_drift_rad_per_m", sim.drift().z()}};
   j["false_confidence"] = false_confidence(r.replay, sim.run().ground_truth);
   j["false_good_quality"] =
       false_good_quality(r.replay, sim.run().ground_truth, params.reseed.good_quality_threshold);

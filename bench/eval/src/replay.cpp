@@ -68,7 +68,8 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
                              loc.particles().size(), loc.last_correction_rays(),
                              1e3 * loc.timings().correct.last_s, spec.name, modes.size(),
                              e.return_quality, e.confident, loc.odometry_scale().scale(),
-                             e.scan_match});
+                             e.scan_match, loc.odometry_heading().turn_scale(),
+                             loc.odometry_heading().drift_rad_per_m()});
         out.correct_ms.push_back(1e3 * loc.timings().correct.last_s);
       }
       if (r.reseeded) out.reseed_ms.push_back(1e3 * loc.timings().reseed.last_s);
@@ -89,6 +90,8 @@ Replay replay(const Run& run, const ScanSource& scans, const RayCaster& caster,
   out.recovery_searches = loc.recovery_searches();
   out.final_modes = loc.modes();
   out.odometry_scale = loc.odometry_scale().scale();
+  out.turn_scale = loc.odometry_heading().turn_scale();
+  out.heading_drift_rad_per_m = loc.odometry_heading().drift_rad_per_m();
   if (progress) progress(1.0);
   return out;
 }

@@ -96,6 +96,14 @@ class Localizer:
         filter has calibrated it so far (``odom_calibration``; 1 when off)."""
         return self._impl.odometry_scale
 
+    @property
+    def odometry_heading(self):
+        """``(turn_scale, drift)``: the odometry's turns are multiplied by
+        ``turn_scale`` and ``drift`` rad per metre of forward travel is added,
+        as the filter has calibrated them so far (``odom_heading_calibration``;
+        ``(1, 0)`` when off)."""
+        return self._impl.odometry_heading
+
     def add_odometry(self, t, pose):
         """Odometry: the pose of the base in the odom frame at time ``t``."""
         return self._impl.add_odometry(t, pose)

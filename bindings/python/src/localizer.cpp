@@ -118,6 +118,12 @@ void bind_localizer(py::module_& m) {
                                const std::lock_guard<std::mutex> lock(h.busy);
                                return h.filter->odometry_scale().scale();
                              })
+      .def_property_readonly("odometry_heading",
+                             [](LocalizerHandle& h) {
+                               const std::lock_guard<std::mutex> lock(h.busy);
+                               const OdometryHeading& c = h.filter->odometry_heading();
+                               return py::make_tuple(c.turn_scale(), c.drift_rad_per_m());
+                             })
       .def(
           "add_odometry",
           [](LocalizerHandle& h, double t, const py::object& pose) {

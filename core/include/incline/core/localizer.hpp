@@ -17,6 +17,7 @@
 #include "incline/core/elevation_map.hpp"
 #include "incline/core/estimate.hpp"
 #include "incline/core/motion_model.hpp"
+#include "incline/core/odometry_heading.hpp"
 #include "incline/core/odometry_scale.hpp"
 #include "incline/core/particles.hpp"
 #include "incline/core/ray_caster.hpp"
@@ -47,6 +48,8 @@ struct LocalizerParams {
   MotionParams motion;            ///< `translation_noise`, `rotation_noise`, ...
   /// `odom_calibration`, `odom_calibration_prior`
   OdometryScaleParams odom_calibration;
+  /// `odom_heading_calibration`, `odom_heading_calibration_prior`
+  OdometryHeadingParams odom_heading_calibration;
   TerrainParams terrain;              ///< `slope_half_baseline`, `planar`, `interpolate_ground`
   BeamModelParams beam_model;         ///< `likelihood_floor`, `hit_threshold_sigmas`, ...
   std::vector<SourceParams> sources;  ///< `correction_sources`
@@ -199,6 +202,9 @@ class Localizer {
   /// The odometry's distance scale as calibrated so far (odometry_scale.hpp,
   /// `odom_calibration`; 1 when off). A reset keeps it: it is the wheels'.
   [[nodiscard]] const OdometryScale& odometry_scale() const { return odom_scale_; }
+  /// The odometry's turn scale and heading drift as calibrated so far
+  /// (odometry_heading.hpp, `odom_heading_calibration`); kept by a reset.
+  [[nodiscard]] const OdometryHeading& odometry_heading() const { return odom_heading_; }
 
  private:
   /// reset() with `count` particles.
@@ -319,6 +325,7 @@ class Localizer {
   std::optional<Odometry> jumped_;       // the latest sample rejected as a jump
   std::optional<Pose3> predicted_odom_;  // odometry pose the particles are at
   OdometryScale odom_scale_;
+  OdometryHeading odom_heading_;
   // The last confident estimate and the odometry pose then (calibrate_odometry).
   std::optional<std::pair<Pose3, Pose3>> calibrated_at_;
   double predicted_stamp_s_{0.0};

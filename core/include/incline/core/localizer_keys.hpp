@@ -76,6 +76,8 @@ void visit_localizer_keys(Params& p, Visitor& v) {
   v.number("odom_scale_walk", p.motion.odom_scale_walk, kNonNegative);
   v.number("odom_calibration", p.odom_calibration.memory_m, kNonNegative);
   v.number("odom_calibration_prior", p.odom_calibration.prior_m, kPositive);
+  v.number("odom_heading_calibration", p.odom_heading_calibration.memory_m, kNonNegative);
+  v.number("odom_heading_calibration_prior", p.odom_heading_calibration.prior_m, kPositive);
   v.number("slope_half_baseline", p.terrain.slope_half_baseline_m, kPositive);
   v.flag("planar", p.terrain.planar);
   v.flag("interpolate_ground", p.terrain.interpolate);

@@ -30,6 +30,8 @@ struct Step {
   bool confident{false};       ///< PoseEstimate::confident
   double odometry_scale{1.0};  ///< Localizer::odometry_scale, as calibrated so far
   double scan_match{0.0};      ///< PoseEstimate::scan_match
+  double turn_scale{1.0};      ///< Localizer::odometry_heading, as calibrated so far
+  double heading_drift_rad_per_m{0.0};
 };
 
 /// What a replay produced.
@@ -44,8 +46,10 @@ struct Replay {
   std::vector<double> recover_ms;    ///< every recovery or global search, in order
   std::vector<Mode> final_modes;     ///< the hypotheses at the end
   double odometry_scale{1.0};        ///< the calibrated odometry scale at the end
-  double wall_s{0.0};                ///< replay time, excluding loading the scans' files
-  double duration_s{0.0};            ///< the run's span of odometry time
+  double turn_scale{1.0};            ///< the calibrated turn scale at the end
+  double heading_drift_rad_per_m{0.0};  ///< the calibrated heading drift at the end
+  double wall_s{0.0};                   ///< replay time, excluding loading the scans' files
+  double duration_s{0.0};               ///< the run's span of odometry time
   std::size_t rejected{0};
   std::vector<std::string> rejections;       ///< the first few reasons
   std::vector<std::string> ignored_sensors;  ///< run sensors with no configured source
