@@ -50,7 +50,6 @@ Preset paper_preset() {
   // stated one (upstream's init_error^2 is its bug B4).
   lp.motion.translation_noise = 0.1;
   lp.motion.rotation_noise = 0.1;
-  lp.motion.heading_noise_per_m = 0.02;  // the default until the heading's calibration
   lp.odom_calibration.memory_m = 0.0;  // upstream uses the odometry as it reads
   lp.odom_heading_calibration.memory_m = 0.0;
   lp.reseed.ess_fraction = 0.0;        // the fixed 3 s period only

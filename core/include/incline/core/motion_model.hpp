@@ -18,7 +18,7 @@ namespace incline {
 struct MotionParams {
   double translation_noise{0.03};    ///< m, x and y std after 1 m travelled; choice
   double rotation_noise{0.05};       ///< rad, heading std after 1 rad turned; choice
-  double heading_noise_per_m{0.01};  ///< rad, heading std after 1 m travelled; measured
+  double heading_noise_per_m{0.02};  ///< rad, heading std after 1 m travelled; choice
   double odom_scale_error{0.0};  ///< std of each particle's odometry scale at start; 0 = trust it
   double odom_scale_walk{0.0};   ///< std of that scale's change after 1 m travelled
 };
