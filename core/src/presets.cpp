@@ -52,7 +52,7 @@ Preset paper_preset() {
   lp.motion.rotation_noise = 0.1;
   lp.odom_calibration.memory_m = 0.0;  // upstream uses the odometry as it reads
   lp.odom_heading_calibration.memory_m = 0.0;
-  lp.reseed.ess_fraction = 0.0;        // the fixed 3 s period only
+  lp.reseed.ess_fraction = 0.0;  // the fixed 3 s period only
   lp.reseed.percentage_losers = 0.9;
   lp.reseed.percentage_winners = 0.03;
   lp.reseed.min_particles = 60;
