@@ -797,7 +797,11 @@ std::vector<SourceBatch> Localizer::held_scans(double stamp_s, std::size_t readi
   for (const HeldScan& held : held_) {
     const std::size_t n = held.batch.readings.ranges_m.size();
     if (n == 0 || stamp_s - held.stamp_s > params_.max_input_age_s) continue;
-    const std::size_t stride = std::max<std::size_t>(1, n / readings);
+    // At least every other reading, so that the half a search scores and
+    // the half that judges it never share one: a short scan (the Neato
+    // bag's 21 of 361) would otherwise judge the best of thousands of poses
+    // on the very readings that chose it.
+    const std::size_t stride = std::max<std::size_t>(2, n / readings);
     SourceBatch b = thinned(held.batch, stride, other_half ? stride / 2 : 0);
     // Seen from where the particles are now.
     if (predicted_odom_)

@@ -452,11 +452,15 @@ if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
             --report ${out}/neato_report --quiet --json ${out}/neato_loc.json)
   set_tests_properties(cli.localize_bag_neato PROPERTIES DEPENDS cli.bag_map_neato)
   # numpy: Debian's interpreter, the one the Python module is built for.
+  # One seed's outcome on this bag is chance, so the claim is over 20 seeds:
+  # 15 follow the odometry (no jump over 0.5 m, never 0.5 m off it); 5
+  # did when a search was judged on the readings that chose it.
   add_test(NAME cli.localize_bag_neato_follows_odometry
-    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_bag_trajectory.py
-            ${out}/neato_loc/trajectory.tum ${out}/neato_run/odometry.csv 100 0.5 0.5)
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_bag_seeds.py ${cli} ${neato}
+            ${out}/neato_map.yaml ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml
+            ${out}/neato_run/odometry.csv ${out}/neato_seeds 20 12)
   set_tests_properties(cli.localize_bag_neato_follows_odometry PROPERTIES
-    DEPENDS "cli.localize_bag_neato;cli.bag_convert_neato")
+    DEPENDS "cli.bag_map_neato;cli.bag_convert_neato" TIMEOUT 600)
   add_test(NAME cli.localize_bag_json_keys
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json.py ${out}/neato_loc.json
             bag.base_frame=base_footprint bag.odometry=/odom bag.sources.0.topic=/scan

@@ -247,8 +247,9 @@ class Localizer {
   /// That search's last pool, weighted; `candidates`: its lattice's size.
   ParticleSet global_search(double stamp_s, std::size_t& candidates);
   /// The sources' held scans no older than max_input_age, thinned to about
-  /// `readings` each, seen from where the particles are now; `other_half`:
-  /// readings between those (the held scans keep twice as many).
+  /// `readings` each (every other reading at most), seen from where the
+  /// particles are now; `other_half`: the readings between those (the held
+  /// scans keep twice as many), none of them shared.
   [[nodiscard]] std::vector<SourceBatch> held_scans(double stamp_s, std::size_t readings,
                                                     bool other_half = false) const;
   /// One round of a search: the best `keep` and `copies` jittered copies of each.
