@@ -34,7 +34,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
       "max_particles: 300\nmin_particles: 40\nseed: 42\nbackend: octomap\n"
       "init_pose: {x: 1.5, y: -2.0, yaw: 0.5}\ninit_error_x: 0.4\nreseed_method: low_variance\n"
       "correct_rate: 5\nplanar: true\ninclination_window: 0.5\ntilt_search_step: 0.004\n"
-      "slope_sigma: 0.03\nodom_calibration: 12\nodom_calibration_prior: 2\nmin_scan_match: 0.4\n"
+      "slope_sigma: 0.03\nodom_calibration: 12\nodom_calibration_prior: 4\nmin_scan_match: 0.4\n"
       "odom_heading_calibration: 40\nodom_heading_calibration_prior: 3\n"
       "interpolate_ground: false\nincidence_position_sigma: 0.01\nincidence_tilt_sigma: 0.002\n" +
           kSources,
@@ -53,7 +53,7 @@ TEST(LocalizerConfig, ReadsKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(p.tilt_search_step_rad, 0.004);
   EXPECT_DOUBLE_EQ(p.slope_sigma_rad, 0.03);
   EXPECT_DOUBLE_EQ(p.odom_calibration.memory_m, 12.0);
-  EXPECT_DOUBLE_EQ(p.odom_calibration.prior_m, 2.0);
+  EXPECT_DOUBLE_EQ(p.odom_calibration.prior_m, 4.0);
   EXPECT_DOUBLE_EQ(p.odom_heading_calibration.memory_m, 40.0);
   EXPECT_DOUBLE_EQ(p.odom_heading_calibration.prior_m, 3.0);
   EXPECT_DOUBLE_EQ(p.min_scan_match, 0.4);
