@@ -752,7 +752,9 @@ bool Localizer::maybe_recover(std::size_t source_index, double stamp_s, std::siz
   // too, so the search's answer must beat the current hypothesis clearly.
   const bool hard = fast < params_.reseed.low_quality_threshold;
   const auto t0 = Clock::now();
-  const bool adopted = recover(stamp_s, hard);
+  const std::optional<bool> searched = recover(stamp_s, hard);
+  if (!searched) return false;  // too few readings to judge a place by
+  const bool adopted = *searched;
   record(times_.recover, t0);
   last_recovery_s_ = stamp_s;
   ++recovery_attempts_;
@@ -912,12 +914,19 @@ void Localizer::adopt_best(const ParticleSet& pool, std::size_t count) {
   particles_ = std::move(next);
 }
 
-bool Localizer::recover(double stamp_s, bool hard) {
+std::optional<bool> Localizer::recover(double stamp_s, bool hard) {
   const RecoveryParams& rp = params_.recovery;
   const bool global = past_widest_disc(rp, recovery_attempts_) && hard && ground_.extent();
   const double radius = std::min(disc_radius(rp, recovery_attempts_), rp.max_radius_m);
   const std::size_t readings = hard ? rp.readings : std::max<std::size_t>(1, rp.readings / 4);
   const std::vector<SourceBatch> scans = held_scans(stamp_s, readings);
+  // The readings that judge what the search finds: fewer than
+  // `recovery_min_readings` of them (a scan of 21, as the Neato bag's, keeps
+  // 10) cannot tell a place from chance, so nothing is searched for.
+  const std::vector<SourceBatch> verdict = held_scans(stamp_s, readings, true);
+  std::size_t judging = 0;
+  for (const SourceBatch& b : verdict) judging += b.readings.ranges_m.size();
+  if (judging < rp.min_readings) return std::nullopt;
   const std::vector<std::size_t> order = heaviest_first(particles_);
   const Pose3 centre = particles_.poses[order.front()];
   ParticleSet found;
@@ -956,7 +965,7 @@ bool Localizer::recover(double stamp_s, bool hard) {
   }
   found.resize(found.poses.size());
   found.set_uniform_weights();
-  corrector_.correct(found, held_scans(stamp_s, readings, true), caster_);
+  corrector_.correct(found, verdict, caster_);
   const auto near = [&](const Pose3& p) {
     return (p.translation() - centre.translation()).head<2>().norm() < kNear_m &&
            std::abs(wrap_angle(p.yaw() - centre.yaw())) < kNear_rad;

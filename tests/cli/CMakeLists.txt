@@ -453,12 +453,13 @@ if(EXISTS ${neato}/metadata.yaml AND Python3_FOUND AND Python_FOUND)
   set_tests_properties(cli.localize_bag_neato PROPERTIES DEPENDS cli.bag_map_neato)
   # numpy: Debian's interpreter, the one the Python module is built for.
   # One seed's outcome on this bag is chance, so the claim is over 20 seeds:
-  # 15 follow the odometry (no jump over 0.5 m, never 0.5 m off it); 5
-  # did when a search was judged on the readings that chose it.
+  # all 20 follow the odometry (no jump over 0.5 m, never 0.5 m off it); 5
+  # did when a search was judged on the readings that chose it, 15 when it
+  # was judged on the 10 others of a 21-reading scan.
   add_test(NAME cli.localize_bag_neato_follows_odometry
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_bag_seeds.py ${cli} ${neato}
             ${out}/neato_map.yaml ${CMAKE_CURRENT_SOURCE_DIR}/neato.yaml
-            ${out}/neato_run/odometry.csv ${out}/neato_seeds 20 12)
+            ${out}/neato_run/odometry.csv ${out}/neato_seeds 20 18)
   set_tests_properties(cli.localize_bag_neato_follows_odometry PROPERTIES
     DEPENDS "cli.bag_map_neato;cli.bag_convert_neato" TIMEOUT 600)
   add_test(NAME cli.localize_bag_json_keys

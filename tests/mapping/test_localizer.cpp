@@ -676,6 +676,41 @@ TEST(Localizer, ScansOfAFewReadingsStartNoSearch) {
   EXPECT_GE(searches(0), 1U);
 }
 
+// A laser that keeps 21 readings (the Neato bag's), from 2 s on at random
+// ranges: each scan counts (21 >= `recovery_min_readings`), but a search
+// would be judged on the 10 it did not score, too few to tell a place from
+// chance, so none runs; with the minimum at 8, searches run.
+TEST(Localizer, NoSearchWhereTooFewReadingsWouldJudgeIt) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  const auto searches = [&](std::size_t min_readings) {
+    LocalizerParams p = base_params();
+    p.sources.pop_back();  // the laser alone
+    p.recovery.min_readings = min_readings;
+    const Pose3 at =
+        settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), world().grid, {}, {});
+    p.init_pose = at;
+    Localizer loc(p, *caster, world().grid);
+    Rng noise(3);
+    for (int k = 0; k <= 600; ++k) {
+      const double t = k * 0.01;
+      EXPECT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+      if (k % 10 != 5) continue;
+      Scan2D scan = laser_scan(*caster, at, t, noise);
+      for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+        if (i % 54 != 0) {
+          scan.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
+        } else if (t > 2.0) {
+          scan.ranges_m[i] = static_cast<float>(noise.uniform(0.3, 8.0));
+        }
+      }
+      EXPECT_TRUE(loc.add_scan(scan, kLaserMount).accepted);
+    }
+    return loc.recovery_searches();
+  };
+  EXPECT_EQ(searches(16), 0U);
+  EXPECT_GE(searches(8), 1U);
+}
+
 // Scans that match nowhere (every range drawn at random: the robot carried
 // out of its map): the searches widen 0.5 s apart (2, 4, 8 m, then the
 // whole map), then each further one waits twice as long as the last (1, 2,

@@ -237,8 +237,9 @@ class Localizer {
   /// lies away from the current best, fits 0.7 times the episode's
   /// reference quality and outscores every pose near the current best by
   /// `recovery_margin` + ln(poses tried) (soft: 10 nats at least). Returns
-  /// whether they joined.
-  bool recover(double stamp_s, bool hard);
+  /// whether they joined, or nothing (and searches nothing) when the held
+  /// readings that would judge them are fewer than `recovery_min_readings`.
+  std::optional<bool> recover(double stamp_s, bool hard);
   /// The global search (recovery.hpp, `global_*`): the lattice over the
   /// map's ground on a coarse scan, one round of refinement, then each of
   /// the best distinct places refined to its own best fit
