@@ -64,8 +64,8 @@ TEST(OdometryHeading, StartsAtTheOdometryAndForgetsThePrior) {
   EXPECT_EQ(h.drift_rad_per_m(), 0.0);
   EXPECT_EQ(h.corrected_yaw(0.3, 0.5), 0.3);
   for (int k = 0; k < 10; ++k) ASSERT_TRUE(h.add(0.002, 0.0, 0.1));  // 1 m at 0.02 rad/m
-  EXPECT_GT(h.drift_rad_per_m(), 0.006);  // 0.02 x 1 / (1 + 1.93 m of prior)
-  EXPECT_LT(h.drift_rad_per_m(), 0.0075);
+  EXPECT_GT(h.drift_rad_per_m(), 0.002);  // 0.02 x 1 / (1 + 4.85 m of prior)
+  EXPECT_LT(h.drift_rad_per_m(), 0.005);
   for (int k = 0; k < 3000; ++k) ASSERT_TRUE(h.add(0.002, 0.0, 0.1));
   EXPECT_NEAR(h.drift_rad_per_m(), 0.02, 1e-4);
 }

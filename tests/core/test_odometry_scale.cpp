@@ -43,8 +43,8 @@ TEST(OdometryScale, StartsAtOneAndForgetsThePrior) {
   OdometryScale scale(params(30.0));
   EXPECT_EQ(scale.scale(), 1.0);
   for (int k = 0; k < 10; ++k) ASSERT_TRUE(scale.add(0.09, 0.1));  // 1 m at 0.9
-  EXPECT_GT(scale.scale(), 0.96);  // (1.93 + 0.9) / (1.93 + 1): the prior's 2 m still weigh
-  EXPECT_LT(scale.scale(), 0.97);
+  EXPECT_GT(scale.scale(), 0.97);  // (4.8 + 0.9) / (4.8 + 1): the prior's 5 m still weigh
+  EXPECT_LT(scale.scale(), 0.99);
   for (int k = 0; k < 1000; ++k) ASSERT_TRUE(scale.add(0.09, 0.1));
   EXPECT_NEAR(scale.scale(), 0.9, 1e-3);
 }

@@ -25,7 +25,7 @@ struct OdometryHeadingParams {
   /// m, `odom_heading_calibration_prior`: the fit starts as this many
   /// metres driven straight without drift and as many radians turned at
   /// scale 1 (forgotten like any travel); measured with the scale's prior.
-  double prior_m{2.0};
+  double prior_m{5.0};
   double min_turn_scale{0.8};  ///< the turn scale is kept in [min, max]; choice
   double max_turn_scale{1.25};
   /// rad/m, the drift is kept within +-this (2 deg/m: a wheel's error, not

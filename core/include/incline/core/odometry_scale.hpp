@@ -22,9 +22,10 @@ struct OdometryScaleParams {
   /// m, `odom_calibration_prior`: the ratio starts as this many metres
   /// travelled at scale 1 (forgotten like any travel), so the first short
   /// stretch moves the scale a little. Measured: 2 m learns the scale
-  /// before the first blind stretch, 5 m did not (bench/reports/
+  /// sooner (the 2D laser off the house: 25 % lower means) but lost the
+  /// robot on a 0.2 m map on 2 seeds of 3 (bench/reports/
   /// 2026-12-17-defaults, "The calibrations' prior").
-  double prior_m{2.0};
+  double prior_m{5.0};
   double min_scale{0.8};   ///< the scale is kept in [min_scale, max_scale]; choice
   double max_scale{1.25};  ///< (a wheel's error, not a wrong estimate's)
   /// m, a step whose estimated travel differs from the scaled odometry's by
