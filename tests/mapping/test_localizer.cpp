@@ -642,38 +642,44 @@ TEST(Localizer, RecoversFromAKidnap) {
   EXPECT_GT(error_at(off, 10.0), 0.5);
 }
 
+// The recovery searches a laser-only filter starts in 6 s standing still on
+// the ramp world, its scans changed by `edit(scan, stamp, rng)` first.
+std::size_t searches_on_edited_scans(std::size_t min_readings,
+                                     const std::function<void(Scan2D&, double, Rng&)>& edit) {
+  const auto caster = raycast::make_caster(backends().front(), *world().tree);
+  LocalizerParams p = base_params();
+  p.sources.pop_back();  // the laser alone
+  p.recovery.min_readings = min_readings;
+  const Pose3 at =
+      settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), world().grid, {}, {});
+  p.init_pose = at;
+  Localizer loc(p, *caster, world().grid);
+  Rng noise(3);
+  for (int k = 0; k <= 600; ++k) {
+    const double t = k * 0.01;
+    EXPECT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
+    if (k % 10 != 5) continue;
+    Scan2D scan = laser_scan(*caster, at, t, noise);
+    edit(scan, t, noise);
+    EXPECT_TRUE(loc.add_scan(scan, kLaserMount).accepted);
+  }
+  return loc.recovery_searches();
+}
+
 // A laser that keeps only 10 readings (a driver dropping the rest, as the
 // Neato bag's does next to a wall), all of them wrong (someone stands in
 // front of it): such scans are no evidence either way, and with the
 // default `recovery_min_readings` no search starts; counted as evidence,
 // the same scans start searches.
 TEST(Localizer, ScansOfAFewReadingsStartNoSearch) {
-  const auto caster = raycast::make_caster(backends().front(), *world().tree);
-  const auto searches = [&](std::size_t min_readings) {
-    LocalizerParams p = base_params();
-    p.sources.pop_back();  // the laser alone
-    p.recovery.min_readings = min_readings;
-    const Pose3 at =
-        settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), world().grid, {}, {});
-    p.init_pose = at;
-    Localizer loc(p, *caster, world().grid);
-    Rng noise(3);
-    for (int k = 0; k <= 600; ++k) {
-      const double t = k * 0.01;
-      EXPECT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
-      if (k % 10 != 5) continue;
-      Scan2D scan = laser_scan(*caster, at, t, noise);
-      if (t > 2.0) {
-        for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
-          scan.ranges_m[i] = i % 100 == 0 ? 0.4F : std::numeric_limits<float>::quiet_NaN();
-        }
-      }
-      EXPECT_TRUE(loc.add_scan(scan, kLaserMount).accepted);
+  const auto ten_wrong = [](Scan2D& scan, double t, Rng&) {
+    if (t <= 2.0) return;
+    for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+      scan.ranges_m[i] = i % 100 == 0 ? 0.4F : std::numeric_limits<float>::quiet_NaN();
     }
-    return loc.recovery_searches();
   };
-  EXPECT_EQ(searches(16), 0U);
-  EXPECT_GE(searches(0), 1U);
+  EXPECT_EQ(searches_on_edited_scans(16, ten_wrong), 0U);
+  EXPECT_GE(searches_on_edited_scans(0, ten_wrong), 1U);
 }
 
 // A laser that keeps 21 readings (the Neato bag's), from 2 s on at random
@@ -681,34 +687,17 @@ TEST(Localizer, ScansOfAFewReadingsStartNoSearch) {
 // would be judged on the 10 it did not score, too few to tell a place from
 // chance, so none runs; with the minimum at 8, searches run.
 TEST(Localizer, NoSearchWhereTooFewReadingsWouldJudgeIt) {
-  const auto caster = raycast::make_caster(backends().front(), *world().tree);
-  const auto searches = [&](std::size_t min_readings) {
-    LocalizerParams p = base_params();
-    p.sources.pop_back();  // the laser alone
-    p.recovery.min_readings = min_readings;
-    const Pose3 at =
-        settle_on_terrain(Pose3::from_xyz_rpy(-4.0, 0.5, 0, 0, 0, 0.05), world().grid, {}, {});
-    p.init_pose = at;
-    Localizer loc(p, *caster, world().grid);
-    Rng noise(3);
-    for (int k = 0; k <= 600; ++k) {
-      const double t = k * 0.01;
-      EXPECT_TRUE(loc.add_odometry({t, Pose3{}}).accepted);
-      if (k % 10 != 5) continue;
-      Scan2D scan = laser_scan(*caster, at, t, noise);
-      for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
-        if (i % 54 != 0) {
-          scan.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
-        } else if (t > 2.0) {
-          scan.ranges_m[i] = static_cast<float>(noise.uniform(0.3, 8.0));
-        }
+  const auto twenty_one_random = [](Scan2D& scan, double t, Rng& rng) {
+    for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+      if (i % 54 != 0) {
+        scan.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
+      } else if (t > 2.0) {
+        scan.ranges_m[i] = static_cast<float>(rng.uniform(0.3, 8.0));
       }
-      EXPECT_TRUE(loc.add_scan(scan, kLaserMount).accepted);
     }
-    return loc.recovery_searches();
   };
-  EXPECT_EQ(searches(16), 0U);
-  EXPECT_GE(searches(8), 1U);
+  EXPECT_EQ(searches_on_edited_scans(16, twenty_one_random), 0U);
+  EXPECT_GE(searches_on_edited_scans(8, twenty_one_random), 1U);
 }
 
 // Scans that match nowhere (every range drawn at random: the robot carried
